@@ -1,0 +1,40 @@
+#include <cstdio>
+#include <exception>
+
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "emaphm/core/error.h"
+
+#ifndef EMAPHM_VERSION
+#define EMAPHM_VERSION "unknown"
+#endif
+
+namespace emaphm::cli {
+
+int RunCli(int argc, const char* const* argv) {
+  CLI::App app{"emaphm: workbench for electro-mechanical actuator diagnostics and prognostics"};
+  app.set_version_flag("--version", std::string("emaphm ") + EMAPHM_VERSION);
+  app.require_subcommand(1);
+  int exit_code = 0;
+  RegisterSimulate(app, exit_code);
+  RegisterDesign(app, exit_code);
+  RegisterDiagnose(app, exit_code);
+  RegisterValidate(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    // CLI11 returns 0 for --help/--version; usage errors become exit code 2.
+    return code == 0 ? 0 : 2;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "emaphm: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "emaphm: error: %s\n", e.what());
+    return 1;
+  }
+  return exit_code;
+}
+
+}  // namespace emaphm::cli

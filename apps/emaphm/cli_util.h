@@ -1,0 +1,28 @@
+#pragma once
+// Small helpers shared by the command files: terminal detection and output-format parsing.
+
+#include <cstdio>
+#include <string>
+
+namespace emaphm::cli {
+
+/// True when stderr is an interactive terminal (progress is shown only then).
+bool StderrIsTerminal();
+
+/// Progress line on stderr, redrawn in place; silent unless stderr is a terminal.
+class Progress {
+ public:
+  explicit Progress(std::string label);
+  ~Progress();
+  /// fraction in [0, 1]; redraws at most every 1% to keep the cost negligible.
+  void Update(double fraction);
+  void Finish();
+
+ private:
+  std::string label_;
+  bool enabled_;
+  int last_percent_ = -1;
+  bool finished_ = false;
+};
+
+}  // namespace emaphm::cli

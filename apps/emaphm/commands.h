@@ -1,0 +1,19 @@
+#pragma once
+// The emaphm subcommands. Each Register* function adds one subcommand (or a group) to the CLI
+// app; its callback parses options into a plain struct, calls a library, prints, and stores the
+// process exit code in `exit_code` (0 ok, 1 runtime failure, 2 bad input). Bad input is thrown
+// as emaphm::InputError and mapped to exit code 2 by main().
+
+#include <CLI/CLI.hpp>
+
+namespace emaphm::cli {
+
+void RegisterSimulate(CLI::App& app, int& exit_code);  // simulate, targets   (simulate_cmd.cc)
+void RegisterDesign(CLI::App& app, int& exit_code);    // design ...          (design_cmd.cc)
+void RegisterDiagnose(CLI::App& app, int& exit_code);  // diagnose ...        (diagnose_cmd.cc)
+void RegisterValidate(CLI::App& app, int& exit_code);  // validate ...        (validate_cmd.cc)
+
+/// Runs the CLI in-process (used by main and by integration tests). Returns the exit code.
+int RunCli(int argc, const char* const* argv);
+
+}  // namespace emaphm::cli

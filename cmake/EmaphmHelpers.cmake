@@ -1,0 +1,59 @@
+# Helpers shared by every library. Each library exposes only its own include/ directory, so an
+# include of a library that is not a declared dependency fails to compile.
+
+function(emaphm_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
+                         $<$<BOOL:${EMAPHM_WERROR}>:-Werror>)
+endfunction()
+
+if(EMAPHM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# emaphm_add_library(NAME <name> [DEPS <public deps>...] [PRIVATE_DEPS <deps>...])
+# Sources: src/*.cc; public headers: include/emaphm/<name>/*.h; tests: test/*_test.cc, each a
+# GoogleTest executable named <name>_<file>_test linked with the library.
+function(emaphm_add_library)
+  cmake_parse_arguments(ARG "" "NAME" "DEPS;PRIVATE_DEPS;TEST_DEPS" ${ARGN})
+  set(dir ${CMAKE_CURRENT_SOURCE_DIR})
+  file(GLOB srcs CONFIGURE_DEPENDS ${dir}/src/*.cc)
+  file(GLOB hdrs CONFIGURE_DEPENDS ${dir}/include/emaphm/${ARG_NAME}/*.h)
+  set(target emaphm_${ARG_NAME})
+  if(NOT srcs)  # a library still being written: keep the target linkable
+    set(stub ${CMAKE_CURRENT_BINARY_DIR}/${ARG_NAME}_empty.cc)
+    file(WRITE ${stub} "// no sources yet\n")
+    set(srcs ${stub})
+  endif()
+  add_library(${target} STATIC ${srcs} ${hdrs})
+  add_library(emaphm::${ARG_NAME} ALIAS ${target})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${dir}/include>
+                             PRIVATE ${dir}/src)
+  target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  target_compile_definitions(${target} PRIVATE EMAPHM_VERSION="${PROJECT_VERSION}")
+  emaphm_set_warnings(${target})
+  if(EMAPHM_BUILD_TESTS)
+    file(GLOB tests CONFIGURE_DEPENDS ${dir}/test/*_test.cc)
+    foreach(t ${tests})
+      get_filename_component(stem ${t} NAME_WE)
+      emaphm_add_test(NAME ${ARG_NAME}_${stem} SOURCES ${t}
+                      LIBS ${target} ${ARG_TEST_DEPS} INCLUDES ${dir}/src)
+    endforeach()
+  endif()
+endfunction()
+
+# emaphm_add_test(NAME <name> SOURCES <files> LIBS <libs> [INCLUDES <dirs>])
+function(emaphm_add_test)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;INCLUDES" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_include_directories(${ARG_NAME} PRIVATE ${ARG_INCLUDES})
+  target_compile_definitions(${ARG_NAME} PRIVATE
+    EMAPHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    EMAPHM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    EMAPHM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  emaphm_set_warnings(${ARG_NAME})
+  gtest_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()

@@ -1,0 +1,103 @@
+#pragma once
+// Strict YAML reading with source positions.
+//
+// yaml::Node wraps a yaml-cpp node together with the file it came from and its dotted key
+// path ("test.motor.resistance"), so that every error a loader raises names the file, line,
+// column and key. Loaders call CheckKeys() on every map so that a misspelt key is an error,
+// not a silently ignored default.
+
+#include <cstdint>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "emaphm/core/error.h"
+
+namespace emaphm::yaml {
+
+class Node {
+ public:
+  Node() = default;
+  Node(YAML::Node node, std::string file, std::string path);
+
+  /// Parses a YAML file. Throws InputError (with line and column) on I/O or syntax errors.
+  static Node LoadFile(const std::string& path);
+  /// Parses YAML text; `name` is used as the file name in messages.
+  static Node LoadString(const std::string& text, const std::string& name = "<string>");
+
+  [[nodiscard]] SourceMark mark() const;
+  /// Dotted key path from the document root ("" for the root; sequence items as "[3]").
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] const YAML::Node& raw() const { return node_; }
+
+  [[nodiscard]] bool IsMap() const { return node_.IsMap(); }
+  [[nodiscard]] bool IsSequence() const { return node_.IsSequence(); }
+  [[nodiscard]] bool IsScalar() const { return node_.IsScalar(); }
+  [[nodiscard]] bool IsNull() const { return !node_ || node_.IsNull(); }
+  [[nodiscard]] std::size_t size() const { return node_.size(); }
+
+  /// True if this is a map holding `key`.
+  [[nodiscard]] bool Has(std::string_view key) const;
+  /// Required child; throws "missing required field" at this map's position.
+  [[nodiscard]] Node Child(std::string_view key) const;
+  [[nodiscard]] std::optional<Node> Optional(std::string_view key) const;
+
+  /// Converts a scalar. Supported: double, float, int, int64_t, uint64_t, bool, std::string.
+  /// Throws InputError ("expected a number", ...) at this node.
+  template <typename T>
+  [[nodiscard]] T As() const;
+
+  template <typename T>
+  [[nodiscard]] T Get(std::string_view key, T default_value) const {
+    auto child = Optional(key);
+    return child ? child->As<T>() : default_value;
+  }
+  template <typename T>
+  [[nodiscard]] T Require(std::string_view key) const {
+    return Child(key).As<T>();
+  }
+  /// Required number > 0.
+  [[nodiscard]] double RequirePositive(std::string_view key) const;
+  /// Required number in [lo, hi].
+  [[nodiscard]] double RequireInRange(std::string_view key, double lo, double hi) const;
+  /// Sequence of numbers.
+  [[nodiscard]] std::vector<double> AsDoubleVector() const;
+
+  /// Throws "unknown key 'x' (did you mean 'y'?)" at the first key of this map that is not in
+  /// `allowed`. Also throws if this node is not a map.
+  void CheckKeys(std::initializer_list<std::string_view> allowed) const;
+  void CheckKeys(const std::vector<std::string>& allowed) const;
+  /// Throws "expected a map" etc. unless the node has that shape.
+  void ExpectMap() const;
+  void ExpectSequence() const;
+
+  /// Items of a sequence (throws unless a sequence).
+  [[nodiscard]] std::vector<Node> Items() const;
+  /// Entries of a map in file order (throws unless a map).
+  [[nodiscard]] std::vector<std::pair<std::string, Node>> Entries() const;
+
+  /// An InputError positioned at this node, keyed by its path.
+  [[nodiscard]] InputError Error(const std::string& message) const;
+
+ private:
+  [[nodiscard]] std::string ChildPath(std::string_view key) const;
+  [[nodiscard]] std::string KeyName() const;
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  SourceMark key_mark_;  // position of the key that introduced this node, if any
+  friend class NodeAccess;
+};
+
+/// The closest candidate by edit distance, or "" if none is reasonably close.
+[[nodiscard]] std::string ClosestMatch(std::string_view word,
+                                       const std::vector<std::string>& candidates);
+
+}  // namespace emaphm::yaml

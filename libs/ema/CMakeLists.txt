@@ -1,0 +1,1 @@
+emaphm_add_library(NAME ema DEPS emaphm::sim emaphm::core)
