@@ -2,7 +2,9 @@
 # include of a library that is not a declared dependency fails to compile.
 
 function(emaphm_set_warnings target)
+  # -Wno-restrict: GCC 12 false positive on std::string at -O3 (GCC bug 105329).
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
                          $<$<BOOL:${EMAPHM_WERROR}>:-Werror>)
 endfunction()
 

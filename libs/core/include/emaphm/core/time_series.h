@@ -29,7 +29,8 @@ class TimeSeries {
   [[nodiscard]] std::size_t size() const { return time_.size(); }
   [[nodiscard]] std::size_t channel_count() const { return channels_.size(); }
 
-  /// Adds a channel and returns it. Aborts if the name already exists.
+  /// Adds a channel and returns it (the reference is invalidated by the next Add). Aborts if
+  /// the name already exists.
   Channel& Add(std::string name, std::string unit, std::string description = {},
                std::vector<double> values = {});
   [[nodiscard]] const Channel* Find(std::string_view name) const;
