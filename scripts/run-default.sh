@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# One command from a fresh Debian 12 machine to the main job: installs the packages, builds
+# emaphm (Release) and simulates the bundled default landing-gear test-bed scenario, printing
+# its summary. Output: out/landing-gear.h5 (+ out/landing-gear.summary.json).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+cmake --preset dev -B build >/dev/null
+cmake --build build --target emaphm -j"$(nproc)"
+mkdir -p out
+./build/apps/emaphm/emaphm simulate examples/scenarios/landing-gear.yaml -o out/landing-gear.h5 \
+  --summary-json out/landing-gear.summary.json "$@"

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# One command from a fresh Debian 12 machine to the whole test suite: installs the packages,
+# builds everything and runs ctest.
+#   bash scripts/test.sh           Release build in build/ (warnings are errors)
+#   bash scripts/test.sh --asan    AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/
+set -euo pipefail
+cd "$(dirname "$0")/.."
+preset=dev
+dir=build
+if [[ "${1:-}" == "--asan" ]]; then
+  preset=asan
+  dir=build-asan
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+fi
+bash scripts/install-deps.sh
+cmake --preset "$preset" -B "$dir" >/dev/null
+cmake --build "$dir" -j"$(nproc)"
+ctest --test-dir "$dir" -j"$(nproc)" --output-on-failure --timeout 900
