@@ -1,0 +1,148 @@
+#pragma once
+// Reduced-order (quasi-static) EMA model used by the model-based diagnosis.
+//
+// Derived from the full dynamic model (docs/model.md) by averaging over a short bin (default
+// 10 ms, longer than the current-loop and commutation time scales, shorter than the motion):
+//
+//   torque balance at the motor shaft [N m]
+//     kappa * k_t * i_eq = tau_c * tanh(w / w_s) + b * w + J * dw/dt + tau_L(F, w)
+//     tau_L = s * F * (1/eta_d if s*F*w > 0 (motor drives the load) else eta_b)
+//   electrical power balance at the DC bus [W]  (V = R(T) i + k_e w multiplied by i, summed over
+//   the phases; L di/dt averages out over a bin)
+//     V_bus * I_bus = kappa * (R(T) * sum_k i_k^2 + k_t * i_eq * w) + P_0
+//     R(T) = R_ref * (1 + alpha * (T_w - T_ref))
+//   kinematics and position sensor [m]
+//     x = s * theta + x_0,  s = +-lead / (2 pi N)   x_meas = g * x + bias
+//
+// i_eq is the DC-equivalent (q-axis) current: sqrt(sum_k i_k^2 / 2) with the sign of the drive's
+// current demand (exact for 120-degree block commutation, sqrt(3)/2 of the amplitude for
+// sinusoidal currents; k_t is calibrated so the constant factor is absorbed). kappa = k_t,eff / k_t is the torque-constant
+// ratio; a turn short in one phase with turns fraction n gives kappa = (2 + n) / 3 (both for
+// trapezoidal and sinusoidal back-EMF), so the single-phase severity is 1 - n = 3 (1 - kappa).
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "emaphm/core/time_series.h"
+
+namespace emaphm::diagnosis {
+
+/// Channel names the diagnosis reads (the simulator's signal-name contract by default).
+struct SignalNames {
+  std::string ram_position = "test.sensor.ram_position";      ///< [m] LVDT
+  std::string motor_angle = "test.sensor.motor_angle";        ///< [rad] encoder
+  std::array<std::string, 3> phase_current = {"test.sensor.phase_a_current",
+                                              "test.sensor.phase_b_current",
+                                              "test.sensor.phase_c_current"};  ///< [A]
+  std::string bus_voltage = "test.sensor.bus_voltage";          ///< [V]
+  std::string bus_current = "test.sensor.bus_current";          ///< [A]
+  std::string winding_temperature = "test.sensor.winding_temperature";  ///< [K]
+  std::string load_force = "bed.sensor.load_cell";              ///< [N], + opposes extension
+  std::string current_command = "test.drive.current_command";   ///< [A] sign of i_eq
+  std::string current_limited = "test.drive.current_limited";   ///< [1], optional
+
+  /// (name, expected SI unit) of every required channel.
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> Required() const;
+};
+
+/// Nominal (healthy) parameters of the reduced model. Calibration fills them from healthy data;
+/// geometry and ratings come from the configuration.
+struct ReducedModelParams {
+  // Geometry and ratings (configuration).
+  double lead = 0.005;                 ///< [m/rev] leadscrew lead
+  double gear_ratio = 3.0;             ///< [1] motor turns per screw turn
+  double current_limit = 30.0;         ///< [A] DC-equivalent drive current limit
+  double temp_coefficient = 0.00393;   ///< [1/K] copper resistance coefficient
+  double temp_ref = 293.15;            ///< [K] reference temperature of resistance_ref
+  double friction_smoothing_speed = 2.0;  ///< [rad/s] w_s of tanh(w / w_s)
+  // Calibrated.
+  double torque_constant = 0.2;        ///< [N m/A] k_t for the DC-equivalent current
+  double resistance_ref = 0.5;         ///< [ohm] per phase at temp_ref
+  double bus_power_offset = 0.0;       ///< [W] P_0, drive and sensor standby losses
+  double coulomb = 0.02;               ///< [N m] tau_c at the motor shaft
+  double viscous = 1e-4;               ///< [N m s/rad] b
+  double inertia = 1e-4;               ///< [kg m^2] J, rotor + reflected gearbox, screw, ram
+  double efficiency_drive = 0.9;       ///< [1] eta_d, motor drives the load
+  double efficiency_back = 0.85;       ///< [1] eta_b, load back-drives the motor
+  double position_scale = 0.0;         ///< [m/rad] s; 0 = derive from lead and gear_ratio
+  double position_offset = 0.0;        ///< [m] x_0
+
+  /// s = position_scale, or lead / (2 pi gear_ratio) when position_scale is 0.
+  [[nodiscard]] double Scale() const;
+  /// Torque capacity k_t * current_limit [N m] (the reference of the friction fraction).
+  [[nodiscard]] double TorqueCapacity() const { return torque_constant * current_limit; }
+  [[nodiscard]] double Resistance(double temperature) const {
+    return resistance_ref * (1.0 + temp_coefficient * (temperature - temp_ref));
+  }
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+/// The model's signals sample by sample, in SI units, extracted from a TimeSeries.
+struct SampleData {
+  std::vector<double> t, theta, x_meas, i_eq, sum_i2, power, temperature, force;
+  std::vector<unsigned char> limited;  ///< 1 where the drive limits current (or voltage)
+  [[nodiscard]] std::size_t size() const { return t.size(); }
+};
+
+/// Options of ExtractSamples.
+struct ExtractOptions {
+  /// Samples with a NaN in any used channel are dropped (and counted) instead of rejected.
+  bool skip_nan = false;
+  /// File name used in error messages.
+  std::string source_name = "<data>";
+};
+
+/// Extracts and checks the channels. Throws InputError naming the channel (and row) for a
+/// missing channel, a wrong unit dimension, mismatched lengths, non-monotonic time or a NaN
+/// (unless options.skip_nan; then *nan_skipped counts dropped rows).
+[[nodiscard]] SampleData ExtractSamples(const TimeSeries& ts, const SignalNames& names,
+                                        const ExtractOptions& options,
+                                        std::size_t* nan_skipped = nullptr);
+
+/// Bin-averaged quantities entering the reduced model's equations.
+struct Bin {
+  double t = 0.0;            ///< [s] bin centre
+  double w = 0.0;            ///< [rad/s] mean speed (angle difference over the bin)
+  double dw = 0.0;           ///< [rad/s^2] acceleration from neighbouring bins
+  double i_eq = 0.0;         ///< [A]
+  double sum_i2 = 0.0;       ///< [A^2]
+  double power = 0.0;        ///< [W]
+  double temperature = 0.0;  ///< [K]
+  double force = 0.0;        ///< [N]
+  double theta = 0.0;        ///< [rad] mean angle
+  double x_meas = 0.0;       ///< [m] mean measured position
+  bool electrical_valid = true;  ///< false if a current-limited sample lies within the bin
+};
+
+/// Averages samples [begin, end) into bins of `bin_samples` samples. A bin whose span (with
+/// `guard_samples` either side) contains a current-limited sample is marked invalid for the
+/// torque and power equations.
+[[nodiscard]] std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin,
+                                        std::size_t end, std::size_t bin_samples,
+                                        std::size_t guard_samples);
+
+/// Load torque reflected to the motor shaft [N m], with the efficiency of the power direction.
+[[nodiscard]] double ReflectedLoadTorque(const ReducedModelParams& p, double force, double w);
+
+/// Residuals of the three equations for one bin (measured minus modelled), for the given
+/// fault-sensitive parameters.
+struct ModelState {
+  double kappa = 1.0;          ///< [1] torque-constant ratio
+  double coulomb = 0.0;        ///< [N m]
+  double viscous = 0.0;        ///< [N m s/rad]
+  double resistance_ref = 0.0; ///< [ohm]
+  double gain = 1.0;           ///< [1] position-sensor gain
+  double bias = 0.0;           ///< [m] position-sensor bias
+};
+[[nodiscard]] double TorqueResidual(const ReducedModelParams& p, const ModelState& s,
+                                    const Bin& b);
+[[nodiscard]] double PowerResidual(const ReducedModelParams& p, const ModelState& s,
+                                   const Bin& b);
+[[nodiscard]] double PositionResidual(const ReducedModelParams& p, const ModelState& s,
+                                      const Bin& b);
+/// The nominal state (kappa 1, calibrated friction and resistance, gain 1, bias 0).
+[[nodiscard]] ModelState NominalState(const ReducedModelParams& p);
+
+}  // namespace emaphm::diagnosis

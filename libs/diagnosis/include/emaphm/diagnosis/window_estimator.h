@@ -1,0 +1,80 @@
+#pragma once
+// Sliding-window parameter estimation: robust, bounded nonlinear least squares (Ceres) of the
+// reduced model's three equations over the bins of one window, with the parameter covariance.
+//
+// Unknowns p = (kappa, tau_c, b, R_ref, g, bias). Residuals per bin j (reduced_model.h):
+//   r_tau,j / sigma_tau,  r_P,j / sigma_P,  r_x,j / sigma_x
+// minimised as sum rho(r^2) with a Huber (or Cauchy) loss rho, p inside box bounds.
+// Covariance: C = s^2 (J^T J)^-1 at the solution (robustified Jacobian of the free parameters),
+// s^2 = 2 cost / (m - n).
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "emaphm/diagnosis/reduced_model.h"
+
+namespace emaphm::diagnosis {
+
+/// Standard deviations of the healthy residuals of each equation (from calibration).
+struct ResidualScales {
+  double torque = 0.01;     ///< [N m]
+  double power = 5.0;       ///< [W]
+  double position = 1e-4;   ///< [m]
+};
+
+enum class LossKind { kNone, kHuber, kCauchy };
+
+struct WindowEstimatorOptions {
+  LossKind loss = LossKind::kHuber;
+  double loss_scale = 2.0;           ///< [1] in units of the residual scale
+  int max_iterations = 30;
+  bool estimate_viscous = true;
+  bool estimate_resistance = true;
+  double min_speed = 5.0;            ///< [rad/s] a bin "moves" above this mean speed
+  double min_moving_fraction = 0.3;  ///< [1] of the electrically valid bins
+  double min_valid_fraction = 0.5;   ///< [1] electrically valid bins (not current-limited)
+  double min_position_range = 0.002; ///< [m] of the encoder-derived position in the window
+  double max_kappa_sigma = 0.05;     ///< [1] beyond this the window is not identifiable
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+/// Window flags (bit mask).
+enum WindowFlag : uint32_t {
+  kFlagCurrentLimited = 1u << 0,     ///< some samples current-limited (excluded)
+  kFlagLowExcitation = 1u << 1,      ///< motor/torque parameters not identifiable
+  kFlagPositionLowExcitation = 1u << 2,  ///< sensor gain/bias not identifiable
+  kFlagNotConverged = 1u << 3,       ///< solver did not converge
+  kFlagInsufficientData = 1u << 4,   ///< too few valid bins (e.g. mostly current-limited)
+};
+
+/// Index of each unknown in the estimate vectors.
+enum ParamIndex : int { kKappa = 0, kCoulomb, kViscous, kResistance, kGain, kBias, kNumParams };
+/// Parameter names (dotted names of the simulator where one exists).
+[[nodiscard]] const char* ParamName(int index);
+[[nodiscard]] const char* ParamUnit(int index);
+
+struct WindowEstimate {
+  double t_start = 0.0, t_end = 0.0;  ///< [s]
+  int bins = 0, electrical_bins = 0;
+  double limited_fraction = 0.0;      ///< [1] of samples current-limited
+  uint32_t flags = 0;
+  bool electrical_identifiable = false;
+  bool position_identifiable = false;
+  std::array<double, kNumParams> value{};  ///< NaN where not identifiable
+  std::array<double, kNumParams> sigma{};  ///< [same units] one standard deviation
+  std::array<double, kNumParams * kNumParams> covariance{};
+  double rms_torque = 0.0, rms_power = 0.0, rms_position = 0.0;  ///< [1] normalised
+  int iterations = 0;
+  [[nodiscard]] ModelState State() const;
+};
+
+/// Estimates one window of bins. Fully deterministic; allocates only the Ceres problem.
+[[nodiscard]] WindowEstimate EstimateWindow(const ReducedModelParams& model,
+                                            const ResidualScales& scales,
+                                            const WindowEstimatorOptions& options,
+                                            const std::vector<Bin>& bins,
+                                            double limited_fraction);
+
+}  // namespace emaphm::diagnosis

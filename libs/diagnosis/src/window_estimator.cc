@@ -1,0 +1,340 @@
+#include "emaphm/diagnosis/window_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <deque>
+#include <memory>
+
+#include <ceres/ceres.h>
+#include <Eigen/Dense>
+
+namespace emaphm::diagnosis {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+enum class Equation { kTorque, kPower, kPosition };
+
+// Normalised residual of one equation for one bin and its gradient with respect to the six
+// unknowns (analytic; used by the Ceres cost functions and by the covariance).
+double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& sc, const Bin& b,
+                const double* p, double* grad) {
+  ModelState s;
+  s.kappa = p[kKappa];
+  s.coulomb = p[kCoulomb];
+  s.viscous = p[kViscous];
+  s.resistance_ref = p[kResistance];
+  s.gain = p[kGain];
+  s.bias = p[kBias];
+  if (grad != nullptr) std::fill(grad, grad + kNumParams, 0.0);
+  switch (eq) {
+    case Equation::kTorque: {
+      const double inv = 1.0 / sc.torque;
+      if (grad != nullptr) {
+        grad[kKappa] = m.torque_constant * b.i_eq * inv;
+        grad[kCoulomb] = -std::tanh(b.w / m.friction_smoothing_speed) * inv;
+        grad[kViscous] = -b.w * inv;
+      }
+      return TorqueResidual(m, s, b) * inv;
+    }
+    case Equation::kPower: {
+      const double inv = 1.0 / sc.power;
+      if (grad != nullptr) {
+        const double factor = 1.0 + m.temp_coefficient * (b.temperature - m.temp_ref);
+        grad[kKappa] =
+            -(s.resistance_ref * factor * b.sum_i2 + m.torque_constant * b.i_eq * b.w) * inv;
+        grad[kResistance] = -s.kappa * factor * b.sum_i2 * inv;
+      }
+      return PowerResidual(m, s, b) * inv;
+    }
+    case Equation::kPosition: {
+      const double inv = 1.0 / sc.position;
+      if (grad != nullptr) {
+        grad[kGain] = -(m.Scale() * b.theta + m.position_offset) * inv;
+        grad[kBias] = -inv;
+      }
+      return PositionResidual(m, s, b) * inv;
+    }
+  }
+  return 0.0;
+}
+
+class BinCost final : public ceres::SizedCostFunction<1, kNumParams> {
+ public:
+  BinCost(Equation eq, const ReducedModelParams* m, const ResidualScales* sc, const Bin* b)
+      : eq_(eq), m_(m), sc_(sc), b_(b) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    double* g = (jacobians != nullptr && jacobians[0] != nullptr) ? jacobians[0] : nullptr;
+    residuals[0] = Residual(eq_, *m_, *sc_, *b_, parameters[0], g);
+    return std::isfinite(residuals[0]);
+  }
+
+ private:
+  Equation eq_;
+  const ReducedModelParams* m_;
+  const ResidualScales* sc_;
+  const Bin* b_;
+};
+
+// rho'(s) of the loss, s = r^2 (IRLS weight of a residual).
+double LossWeight(const WindowEstimatorOptions& o, double s) {
+  const double a2 = o.loss_scale * o.loss_scale;
+  switch (o.loss) {
+    case LossKind::kNone:
+      return 1.0;
+    case LossKind::kHuber:
+      return s <= a2 ? 1.0 : o.loss_scale / std::sqrt(s);
+    case LossKind::kCauchy:
+      return 1.0 / (1.0 + s / a2);
+  }
+  return 1.0;
+}
+
+double LossValue(const WindowEstimatorOptions& o, double s) {
+  const double a = o.loss_scale, a2 = a * a;
+  switch (o.loss) {
+    case LossKind::kNone:
+      return s;
+    case LossKind::kHuber:
+      return s <= a2 ? s : 2.0 * a * std::sqrt(s) - a2;
+    case LossKind::kCauchy:
+      return a2 * std::log1p(s / a2);
+  }
+  return s;
+}
+
+}  // namespace
+
+const char* ParamName(int index) {
+  static const char* const kNames[kNumParams] = {
+      "test.motor.torque_constant_ratio", "test.bearing.coulomb", "test.bearing.viscous",
+      "test.motor.resistance", "test.sensor.ram_position.gain", "test.sensor.ram_position.bias"};
+  return kNames[index];
+}
+
+const char* ParamUnit(int index) {
+  static const char* const kUnits[kNumParams] = {"1", "N*m", "N*m*s/rad", "ohm", "1", "m"};
+  return kUnits[index];
+}
+
+bool WindowEstimatorOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (!(loss_scale > 0.0)) return fail("loss_scale must be > 0");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(min_speed >= 0.0)) return fail("min_speed must be >= 0");
+  if (!(min_moving_fraction >= 0.0 && min_moving_fraction <= 1.0))
+    return fail("min_moving_fraction must be in [0, 1]");
+  if (!(min_valid_fraction >= 0.0 && min_valid_fraction <= 1.0))
+    return fail("min_valid_fraction must be in [0, 1]");
+  if (!(min_position_range >= 0.0)) return fail("min_position_range must be >= 0");
+  if (!(max_kappa_sigma > 0.0)) return fail("max_kappa_sigma must be > 0");
+  return true;
+}
+
+ModelState WindowEstimate::State() const {
+  ModelState s;
+  s.kappa = value[kKappa];
+  s.coulomb = value[kCoulomb];
+  s.viscous = value[kViscous];
+  s.resistance_ref = value[kResistance];
+  s.gain = value[kGain];
+  s.bias = value[kBias];
+  return s;
+}
+
+WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualScales& scales,
+                              const WindowEstimatorOptions& options, const std::vector<Bin>& bins,
+                              double limited_fraction) {
+  WindowEstimate est;
+  est.value.fill(kNaN);
+  est.sigma.fill(kNaN);
+  est.covariance.fill(kNaN);
+  est.limited_fraction = limited_fraction;
+  if (limited_fraction > 0.0) est.flags |= kFlagCurrentLimited;
+  est.bins = static_cast<int>(bins.size());
+  if (bins.empty()) {
+    est.flags |= kFlagInsufficientData;
+    return est;
+  }
+  est.t_start = bins.front().t;
+  est.t_end = bins.back().t;
+
+  // Excitation checks.
+  int valid = 0, moving = 0;
+  double th_min = bins.front().theta, th_max = th_min;
+  for (const Bin& b : bins) {
+    th_min = std::min(th_min, b.theta);
+    th_max = std::max(th_max, b.theta);
+    if (!b.electrical_valid) continue;
+    ++valid;
+    if (std::abs(b.w) > options.min_speed) ++moving;
+  }
+  est.electrical_bins = valid;
+  const double n_bins = static_cast<double>(bins.size());
+  bool electrical = true;
+  if (valid < 2 * kNumParams || valid < options.min_valid_fraction * n_bins) {
+    electrical = false;
+    est.flags |= kFlagInsufficientData;
+  } else if (moving < options.min_moving_fraction * valid) {
+    electrical = false;
+    est.flags |= kFlagLowExcitation;
+  }
+  bool position = std::abs(model.Scale()) * (th_max - th_min) >= options.min_position_range &&
+                  bins.size() >= 4;
+  if (!position) est.flags |= kFlagPositionLowExcitation;
+
+  const ModelState nominal = NominalState(model);
+  double p[kNumParams] = {nominal.kappa,          nominal.coulomb, nominal.viscous,
+                          nominal.resistance_ref, nominal.gain,    nominal.bias};
+  std::vector<int> constant;
+  if (!electrical || !options.estimate_viscous) constant.push_back(kViscous);
+  if (!electrical) {
+    constant.push_back(kKappa);
+    constant.push_back(kCoulomb);
+  }
+  if (!electrical || !options.estimate_resistance) constant.push_back(kResistance);
+  if (!position) {
+    constant.push_back(kGain);
+    constant.push_back(kBias);
+  }
+  std::sort(constant.begin(), constant.end());
+
+  // Residual blocks.
+  std::vector<Equation> eqs;
+  std::vector<const Bin*> eq_bins;
+  eqs.reserve(3 * bins.size());
+  eq_bins.reserve(3 * bins.size());
+  for (const Bin& b : bins) {
+    if (electrical && b.electrical_valid) {
+      eqs.push_back(Equation::kTorque);
+      eq_bins.push_back(&b);
+      eqs.push_back(Equation::kPower);
+      eq_bins.push_back(&b);
+    }
+    if (position) {
+      eqs.push_back(Equation::kPosition);
+      eq_bins.push_back(&b);
+    }
+  }
+
+  const bool any_free = static_cast<int>(constant.size()) < kNumParams;
+  if (any_free && !eqs.empty()) {
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    po.enable_fast_removal = false;
+    ceres::Problem problem(po);
+    std::unique_ptr<ceres::LossFunction> loss;
+    if (options.loss == LossKind::kHuber) loss = std::make_unique<ceres::HuberLoss>(options.loss_scale);
+    if (options.loss == LossKind::kCauchy)
+      loss = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
+    std::deque<BinCost> costs;
+    for (std::size_t k = 0; k < eqs.size(); ++k) {
+      costs.emplace_back(eqs[k], &model, &scales, eq_bins[k]);
+      problem.AddResidualBlock(&costs.back(), loss.get(), p);
+    }
+    std::unique_ptr<ceres::SubsetManifold> manifold;
+    if (!constant.empty()) {
+      manifold = std::make_unique<ceres::SubsetManifold>(kNumParams, constant);
+      problem.SetManifold(p, manifold.get());
+    }
+    problem.SetParameterLowerBound(p, kKappa, 0.2);
+    problem.SetParameterUpperBound(p, kKappa, 1.5);
+    problem.SetParameterLowerBound(p, kCoulomb, 0.0);
+    problem.SetParameterUpperBound(p, kCoulomb, 2.0 * model.TorqueCapacity() + model.coulomb);
+    problem.SetParameterLowerBound(p, kViscous, 0.0);
+    problem.SetParameterLowerBound(p, kResistance, 0.2 * model.resistance_ref);
+    problem.SetParameterUpperBound(p, kResistance, 5.0 * model.resistance_ref);
+    problem.SetParameterLowerBound(p, kGain, 0.5);
+    problem.SetParameterUpperBound(p, kGain, 1.5);
+    problem.SetParameterLowerBound(p, kBias, -0.5);
+    problem.SetParameterUpperBound(p, kBias, 0.5);
+
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = options.max_iterations;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    so.function_tolerance = 1e-10;
+    so.gradient_tolerance = 1e-12;
+    so.parameter_tolerance = 1e-10;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    est.iterations = static_cast<int>(summary.iterations.size());
+    if (!summary.IsSolutionUsable() || summary.termination_type == ceres::NO_CONVERGENCE) {
+      est.flags |= kFlagNotConverged;
+    }
+  }
+
+  // Covariance of the free parameters from the robustified Jacobian.
+  std::vector<int> free_idx;
+  for (int k = 0; k < kNumParams; ++k) {
+    if (!std::binary_search(constant.begin(), constant.end(), k)) free_idx.push_back(k);
+  }
+  const int nf = static_cast<int>(free_idx.size());
+  Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(nf, nf);
+  double cost2 = 0.0;
+  double ss[3] = {0.0, 0.0, 0.0};
+  int cnt[3] = {0, 0, 0};
+  double g[kNumParams];
+  for (std::size_t k = 0; k < eqs.size(); ++k) {
+    const double r = Residual(eqs[k], model, scales, *eq_bins[k], p, g);
+    const double s = r * r;
+    const int e = static_cast<int>(eqs[k]);
+    ss[e] += s;
+    ++cnt[e];
+    cost2 += LossValue(options, s);
+    const double wgt = LossWeight(options, s);
+    for (int a = 0; a < nf; ++a) {
+      for (int c = 0; c < nf; ++c) jtj(a, c) += wgt * g[free_idx[a]] * g[free_idx[c]];
+    }
+  }
+  est.rms_torque = cnt[0] > 0 ? std::sqrt(ss[0] / cnt[0]) : kNaN;
+  est.rms_power = cnt[1] > 0 ? std::sqrt(ss[1] / cnt[1]) : kNaN;
+  est.rms_position = cnt[2] > 0 ? std::sqrt(ss[2] / cnt[2]) : kNaN;
+  const int m = static_cast<int>(eqs.size());
+  if (nf > 0 && m > nf) {
+    const double s2 = std::max(cost2 / (m - nf), 1e-12);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(jtj);
+    const Eigen::VectorXd ev = eig.eigenvalues();
+    const double floor = std::max(ev.maxCoeff(), 1e-300) * 1e-12;
+    Eigen::VectorXd inv_ev(nf);
+    for (int a = 0; a < nf; ++a) inv_ev(a) = ev(a) > floor ? 1.0 / ev(a) : 1.0 / floor;
+    const Eigen::MatrixXd cov =
+        s2 * eig.eigenvectors() * inv_ev.asDiagonal() * eig.eigenvectors().transpose();
+    for (int a = 0; a < nf; ++a) {
+      for (int c = 0; c < nf; ++c) {
+        est.covariance[free_idx[a] * kNumParams + free_idx[c]] = cov(a, c);
+      }
+    }
+    for (int a = 0; a < nf; ++a) est.sigma[free_idx[a]] = std::sqrt(std::max(cov(a, a), 0.0));
+  }
+  if (electrical && est.sigma[kKappa] > options.max_kappa_sigma) {
+    electrical = false;
+    est.flags |= kFlagLowExcitation;
+  }
+  est.electrical_identifiable = electrical;
+  est.position_identifiable = position;
+  for (int k = 0; k < kNumParams; ++k) {
+    const bool is_position = k == kGain || k == kBias;
+    const bool ok = is_position ? position : electrical;
+    const bool fixed = std::binary_search(constant.begin(), constant.end(), k);
+    if (ok && !fixed) est.value[k] = p[k];
+    if (ok && fixed) {
+      est.value[k] = p[k];  // held at its nominal value (not estimated)
+      est.sigma[k] = 0.0;
+    }
+    if (!ok) est.sigma[k] = kNaN;
+  }
+  return est;
+}
+
+}  // namespace emaphm::diagnosis
