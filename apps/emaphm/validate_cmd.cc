@@ -1,6 +1,95 @@
-// Placeholder until the validate command lands: registers nothing.
+// emaphm validate cranfield: train rig detectors on healthy recorded cycles, set thresholds on
+// held-out runs, and report false alarms, detection and isolation side by side
+// (docs/validation-cranfield.md).
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
 #include "commands.h"
+#include "emaphm/core/error.h"
+#include "emaphm/core/yaml.h"
+#include "emaphm/diagnosis/cranfield_validation.h"
+#include "emaphm/diagnosis/cycle.h"
+#include "emaphm/io/cranfield_import.h"
+#include "emaphm/io/json.h"
+#include "validate_load.h"
 
 namespace emaphm::cli {
-void RegisterValidate(CLI::App& /*app*/, int& /*exit_code*/) {}
+namespace {
+
+struct ValidateCranfieldArgs {
+  std::string train_dir;
+  std::string test_dir;
+  std::string json_path;
+  std::string channel_map_path;
+  double false_alarm_rate = 0.10;
+  double explained_variance = 0.80;
+  bool skip_bad_cycles = false;
+  bool quiet = false;
+};
+
+int RunValidateCranfield(const ValidateCranfieldArgs& args) {
+  diagnosis::ValidationOptions options;
+  options.false_alarm_rate = args.false_alarm_rate;
+  options.pca.explained_variance = args.explained_variance;
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("invalid option: " + why);
+  io::ChannelMap map;
+  const io::ChannelMap* map_ptr = nullptr;
+  if (!args.channel_map_path.empty()) {
+    const yaml::Node root = yaml::Node::LoadFile(args.channel_map_path);
+    map = io::ChannelMap::FromYaml(root.Has("channel_map") ? root.Child("channel_map") : root);
+    map_ptr = &map;
+  }
+  LoadedRigCycles train = LoadRigCycleDirectory(args.train_dir, map_ptr, args.skip_bad_cycles,
+                                                options.features);
+  LoadedRigCycles test;
+  if (!args.test_dir.empty()) {
+    test = LoadRigCycleDirectory(args.test_dir, map_ptr, args.skip_bad_cycles, options.features);
+  }
+  if (train.skipped + test.skipped > 0) {
+    std::fprintf(stderr, "emaphm: skipped %d unusable cycle(s) (--skip-bad-cycles):\n%s",
+                 train.skipped + test.skipped, (train.skip_log + test.skip_log).c_str());
+  }
+  const diagnosis::ValidationReport report =
+      diagnosis::RunRigValidation(train.records, test.records, options);
+  nlohmann::json j = diagnosis::ValidationReportToJson(report);
+  j["protocol"]["skipped_cycles"] = train.skipped + test.skipped;
+  j["protocol"]["train_dir"] = args.train_dir;
+  j["protocol"]["test_dir"] = args.test_dir;
+  if (!args.json_path.empty()) io::WriteJsonAtomically(args.json_path, j);
+  if (!args.quiet && args.json_path != "-") {
+    std::fputs(diagnosis::FormatValidationReport(report).c_str(), stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void RegisterValidate(CLI::App& app, int& exit_code) {
+  CLI::App* validate = app.add_subcommand("validate", "Validate detectors on recorded rig data");
+  validate->require_subcommand(1);
+  auto args = std::make_shared<ValidateCranfieldArgs>();
+  CLI::App* cmd = validate->add_subcommand(
+      "cranfield",
+      "Train on healthy cycles of the Cranfield linear-actuator data set layout (one CSV per "
+      "condition), set thresholds on held-out runs, evaluate on --test or by leave-one-run-out");
+  cmd->add_option("--train", args->train_dir, "directory of training CSV files")->required();
+  cmd->add_option("--test", args->test_dir,
+                  "directory of test CSV files (default: leave-one-run-out over --train)");
+  cmd->add_option("--json", args->json_path, "write the results as JSON ('-' = stdout)");
+  cmd->add_option("--far", args->false_alarm_rate,
+                  "target false-alarm rate for every threshold (default 0.10)");
+  cmd->add_option("--explained-variance", args->explained_variance,
+                  "PCA: keep components up to this explained-variance fraction (default 0.80)");
+  cmd->add_option("--channel-map", args->channel_map_path,
+                  "YAML channel map for the CSV columns (default: bundled map)");
+  cmd->add_flag("--skip-bad-cycles", args->skip_bad_cycles,
+                "skip cycles that cannot be segmented (counted on stderr) instead of failing");
+  cmd->add_flag("-q,--quiet", args->quiet, "do not print the table");
+  cmd->callback([args, &exit_code] { exit_code = RunValidateCranfield(*args); });
+}
+
 }  // namespace emaphm::cli

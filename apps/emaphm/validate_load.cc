@@ -1,0 +1,31 @@
+#include "validate_load.h"
+
+#include <fmt/format.h>
+
+#include "emaphm/core/error.h"
+#include "emaphm/diagnosis/cycle.h"
+#include "emaphm/io/cranfield_import.h"
+
+namespace emaphm::cli {
+
+LoadedRigCycles LoadRigCycleDirectory(const std::string& directory, const io::ChannelMap* map,
+                                      bool skip_bad_cycles,
+                                      const diagnosis::FeatureOptions& features) {
+  LoadedRigCycles out;
+  for (const std::string& path : io::ListCranfieldFiles(directory)) {
+    const io::RecordedCyclesFile file = io::ReadCranfieldFile(path, map);
+    for (const TimeSeries& ts : file.cycles) {
+      const diagnosis::RigCycle cycle = diagnosis::RigCycleFromTimeSeries(ts);
+      try {
+        out.records.push_back(diagnosis::MakeCycleRecord(cycle, {}, features));
+      } catch (const InputError& e) {
+        if (!skip_bad_cycles) throw;
+        ++out.skipped;
+        out.skip_log += fmt::format("  {}\n", e.what());
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace emaphm::cli
