@@ -44,6 +44,19 @@ bool ReducedModelParams::IsValid(std::string* error) const {
   return true;
 }
 
+double BackEmfShape(BackEmfKind kind, double theta_e) {
+  if (kind == BackEmfKind::kSinusoidal) return std::sin(theta_e);
+  const double two_pi = 2.0 * units::kPi;
+  double w = std::fmod(theta_e, two_pi);
+  if (w < 0.0) w += two_pi;
+  const double a = units::kPi / 6.0;
+  if (w < a) return w / a;
+  if (w <= 5.0 * a) return 1.0;
+  if (w < 7.0 * a) return 1.0 - (w - 5.0 * a) / a;
+  if (w <= 11.0 * a) return -1.0;
+  return -1.0 + (w - 11.0 * a) / a;
+}
+
 namespace {
 
 // Values of `name` converted to SI, with dimension check against `si_unit`.
@@ -125,16 +138,25 @@ SampleData ExtractSamples(const TimeSeries& ts, const SignalNames& names,
       continue;
     }
     const double ia = cols[2][k], ib = cols[3][k], ic = cols[4][k];
-    // Current-vector magnitude sqrt(sum i_k^2 / 2): equals the block current for 120-degree
-    // commutation and sqrt(3)/2 of the amplitude for sinusoidal currents; unlike sum |i_k| / 2
-    // it is not biased by the rectified noise of a non-conducting phase.
     const double sum_i2 = ia * ia + ib * ib + ic * ic;
-    const double magnitude = std::sqrt(0.5 * sum_i2);
-    const double sign = cols[9][k] < 0.0 ? -1.0 : 1.0;
+    double i_eq = 0.0;
+    if (options.current_method == CurrentMethod::kAngle) {
+      const double th = options.pole_pairs * cols[1][k] + options.angle_offset;
+      const double shift = 2.0 * units::kPi / 3.0;
+      const double c = options.back_emf == BackEmfKind::kSinusoidal ? 1.5 : 2.0;
+      i_eq = (BackEmfShape(options.back_emf, th) * ia +
+              BackEmfShape(options.back_emf, th - shift) * ib +
+              BackEmfShape(options.back_emf, th - 2.0 * shift) * ic) /
+             c;
+    } else {
+      // Current-vector magnitude sqrt(sum i_k^2 / 2) (not biased by the rectified noise of a
+      // non-conducting phase, unlike sum |i_k| / 2) with the sign of the current demand.
+      i_eq = (cols[9][k] < 0.0 ? -1.0 : 1.0) * std::sqrt(0.5 * sum_i2);
+    }
     d.t.push_back(ts.time()[k]);
     d.x_meas.push_back(cols[0][k]);
     d.theta.push_back(cols[1][k]);
-    d.i_eq.push_back(sign * magnitude);
+    d.i_eq.push_back(i_eq);
     d.sum_i2.push_back(sum_i2);
     d.power.push_back(cols[5][k] * cols[6][k]);
     d.temperature.push_back(cols[7][k]);
@@ -215,7 +237,7 @@ ModelState NominalState(const ReducedModelParams& p) {
 
 double TorqueResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b) {
   return s.kappa * p.torque_constant * b.i_eq -
-         (s.coulomb * std::tanh(b.w / p.friction_smoothing_speed) + s.viscous * b.w +
+         (s.coulomb * SmoothSign(b.w / p.friction_smoothing_speed) + s.viscous * b.w +
           p.inertia * b.dw + ReflectedLoadTorque(p, b.force, b.w));
 }
 

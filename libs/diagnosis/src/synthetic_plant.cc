@@ -36,7 +36,7 @@ TimeSeries GenerateSyntheticRun(const SyntheticPlantOptions& o) {
     const double kappa = o.kappa(tk);
     const double fr = o.friction_fraction(tk);
     const double coulomb = m.coulomb + fr * m.TorqueCapacity();
-    const double tau = coulomb * std::tanh(w / m.friction_smoothing_speed) + m.viscous * w +
+    const double tau = coulomb * SmoothSign(w / m.friction_smoothing_speed) + m.viscous * w +
                        m.inertia * dw + ReflectedLoadTorque(m, f_true, w);
     double i = tau / (kappa * m.torque_constant);
     bool limited = false;
@@ -45,13 +45,14 @@ TimeSeries GenerateSyntheticRun(const SyntheticPlantOptions& o) {
       limited = true;
     }
     const double temperature = o.temperature_start + o.temperature_rate * tk;
-    // 120-degree block commutation: sector of the electrical angle selects the conducting pair.
-    const double th_e = std::fmod(std::fmod(o.pole_pairs * theta, 2.0 * pi) + 2.0 * pi, 2.0 * pi);
-    const int sector = std::min(5, static_cast<int>(th_e / (pi / 3.0)));
-    static const int kPos[6] = {0, 0, 1, 1, 2, 2}, kNeg[6] = {1, 2, 2, 0, 0, 1};
-    double ph[3] = {0.0, 0.0, 0.0};
-    ph[kPos[sector]] = i;
-    ph[kNeg[sector]] = -i;
+    // 120-degree block commutation: phase k carries +i / -i where its back-EMF is on the
+    // +1 / -1 flat top (f_k = +-1), zero on the slopes.
+    double ph[3];
+    for (int p = 0; p < 3; ++p) {
+      const double f = BackEmfShape(BackEmfKind::kTrapezoidal,
+                                    o.pole_pairs * theta - p * 2.0 * pi / 3.0);
+      ph[p] = f >= 1.0 ? i : (f <= -1.0 ? -i : 0.0);
+    }
     const double sum_i2 = 2.0 * i * i;
     // The torque actually produced when limited is less than required; the motion stays as
     // prescribed here, so the torque balance does not hold on these samples (as in a real run

@@ -34,7 +34,7 @@ double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& 
       const double inv = 1.0 / sc.torque;
       if (grad != nullptr) {
         grad[kKappa] = m.torque_constant * b.i_eq * inv;
-        grad[kCoulomb] = -std::tanh(b.w / m.friction_smoothing_speed) * inv;
+        grad[kCoulomb] = -SmoothSign(b.w / m.friction_smoothing_speed) * inv;
         grad[kViscous] = -b.w * inv;
       }
       return TorqueResidual(m, s, b) * inv;

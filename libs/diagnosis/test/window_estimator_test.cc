@@ -97,7 +97,7 @@ TEST(WindowEstimator, CovarianceMatchesScatterOverNoiseSeeds) {
 
 TEST(WindowEstimator, CurrentLimitedSamplesAreExcludedAndFlagged) {
   auto o = Plant();
-  o.model.current_limit = 8.7;  // the high-load phase drives the demand beyond the limit
+  o.model.current_limit = 3.4;  // the high-load phase drives the demand beyond the limit
   o.kappa = [](double) { return 0.8; };
   const WindowEstimate e = EstimateRun(o, 0.0, 2.0);
   EXPECT_TRUE(e.flags & kFlagCurrentLimited) << e.limited_fraction;
@@ -111,7 +111,7 @@ TEST(WindowEstimator, IncludingLimitedSamplesWouldCorruptTheEstimate) {
   // The same data with the limit flag ignored: the estimate is pulled off, which is why the
   // exclusion matters (this guards the test above against passing vacuously).
   auto o = Plant();
-  o.model.current_limit = 8.7;
+  o.model.current_limit = 3.4;
   o.kappa = [](double) { return 0.8; };
   TimeSeries ts = GenerateSyntheticRun(o);
   for (double& v : ts.Find("test.drive.current_limited")->values) v = 0.0;

@@ -5,8 +5,9 @@
 // 10 ms, longer than the current-loop and commutation time scales, shorter than the motion):
 //
 //   torque balance at the motor shaft [N m]
-//     kappa * k_t * i_eq = tau_c * tanh(w / w_s) + b * w + J * dw/dt + tau_L(F, w)
+//     kappa * k_t * i_eq = tau_c * sgn(w / w_s) + b * w + J * dw/dt + tau_L(F, w)
 //     tau_L = s * F * (1/eta_d if s*F*w > 0 (motor drives the load) else eta_b)
+//     sgn(u) = u / sqrt(1 + u^2)   (the simulator's smooth Coulomb friction)
 //   electrical power balance at the DC bus [W]  (V = R(T) i + k_e w multiplied by i, summed over
 //   the phases; L di/dt averages out over a bin)
 //     V_bus * I_bus = kappa * (R(T) * sum_k i_k^2 + k_t * i_eq * w) + P_0
@@ -14,13 +15,17 @@
 //   kinematics and position sensor [m]
 //     x = s * theta + x_0,  s = +-lead / (2 pi N)   x_meas = g * x + bias
 //
-// i_eq is the DC-equivalent (q-axis) current: sqrt(sum_k i_k^2 / 2) with the sign of the drive's
-// current demand (exact for 120-degree block commutation, sqrt(3)/2 of the amplitude for
-// sinusoidal currents; k_t is calibrated so the constant factor is absorbed). kappa = k_t,eff / k_t is the torque-constant
-// ratio; a turn short in one phase with turns fraction n gives kappa = (2 + n) / 3 (both for
+// i_eq is the DC-equivalent (torque-producing) current computed from the measured phase currents
+// and the encoder angle: i_eq = sum_k f_k(p theta + phi_0) i_k / c, with f_k the normalised
+// back-EMF shape of phase k (trapezoidal with 120-degree flat top, or sinusoidal), c = 2
+// (trapezoidal, six-step) or 1.5 (sinusoidal), so that the air-gap torque sum_k ke f_k i_k
+// equals k_t i_eq with k_t = c ke. Without a usable angle the magnitude sqrt(sum i_k^2 / 2)
+// with the sign of the drive's current demand is used instead. kappa = k_t,eff / k_t is the
+// torque-constant // ratio; a turn short in one phase with turns fraction n gives kappa = (2 + n) / 3 (both for
 // trapezoidal and sinusoidal back-EMF), so the single-phase severity is 1 - n = 3 (1 - kappa).
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -28,6 +33,9 @@
 #include "emaphm/core/time_series.h"
 
 namespace emaphm::diagnosis {
+
+/// Smooth sign u / sqrt(1 + u^2) of the friction law.
+[[nodiscard]] inline double SmoothSign(double u) { return u / std::sqrt(1.0 + u * u); }
 
 /// Channel names the diagnosis reads (the simulator's signal-name contract by default).
 struct SignalNames {
@@ -53,19 +61,19 @@ struct ReducedModelParams {
   // Geometry and ratings (configuration).
   double lead = 0.005;                 ///< [m/rev] leadscrew lead
   double gear_ratio = 3.0;             ///< [1] motor turns per screw turn
-  double current_limit = 30.0;         ///< [A] DC-equivalent drive current limit
+  double current_limit = 7.0;          ///< [A] DC-equivalent drive current limit
   double temp_coefficient = 0.00393;   ///< [1/K] copper resistance coefficient
   double temp_ref = 293.15;            ///< [K] reference temperature of resistance_ref
-  double friction_smoothing_speed = 2.0;  ///< [rad/s] w_s of tanh(w / w_s)
+  double friction_smoothing_speed = 0.5;  ///< [rad/s] w_s of sgn(w / w_s)
   // Calibrated.
-  double torque_constant = 0.2;        ///< [N m/A] k_t for the DC-equivalent current
-  double resistance_ref = 0.5;         ///< [ohm] per phase at temp_ref
+  double torque_constant = 0.5;        ///< [N m/A] k_t for the DC-equivalent current
+  double resistance_ref = 1.2;         ///< [ohm] per phase at temp_ref
   double bus_power_offset = 0.0;       ///< [W] P_0, drive and sensor standby losses
   double coulomb = 0.02;               ///< [N m] tau_c at the motor shaft
-  double viscous = 1e-4;               ///< [N m s/rad] b
-  double inertia = 1e-4;               ///< [kg m^2] J, rotor + reflected gearbox, screw, ram
-  double efficiency_drive = 0.9;       ///< [1] eta_d, motor drives the load
-  double efficiency_back = 0.85;       ///< [1] eta_b, load back-drives the motor
+  double viscous = 3e-5;               ///< [N m s/rad] b
+  double inertia = 2.5e-4;             ///< [kg m^2] J, rotor + reflected gearbox, screw, ram
+  double efficiency_drive = 0.855;     ///< [1] eta_d, motor drives the load
+  double efficiency_back = 0.76;       ///< [1] eta_b, load back-drives the motor
   double position_scale = 0.0;         ///< [m/rad] s; 0 = derive from lead and gear_ratio
   double position_offset = 0.0;        ///< [m] x_0
 
@@ -87,7 +95,18 @@ struct SampleData {
 };
 
 /// Options of ExtractSamples.
+enum class BackEmfKind { kTrapezoidal, kSinusoidal };
+enum class CurrentMethod { kAngle, kCommandSign };
+
+/// Shape f(theta_e) of the normalised back-EMF (peak 1): trapezoidal +1 on [pi/6, 5pi/6],
+/// -1 on [7pi/6, 11pi/6], linear between; or sin(theta_e).
+[[nodiscard]] double BackEmfShape(BackEmfKind kind, double theta_e);
+
 struct ExtractOptions {
+  CurrentMethod current_method = CurrentMethod::kAngle;
+  BackEmfKind back_emf = BackEmfKind::kTrapezoidal;
+  int pole_pairs = 4;          ///< p
+  double angle_offset = 0.0;   ///< [rad] electrical angle phi_0 of phase a's back-EMF zero
   /// Samples with a NaN in any used channel are dropped (and counted) instead of rejected.
   bool skip_nan = false;
   /// File name used in error messages.

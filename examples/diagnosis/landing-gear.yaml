@@ -1,0 +1,53 @@
+# Model-based diagnosis of the landing-gear test EMA (docs/diagnosis.md).
+# Works on the output of `emaphm simulate` for the scenarios in examples/scenarios/ and
+# examples/diagnosis/scenarios/; for recorded data add a `channel_map:` section.
+description: landing-gear EMA, reduced-order model, 1 s windows every 0.25 s
+calibration: landing-gear.calibration.json   # written by `emaphm diagnose calibrate`
+model:                       # geometry, ratings and starting values of the calibration
+  lead: 0.005                # m/rev
+  gear_ratio: 3              # motor turns per screw turn
+  current_limit: 7.0         # A, DC-equivalent drive current limit (torque capacity = k_t * this)
+  temp_coefficient: 0.00393  # 1/K, copper
+  temp_ref: 293.15           # K
+  friction_smoothing_speed: 0.5  # rad/s
+  torque_constant: 0.5       # N*m/A   (start value, calibrated)
+  resistance_ref: 1.2        # ohm     (start value, calibrated)
+  coulomb: 0.02              # N*m     (start value, calibrated)
+  viscous: 3.0e-5            # N*m*s/rad
+  inertia: 2.5e-4            # kg*m^2
+  efficiency_drive: 0.855
+  efficiency_back: 0.76
+input:
+  skip_nan: false            # true: drop rows with NaN samples (with a warning)
+  current_method: angle      # torque current from phase currents and encoder angle (or command_sign)
+  back_emf: trapezoidal      # or sinusoidal
+  pole_pairs: 4
+  angle_offset: 0.0          # rad, electrical angle of phase a at encoder zero
+window:
+  length: 1.0                # s
+  step: 0.25                 # s (75% overlap)
+  bin: 0.01                  # s, averaging bin of the reduced model
+  limit_guard: 0.005         # s, samples this close to current limiting are excluded
+estimator:
+  loss: huber
+  loss_scale: 2.0
+  max_iterations: 30
+  min_speed: 5.0             # rad/s
+  min_moving_fraction: 0.3
+  min_valid_fraction: 0.5
+  min_position_range: 0.002  # m
+  max_kappa_sigma: 0.05
+recursive:
+  enabled: true
+  forgetting_time: 2.0       # s
+  filter_time_constant: 0.01 # s
+detection:
+  false_alarm_rate: 0.1      # per hour (1 per 10 h), all indicators together
+  persistence: 2             # windows
+  clear_ratio: 0.7
+  max_margin: 1.25
+  min_threshold: {winding: 0.02, friction: 0.005, bias: 0.0002, gain: 0.005, residual: 3.0}
+evaluation:
+  full_scale: {winding_short: 0.5, bearing_wear: 0.2, position_sensor: 0.005}
+  detect_level: {winding_short: 0.05, bearing_wear: 0.01, position_sensor: 0.0005}
+  mild_fraction: 0.3

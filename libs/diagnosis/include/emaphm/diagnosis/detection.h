@@ -1,0 +1,108 @@
+#pragma once
+// Detection, isolation and severity from the window estimates.
+//
+// Indicators (deviation of an estimated parameter from the healthy baseline):
+//   winding   d_w = 3 (1 - kappa)                  1 - turns fraction of one shorted phase
+//   friction  d_f = (tau_c - tau_c0) / (k_t I_max) extra friction, fraction of torque capacity
+//   bias      d_b = bias                  [m]     position-sensor bias
+//   gain      d_g = g - 1                          position-sensor gain error
+//   residual  d_r = max normalised residual RMS of the three equations (unexplained misfit)
+// Thresholds h_i are set from healthy windows for a target false-alarm rate (see
+// SetThresholds). An indicator exceeds when d_i > h_i (winding, friction, residual: one-sided)
+// or |d_i| > h_i (bias, gain), and only in windows where it is identifiable. An alarm is
+// confirmed after `persistence` consecutive exceeding windows and cleared after `persistence`
+// consecutive windows below clear_ratio * h_i; non-identifiable windows hold the state.
+// Isolation maps alarms to modes: winding -> winding_short, friction -> bearing_wear,
+// bias or gain -> position_sensor, residual alone -> unknown. Confidence of a mode:
+//   c = Phi((|d| - h) / sqrt(sigma_window^2 + sigma_healthy^2)).
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "emaphm/diagnosis/window_estimator.h"
+
+namespace emaphm::diagnosis {
+
+enum Indicator : int { kIndWinding = 0, kIndFriction, kIndBias, kIndGain, kIndResidual,
+                       kNumIndicators };
+enum Mode : int { kModeWindingShort = 0, kModeBearingWear, kModePositionSensor, kModeUnknown,
+                  kNumModes };
+
+[[nodiscard]] const char* IndicatorName(int i);  ///< "winding", "friction", ...
+[[nodiscard]] const char* IndicatorUnit(int i);
+[[nodiscard]] const char* ModeName(int m);       ///< "winding_short", "bearing_wear", ...
+[[nodiscard]] bool IndicatorTwoSided(int i);
+
+/// Indicator values and their one-sigma uncertainty for a window (NaN if not identifiable).
+struct IndicatorValues {
+  std::array<double, kNumIndicators> value{};
+  std::array<double, kNumIndicators> sigma{};
+};
+[[nodiscard]] IndicatorValues ComputeIndicators(const ReducedModelParams& model,
+                                                const WindowEstimate& e);
+
+/// Statistics of an indicator over healthy windows.
+struct HealthyStats {
+  int windows = 0;
+  double mean = 0.0, stddev = 0.0, max_abs_deviation = 0.0;
+};
+
+struct DetectionOptions {
+  double false_alarm_rate = 0.1;   ///< [1/h] target, all indicators together
+  int persistence = 2;             ///< consecutive windows to confirm (and to clear)
+  double clear_ratio = 0.7;        ///< [1] clear below clear_ratio * h
+  double max_margin = 1.25;        ///< [1] h >= max_margin * max healthy |deviation|
+  /// Floors of h per indicator (engineering resolution): winding, friction, bias [m], gain,
+  /// residual.
+  std::array<double, kNumIndicators> min_threshold = {0.02, 0.005, 2e-4, 0.005, 3.0};
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+struct Thresholds {
+  std::array<double, kNumIndicators> h{};       ///< thresholds (on the deviation from mean)
+  std::array<double, kNumIndicators> mean{};    ///< healthy mean, subtracted before testing
+  std::array<double, kNumIndicators> stddev{};  ///< healthy spread
+  double z = 0.0;                ///< Gaussian quantile used
+  double window_probability = 0.0;  ///< per-window exceedance probability per indicator
+};
+
+/// h_i = max(z sigma_i, max_margin max|d_i - mean_i|, min_threshold_i), with z the normal
+/// quantile of the per-window exceedance probability q = rate / (K * windows_per_hour)
+/// (halved for two-sided indicators). Persistence is not credited in q because overlapping
+/// windows are strongly correlated; it only removes isolated outliers (conservative).
+[[nodiscard]] Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,
+                                       const DetectionOptions& options,
+                                       double window_step_seconds);
+
+/// Per-window detection result.
+struct WindowDiagnosis {
+  IndicatorValues indicators;
+  std::array<bool, kNumIndicators> exceed{};
+  std::array<bool, kNumIndicators> alarm{};
+  std::array<bool, kNumModes> mode_active{};
+  std::array<double, kNumModes> confidence{};
+  std::array<double, kNumModes> severity{};        ///< winding: 1-n; bearing: fraction; sensor: m
+  std::array<double, kNumModes> severity_sigma{};
+  int mode_mask = 0;  ///< bit m set if mode m active
+};
+
+/// Persistence state machine over the sequence of windows.
+class Detector {
+ public:
+  Detector(Thresholds thresholds, DetectionOptions options);
+  [[nodiscard]] WindowDiagnosis Step(const ReducedModelParams& model, const WindowEstimate& e);
+  [[nodiscard]] const Thresholds& thresholds() const { return th_; }
+
+ private:
+  Thresholds th_;
+  DetectionOptions opt_;
+  std::array<int, kNumIndicators> above_{}, below_{};
+  std::array<bool, kNumIndicators> alarm_{};
+};
+
+/// Standard normal CDF and its inverse (Acklam's rational approximation, |error| < 1.2e-9).
+[[nodiscard]] double NormalCdf(double x);
+[[nodiscard]] double NormalQuantile(double p);
+
+}  // namespace emaphm::diagnosis

@@ -1,0 +1,112 @@
+#pragma once
+// The model-based diagnosis pipeline: calibration of the reduced model on healthy data, then
+// sliding-window estimation, recursive estimation, detection, isolation and severity on a run.
+// Works on emaphm::TimeSeries (file reading and channel maps are done by the caller).
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "emaphm/core/time_series.h"
+#include "emaphm/diagnosis/detection.h"
+#include "emaphm/diagnosis/recursive_estimator.h"
+#include "emaphm/diagnosis/reduced_model.h"
+#include "emaphm/diagnosis/window_estimator.h"
+
+namespace emaphm::diagnosis {
+
+struct WindowOptions {
+  double length = 1.0;        ///< [s] window length
+  double step = 0.25;         ///< [s] hop between window starts (overlap = length - step)
+  double bin = 0.01;          ///< [s] averaging bin of the reduced model
+  double limit_guard = 0.005; ///< [s] samples this close to a current-limited one are excluded
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+struct DiagnosisOptions {
+  SignalNames signals;
+  ExtractOptions extract;
+  WindowOptions window;
+  WindowEstimatorOptions estimator;
+  RecursiveEstimatorOptions recursive;
+  bool run_recursive = true;
+  DetectionOptions detection;
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+/// Fit quality of the calibrated model on the healthy data.
+struct FitQuality {
+  int bins = 0;
+  double r2_torque = 0.0, r2_power = 0.0, r2_position = 0.0;  ///< coefficient of determination
+  double rms_torque = 0.0, rms_power = 0.0, rms_position = 0.0;  ///< [N m], [W], [m]
+};
+
+/// Everything `diagnose run` needs from `diagnose calibrate`.
+struct Calibration {
+  ReducedModelParams model;
+  ResidualScales scales;
+  FitQuality fit;
+  std::array<HealthyStats, kNumIndicators> healthy{};
+  Thresholds thresholds;
+  int healthy_windows = 0;
+  double healthy_seconds = 0.0;
+};
+
+/// Fits the nominal parameters (k_t, R_ref, P_0, tau_c, b, J, eta_d, eta_b, s, x_0) to healthy
+/// runs by robust least squares of the three equations (kappa = 1, g = 1, bias = 0), sets the
+/// residual scales to the healthy residual RMS, then runs the window estimator over the same
+/// runs to collect the indicator statistics and set the thresholds. `initial` supplies the
+/// geometry, ratings and starting values.
+[[nodiscard]] Calibration Calibrate(const std::vector<SampleData>& healthy_runs,
+                                    const ReducedModelParams& initial,
+                                    const DiagnosisOptions& options);
+
+/// One window's results.
+struct WindowRecord {
+  WindowEstimate estimate;
+  WindowDiagnosis diagnosis;
+  std::array<double, kRlsNumParams> recursive{};        ///< RLS state at the window end
+  std::array<double, kRlsNumParams> recursive_sigma{};
+};
+
+/// An alarm episode of one mode.
+struct DetectionEvent {
+  int mode = 0;
+  double first_exceed_time = 0.0;  ///< [s] end of the first exceeding window of the episode
+  double confirmed_time = 0.0;     ///< [s] end of the window that confirmed it
+  double cleared_time = -1.0;      ///< [s] -1 while still active at the end of the run
+  double max_severity = 0.0;
+  double last_severity = 0.0, last_severity_sigma = 0.0;
+  double max_confidence = 0.0;
+};
+
+struct DiagnosisResult {
+  std::vector<WindowRecord> windows;
+  std::vector<DetectionEvent> events;
+  std::size_t samples = 0, nan_skipped = 0;
+  double duration = 0.0;  ///< [s]
+  double sample_rate = 0.0;  ///< [Hz] median
+};
+
+/// Runs the pipeline on one run.
+[[nodiscard]] DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
+                                       const DiagnosisOptions& options);
+
+/// Only the window estimates (no detection) - used by calibration and benchmarks.
+[[nodiscard]] std::vector<WindowEstimate> EstimateWindows(const SampleData& data,
+                                                          const ReducedModelParams& model,
+                                                          const ResidualScales& scales,
+                                                          const DiagnosisOptions& options);
+
+/// Per-window output as a time series (time = window end), channel names "diag.*" / "rls.*".
+[[nodiscard]] TimeSeries ResultToTimeSeries(const DiagnosisResult& result);
+/// Machine-readable summary (counts, events, final state, thresholds).
+[[nodiscard]] nlohmann::json SummaryToJson(const DiagnosisResult& result,
+                                           const Calibration& calibration);
+
+[[nodiscard]] nlohmann::json CalibrationToJson(const Calibration& c);
+/// Throws InputError naming `source` and the key for a missing or malformed entry.
+[[nodiscard]] Calibration CalibrationFromJson(const nlohmann::json& j, const std::string& source);
+
+}  // namespace emaphm::diagnosis

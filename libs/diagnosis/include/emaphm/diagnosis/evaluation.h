@@ -1,0 +1,64 @@
+#pragma once
+// Evaluation of the diagnosis against runs with known truth (the simulator's fault-truth
+// channels fault.<target>.<kind>):
+//   winding truth   1 - min_k n_k, n_k from fault.test.motor.phase_k.turns_fraction.gain (n = gain)
+//                   or .offset (n = 1 + offset)
+//   friction truth  fault.test.bearing.friction.offset (fraction of torque capacity)
+//   sensor truth    fault.test.sensor.ram_position.bias [m] (and .gain != 1 marks the mode active)
+// Metrics (docs/diagnosis.md): severity RMSE per mode over windows where the truth is steady
+// (split mild / moderate-to-severe at mild_fraction of full scale), detection delay per fault
+// onset, false-alarm rate per hour of fault-free operation of that mode, missed detections, and
+// the isolation confusion matrix over steady windows with no or a single fault.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "emaphm/core/time_series.h"
+#include "emaphm/diagnosis/diagnosis.h"
+
+namespace emaphm::diagnosis {
+
+struct EvaluationOptions {
+  /// Full scale of each severity (winding 1-n, friction fraction, bias [m]).
+  std::array<double, 3> full_scale = {0.5, 0.2, 0.005};
+  /// Truth level counted as a fault (onset of an episode, confusion-matrix class).
+  std::array<double, 3> detect_level = {0.05, 0.01, 0.0005};
+  double mild_fraction = 0.3;   ///< truth < mild_fraction * full scale is "mild"
+  double steady_tolerance = 0.02;  ///< [1 of full scale] truth range within a steady window
+  double detection_horizon = 5.0;  ///< [s] an onset not detected within this is missed
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+/// Accumulated metrics (sums, so runs can be merged).
+struct EvaluationTotals {
+  static constexpr int kClasses = 4;     ///< healthy, winding, bearing, sensor
+  static constexpr int kPredicted = 6;   ///< healthy, winding, bearing, sensor, unknown, multiple
+  std::array<double, 3> sq_err_mild{}, sq_err_severe{}, sq_err_nominal{};
+  std::array<int, 3> n_mild{}, n_severe{}, n_nominal{};
+  std::array<double, 3> max_err_mild{}, max_err_severe{};
+  std::array<std::vector<double>, 3> delays;           ///< all detected onsets [s]
+  std::array<std::vector<double>, 3> delays_moderate;  ///< onsets reaching mild_fraction FS
+  std::array<int, 3> onsets{}, missed{};
+  std::array<int, kNumModes> false_alarms{};
+  std::array<double, 3> fault_free_seconds{};
+  double healthy_seconds = 0.0;  ///< time with no fault of any mode
+  int false_alarms_any = 0;      ///< alarm rising edges in fully healthy time
+  std::array<std::array<int, kPredicted>, kClasses> confusion{};
+  int runs = 0;
+  double seconds = 0.0;
+  void Merge(const EvaluationTotals& o);
+};
+
+/// Evaluates one run's diagnosis against the truth channels in `truth` (the run's data).
+[[nodiscard]] EvaluationTotals EvaluateRun(const DiagnosisResult& result, const TimeSeries& truth,
+                                           const DiagnosisOptions& options,
+                                           const EvaluationOptions& eval);
+
+/// Report: RMSE (absolute and % of full scale), delays, rates, confusion matrix, accuracy.
+[[nodiscard]] nlohmann::json EvaluationToJson(const EvaluationTotals& t,
+                                              const EvaluationOptions& eval);
+
+}  // namespace emaphm::diagnosis

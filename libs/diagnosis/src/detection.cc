@@ -1,0 +1,173 @@
+#include "emaphm/diagnosis/detection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace emaphm::diagnosis {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
+const char* IndicatorName(int i) {
+  static const char* const k[kNumIndicators] = {"winding", "friction", "bias", "gain",
+                                                "residual"};
+  return k[i];
+}
+const char* IndicatorUnit(int i) {
+  static const char* const k[kNumIndicators] = {"1", "1", "m", "1", "1"};
+  return k[i];
+}
+const char* ModeName(int m) {
+  static const char* const k[kNumModes] = {"winding_short", "bearing_wear", "position_sensor",
+                                           "unknown"};
+  return k[m];
+}
+bool IndicatorTwoSided(int i) { return i == kIndBias || i == kIndGain; }
+
+double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+double NormalQuantile(double p) {
+  // P. J. Acklam's algorithm: rational approximations in the central and tail regions.
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                             -2.759285104469687e+02, 1.383577518672690e+02,
+                             -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                             -1.556989798598866e+02, 6.680131188771972e+01,
+                             -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                             -2.400758277161838e+00, -2.549732539343734e+00,
+                             4.374664141464968e+00,  2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
+                             2.445134137142996e+00, 3.754408661907416e+00};
+  if (!(p > 0.0 && p < 1.0)) return p <= 0.0 ? -INFINITY : INFINITY;
+  const double lo = 0.02425;
+  if (p < lo) {
+    const double q = std::sqrt(-2.0 * std::log(p));
+    return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  }
+  if (p > 1.0 - lo) return -NormalQuantile(1.0 - p);
+  const double q = p - 0.5, r = q * q;
+  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+}
+
+IndicatorValues ComputeIndicators(const ReducedModelParams& model, const WindowEstimate& e) {
+  IndicatorValues v;
+  v.value.fill(kNaN);
+  v.sigma.fill(kNaN);
+  if (e.electrical_identifiable) {
+    v.value[kIndWinding] = 3.0 * (1.0 - e.value[kKappa]);
+    v.sigma[kIndWinding] = 3.0 * e.sigma[kKappa];
+    const double cap = model.TorqueCapacity();
+    v.value[kIndFriction] = (e.value[kCoulomb] - model.coulomb) / cap;
+    v.sigma[kIndFriction] = e.sigma[kCoulomb] / cap;
+  }
+  if (e.position_identifiable) {
+    v.value[kIndBias] = e.value[kBias];
+    v.sigma[kIndBias] = e.sigma[kBias];
+    v.value[kIndGain] = e.value[kGain] - 1.0;
+    v.sigma[kIndGain] = e.sigma[kGain];
+  }
+  double r = kNaN;
+  for (double x : {e.rms_torque, e.rms_power, e.rms_position}) {
+    if (std::isfinite(x)) r = std::isfinite(r) ? std::max(r, x) : x;
+  }
+  v.value[kIndResidual] = r;
+  v.sigma[kIndResidual] = 0.0;
+  return v;
+}
+
+bool DetectionOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (!(false_alarm_rate > 0.0)) return fail("false_alarm_rate must be > 0");
+  if (persistence < 1) return fail("persistence must be >= 1");
+  if (!(clear_ratio > 0.0 && clear_ratio <= 1.0)) return fail("clear_ratio must be in (0, 1]");
+  if (!(max_margin >= 1.0)) return fail("max_margin must be >= 1");
+  for (double h : min_threshold) {
+    if (!(h >= 0.0)) return fail("min_threshold must be >= 0");
+  }
+  return true;
+}
+
+Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,
+                         const DetectionOptions& options, double window_step_seconds) {
+  Thresholds th;
+  const double windows_per_hour = 3600.0 / window_step_seconds;
+  const double q = options.false_alarm_rate / (static_cast<double>(kNumIndicators) * windows_per_hour);
+  th.window_probability = q;
+  th.z = NormalQuantile(1.0 - q);
+  const double z2 = NormalQuantile(1.0 - 0.5 * q);
+  for (int i = 0; i < kNumIndicators; ++i) {
+    const HealthyStats& s = stats[i];
+    const double z = IndicatorTwoSided(i) ? z2 : th.z;
+    th.mean[i] = i == kIndResidual ? 0.0 : s.mean;
+    th.stddev[i] = s.stddev;
+    double h = std::max(z * s.stddev, options.max_margin * s.max_abs_deviation);
+    if (i == kIndResidual) h = std::max(s.mean + z * s.stddev, options.max_margin * s.max_abs_deviation);
+    th.h[i] = std::max(h, options.min_threshold[i]);
+  }
+  return th;
+}
+
+Detector::Detector(Thresholds thresholds, DetectionOptions options)
+    : th_(thresholds), opt_(options) {}
+
+WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEstimate& e) {
+  WindowDiagnosis out;
+  out.indicators = ComputeIndicators(model, e);
+  for (int i = 0; i < kNumIndicators; ++i) {
+    const double v = out.indicators.value[i];
+    if (!std::isfinite(v)) {  // not identifiable: hold the state
+      out.alarm[i] = alarm_[i];
+      continue;
+    }
+    const double d = IndicatorTwoSided(i) ? std::abs(v - th_.mean[i]) : v - th_.mean[i];
+    out.exceed[i] = d > th_.h[i];
+    const bool low = d < opt_.clear_ratio * th_.h[i];
+    above_[i] = out.exceed[i] ? above_[i] + 1 : 0;
+    below_[i] = low ? below_[i] + 1 : 0;
+    if (!alarm_[i] && above_[i] >= opt_.persistence) alarm_[i] = true;
+    if (alarm_[i] && below_[i] >= opt_.persistence) alarm_[i] = false;
+    out.alarm[i] = alarm_[i];
+  }
+  out.mode_active[kModeWindingShort] = out.alarm[kIndWinding];
+  out.mode_active[kModeBearingWear] = out.alarm[kIndFriction];
+  out.mode_active[kModePositionSensor] = out.alarm[kIndBias] || out.alarm[kIndGain];
+  out.mode_active[kModeUnknown] = out.alarm[kIndResidual] && !out.mode_active[0] &&
+                                  !out.mode_active[1] && !out.mode_active[2];
+  auto conf = [&](int i) {
+    const double v = out.indicators.value[i];
+    if (!std::isfinite(v)) return kNaN;
+    const double d = IndicatorTwoSided(i) ? std::abs(v - th_.mean[i]) : v - th_.mean[i];
+    const double sw = std::isfinite(out.indicators.sigma[i]) ? out.indicators.sigma[i] : 0.0;
+    const double s = std::sqrt(sw * sw + th_.stddev[i] * th_.stddev[i]);
+    if (!(s > 0.0)) return d > th_.h[i] ? 1.0 : 0.0;
+    return NormalCdf((d - th_.h[i]) / s);
+  };
+  out.confidence[kModeWindingShort] = conf(kIndWinding);
+  out.confidence[kModeBearingWear] = conf(kIndFriction);
+  const double cb = conf(kIndBias), cg = conf(kIndGain);
+  out.confidence[kModePositionSensor] =
+      std::isfinite(cb) && std::isfinite(cg) ? std::max(cb, cg) : kNaN;
+  out.confidence[kModeUnknown] = conf(kIndResidual);
+  out.severity[kModeWindingShort] = out.indicators.value[kIndWinding] - th_.mean[kIndWinding];
+  out.severity_sigma[kModeWindingShort] = out.indicators.sigma[kIndWinding];
+  out.severity[kModeBearingWear] = out.indicators.value[kIndFriction] - th_.mean[kIndFriction];
+  out.severity_sigma[kModeBearingWear] = out.indicators.sigma[kIndFriction];
+  out.severity[kModePositionSensor] = out.indicators.value[kIndBias] - th_.mean[kIndBias];
+  out.severity_sigma[kModePositionSensor] = out.indicators.sigma[kIndBias];
+  out.severity[kModeUnknown] = out.indicators.value[kIndResidual];
+  out.severity_sigma[kModeUnknown] = 0.0;
+  for (int m = 0; m < kNumModes; ++m) {
+    if (out.mode_active[m]) out.mode_mask |= 1 << m;
+  }
+  return out;
+}
+
+}  // namespace emaphm::diagnosis

@@ -1,0 +1,323 @@
+#include "emaphm/diagnosis/evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace emaphm::diagnosis {
+
+namespace {
+
+constexpr const char* kClassNames[EvaluationTotals::kClasses] = {"healthy", "winding_short",
+                                                                 "bearing_wear", "position_sensor"};
+constexpr const char* kPredNames[EvaluationTotals::kPredicted] = {
+    "healthy", "winding_short", "bearing_wear", "position_sensor", "unknown", "multiple"};
+
+// Truth severity per sample for the three modes (0 when the truth channel is absent).
+std::array<std::vector<double>, 3> TruthSignals(const TimeSeries& ts,
+                                                std::vector<double>* sensor_gain_error) {
+  const std::size_t n = ts.size();
+  std::array<std::vector<double>, 3> out;
+  for (auto& v : out) v.assign(n, 0.0);
+  sensor_gain_error->assign(n, 0.0);
+  for (const char* ph : {"a", "b", "c"}) {
+    const std::string base = fmt::format("fault.test.motor.phase_{}.turns_fraction", ph);
+    const Channel* g = ts.Find(base + ".gain");
+    const Channel* o = ts.Find(base + ".offset");
+    for (std::size_t k = 0; k < n; ++k) {
+      double turns = 1.0;
+      if (g != nullptr) turns *= g->values[k];
+      if (o != nullptr) turns += o->values[k];
+      out[0][k] = std::max(out[0][k], 1.0 - turns);
+    }
+  }
+  if (const Channel* c = ts.Find("fault.test.bearing.friction.offset")) {
+    for (std::size_t k = 0; k < n; ++k) out[1][k] = c->values[k];
+  }
+  if (const Channel* c = ts.Find("fault.test.sensor.ram_position.bias")) {
+    for (std::size_t k = 0; k < n; ++k) out[2][k] = c->values[k];
+  }
+  if (const Channel* c = ts.Find("fault.test.sensor.ram_position.gain")) {
+    for (std::size_t k = 0; k < n; ++k) (*sensor_gain_error)[k] = c->values[k] - 1.0;
+  }
+  return out;
+}
+
+std::size_t IndexAtOrAfter(const std::vector<double>& t, double x) {
+  return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), x) - t.begin());
+}
+
+}  // namespace
+
+bool EvaluationOptions::IsValid(std::string* error) const {
+  for (int m = 0; m < 3; ++m) {
+    if (!(full_scale[m] > 0.0) || !(detect_level[m] > 0.0)) {
+      if (error != nullptr) *error = "full_scale and detect_level must be > 0";
+      return false;
+    }
+  }
+  if (!(mild_fraction > 0.0 && mild_fraction < 1.0)) {
+    if (error != nullptr) *error = "mild_fraction must be in (0, 1)";
+    return false;
+  }
+  if (!(detection_horizon > 0.0)) {
+    if (error != nullptr) *error = "detection_horizon must be > 0";
+    return false;
+  }
+  return true;
+}
+
+void EvaluationTotals::Merge(const EvaluationTotals& o) {
+  for (int m = 0; m < 3; ++m) {
+    sq_err_mild[m] += o.sq_err_mild[m];
+    sq_err_severe[m] += o.sq_err_severe[m];
+    sq_err_nominal[m] += o.sq_err_nominal[m];
+    n_mild[m] += o.n_mild[m];
+    n_severe[m] += o.n_severe[m];
+    n_nominal[m] += o.n_nominal[m];
+    max_err_mild[m] = std::max(max_err_mild[m], o.max_err_mild[m]);
+    max_err_severe[m] = std::max(max_err_severe[m], o.max_err_severe[m]);
+    delays[m].insert(delays[m].end(), o.delays[m].begin(), o.delays[m].end());
+    delays_moderate[m].insert(delays_moderate[m].end(), o.delays_moderate[m].begin(),
+                              o.delays_moderate[m].end());
+    onsets[m] += o.onsets[m];
+    missed[m] += o.missed[m];
+    fault_free_seconds[m] += o.fault_free_seconds[m];
+  }
+  for (int m = 0; m < kNumModes; ++m) false_alarms[m] += o.false_alarms[m];
+  healthy_seconds += o.healthy_seconds;
+  false_alarms_any += o.false_alarms_any;
+  for (int a = 0; a < kClasses; ++a) {
+    for (int b = 0; b < kPredicted; ++b) confusion[a][b] += o.confusion[a][b];
+  }
+  runs += o.runs;
+  seconds += o.seconds;
+}
+
+EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
+                             const DiagnosisOptions& options, const EvaluationOptions& ev) {
+  EvaluationTotals tot;
+  tot.runs = 1;
+  if (ts.size() < 2) return tot;
+  std::vector<double> gain_err;
+  const auto truth = TruthSignals(ts, &gain_err);
+  const std::vector<double>& t = ts.time();
+  tot.seconds = t.back() - t.front();
+  const double dt = tot.seconds / static_cast<double>(ts.size() - 1);
+  auto active = [&](int m, std::size_t k) {
+    if (m == 2) return std::abs(truth[2][k]) >= ev.detect_level[2] || std::abs(gain_err[k]) > 1e-3;
+    return truth[m][k] >= ev.detect_level[m];
+  };
+  auto present = [&](int m, std::size_t k) {  // any fault of the mode at all
+    if (m == 2) return truth[2][k] != 0.0 || gain_err[k] != 0.0;
+    return truth[m][k] != 0.0;
+  };
+  // Fault-free time per mode and overall.
+  for (std::size_t k = 0; k < ts.size(); ++k) {
+    bool any = false;
+    for (int m = 0; m < 3; ++m) {
+      if (!present(m, k)) tot.fault_free_seconds[m] += dt;
+      any = any || present(m, k);
+    }
+    if (!any) tot.healthy_seconds += dt;
+  }
+  // Per-window severity error, false alarms and confusion.
+  std::array<bool, kNumModes> prev_active{};
+  bool prev_any = false;
+  for (const WindowRecord& w : r.windows) {
+    const std::size_t k0 = IndexAtOrAfter(t, w.estimate.t_start);
+    const std::size_t k1 = std::min(IndexAtOrAfter(t, w.estimate.t_end) + 1, ts.size());
+    if (k1 <= k0) continue;
+    std::array<double, 3> mean{}, lo{}, hi{};
+    std::array<bool, 3> any_present{}, all_active{};
+    for (int m = 0; m < 3; ++m) {
+      lo[m] = hi[m] = truth[m][k0];
+      all_active[m] = true;
+      double s = 0.0;
+      for (std::size_t k = k0; k < k1; ++k) {
+        s += truth[m][k];
+        lo[m] = std::min(lo[m], truth[m][k]);
+        hi[m] = std::max(hi[m], truth[m][k]);
+        any_present[m] = any_present[m] || present(m, k);
+        all_active[m] = all_active[m] && active(m, k);
+      }
+      mean[m] = s / static_cast<double>(k1 - k0);
+    }
+    const WindowDiagnosis& d = w.diagnosis;
+    for (int m = 0; m < 3; ++m) {
+      const bool steady = hi[m] - lo[m] <= ev.steady_tolerance * ev.full_scale[m];
+      const double est = d.severity[m];
+      if (!steady || !std::isfinite(est)) continue;
+      const double err = est - mean[m];
+      const double level = std::abs(mean[m]);
+      if (!any_present[m]) {
+        tot.sq_err_nominal[m] += err * err;
+        ++tot.n_nominal[m];
+      } else if (level < ev.mild_fraction * ev.full_scale[m]) {
+        if (level >= ev.detect_level[m]) {
+          tot.sq_err_mild[m] += err * err;
+          ++tot.n_mild[m];
+          tot.max_err_mild[m] = std::max(tot.max_err_mild[m], std::abs(err));
+        }
+      } else {
+        tot.sq_err_severe[m] += err * err;
+        ++tot.n_severe[m];
+        tot.max_err_severe[m] = std::max(tot.max_err_severe[m], std::abs(err));
+      }
+    }
+    // False alarms: rising edge of a mode while no fault of that mode is in the window.
+    bool any_fault = false;
+    for (int m = 0; m < 3; ++m) any_fault = any_fault || any_present[m];
+    bool any_alarm = false;
+    for (int m = 0; m < kNumModes; ++m) {
+      const bool rising = d.mode_active[m] && !prev_active[m];
+      const bool fault_of_mode = m < 3 ? any_present[m] : any_fault;
+      if (rising && !fault_of_mode) ++tot.false_alarms[m];
+      prev_active[m] = d.mode_active[m];
+      any_alarm = any_alarm || d.mode_active[m];
+    }
+    if (any_alarm && !prev_any && !any_fault) ++tot.false_alarms_any;
+    prev_any = any_alarm;
+    // Confusion matrix over steady windows with no or exactly one (fully active) fault.
+    int truth_class = -1;
+    int n_active = 0, n_present = 0;
+    for (int m = 0; m < 3; ++m) {
+      n_active += all_active[m] ? 1 : 0;
+      n_present += any_present[m] ? 1 : 0;
+    }
+    if (n_present == 0) {
+      truth_class = 0;
+    } else if (n_present == 1 && n_active == 1) {
+      for (int m = 0; m < 3; ++m) {
+        if (all_active[m]) truth_class = m + 1;
+      }
+    }
+    if (truth_class >= 0) {
+      int nm = 0, which = -1;
+      for (int m = 0; m < kNumModes; ++m) {
+        if (d.mode_active[m]) {
+          ++nm;
+          which = m;
+        }
+      }
+      const int pred = nm == 0 ? 0 : nm > 1 ? 5 : which == kModeUnknown ? 4 : which + 1;
+      ++tot.confusion[truth_class][pred];
+    }
+  }
+  // Detection delay per onset.
+  for (int m = 0; m < 3; ++m) {
+    for (std::size_t k = 1; k < ts.size(); ++k) {
+      if (!(active(m, k) && !active(m, k - 1))) continue;
+      ++tot.onsets[m];
+      const double onset = t[k];
+      // Does the fault reach moderate level within the horizon?
+      bool moderate = false;
+      const std::size_t kh = IndexAtOrAfter(t, onset + std::min(ev.detection_horizon, 2.0));
+      for (std::size_t j = k; j < std::min(kh, ts.size()); ++j) {
+        if (std::abs(truth[m][j]) >= ev.mild_fraction * ev.full_scale[m]) moderate = true;
+      }
+      double delay = -1.0;
+      for (const WindowRecord& w : r.windows) {
+        if (w.estimate.t_end < onset) continue;
+        if (w.estimate.t_end > onset + ev.detection_horizon) break;
+        if (w.diagnosis.mode_active[m]) {
+          delay = w.estimate.t_end - onset;
+          break;
+        }
+      }
+      if (delay < 0.0) {
+        ++tot.missed[m];
+      } else {
+        tot.delays[m].push_back(delay);
+        if (moderate) tot.delays_moderate[m].push_back(delay);
+      }
+    }
+  }
+  (void)options;
+  return tot;
+}
+
+nlohmann::json EvaluationToJson(const EvaluationTotals& t, const EvaluationOptions& ev) {
+  nlohmann::json j;
+  j["runs"] = t.runs;
+  j["simulated_hours"] = t.seconds / 3600.0;
+  j["healthy_hours"] = t.healthy_seconds / 3600.0;
+  static const char* const kModes[3] = {"winding_short", "bearing_wear", "position_sensor"};
+  auto rmse = [](double ss, int n) { return n > 0 ? nlohmann::json(std::sqrt(ss / n)) : nlohmann::json(); };
+  auto pct = [](double ss, int n, double fs) {
+    return n > 0 ? nlohmann::json(100.0 * std::sqrt(ss / n) / fs) : nlohmann::json();
+  };
+  for (int m = 0; m < 3; ++m) {
+    nlohmann::json s;
+    s["full_scale"] = ev.full_scale[m];
+    s["rmse_moderate_severe"] = rmse(t.sq_err_severe[m], t.n_severe[m]);
+    s["rmse_moderate_severe_pct_fs"] = pct(t.sq_err_severe[m], t.n_severe[m], ev.full_scale[m]);
+    s["max_abs_error_moderate_severe"] = t.max_err_severe[m];
+    s["windows_moderate_severe"] = t.n_severe[m];
+    s["rmse_mild"] = rmse(t.sq_err_mild[m], t.n_mild[m]);
+    s["rmse_mild_pct_fs"] = pct(t.sq_err_mild[m], t.n_mild[m], ev.full_scale[m]);
+    s["max_abs_error_mild"] = t.max_err_mild[m];
+    s["windows_mild"] = t.n_mild[m];
+    s["rmse_nominal"] = rmse(t.sq_err_nominal[m], t.n_nominal[m]);
+    s["rmse_nominal_pct_fs"] = pct(t.sq_err_nominal[m], t.n_nominal[m], ev.full_scale[m]);
+    s["windows_nominal"] = t.n_nominal[m];
+    j["severity"][kModes[m]] = s;
+    nlohmann::json d;
+    auto stats = [](const std::vector<double>& v) {
+      nlohmann::json o;
+      o["count"] = v.size();
+      if (!v.empty()) {
+        double sum = 0.0;
+        for (double x : v) sum += x;
+        o["mean_s"] = sum / static_cast<double>(v.size());
+        o["max_s"] = *std::max_element(v.begin(), v.end());
+      }
+      return o;
+    };
+    d["onsets"] = t.onsets[m];
+    d["missed"] = t.missed[m];
+    d["missed_rate"] = t.onsets[m] > 0 ? nlohmann::json(static_cast<double>(t.missed[m]) / t.onsets[m])
+                                       : nlohmann::json();
+    d["all"] = stats(t.delays[m]);
+    d["moderate"] = stats(t.delays_moderate[m]);
+    j["detection_delay"][kModes[m]] = d;
+    j["false_alarms"][kModes[m]] = {
+        {"count", t.false_alarms[m]},
+        {"fault_free_hours", t.fault_free_seconds[m] / 3600.0},
+        {"per_hour", t.fault_free_seconds[m] > 0
+                         ? nlohmann::json(t.false_alarms[m] / (t.fault_free_seconds[m] / 3600.0))
+                         : nlohmann::json()}};
+  }
+  j["false_alarms"]["unknown"] = {{"count", t.false_alarms[kModeUnknown]}};
+  j["false_alarms"]["any_mode_in_healthy_time"] = {
+      {"count", t.false_alarms_any},
+      {"healthy_hours", t.healthy_seconds / 3600.0},
+      {"per_hour", t.healthy_seconds > 0
+                       ? nlohmann::json(t.false_alarms_any / (t.healthy_seconds / 3600.0))
+                       : nlohmann::json()}};
+  nlohmann::json cm;
+  int correct = 0, detected = 0, single = 0;
+  for (int a = 0; a < EvaluationTotals::kClasses; ++a) {
+    for (int b = 0; b < EvaluationTotals::kPredicted; ++b) {
+      cm[kClassNames[a]][kPredNames[b]] = t.confusion[a][b];
+      if (a > 0) {
+        single += t.confusion[a][b];
+        if (b > 0) detected += t.confusion[a][b];
+        if (b == a) correct += t.confusion[a][b];
+      }
+    }
+  }
+  j["confusion_matrix"] = cm;
+  j["isolation"] = {
+      {"single_fault_windows", single},
+      {"detected_windows", detected},
+      {"correct_windows", correct},
+      {"accuracy_of_detected", detected > 0 ? nlohmann::json(static_cast<double>(correct) / detected)
+                                            : nlohmann::json()},
+      {"accuracy_of_all", single > 0 ? nlohmann::json(static_cast<double>(correct) / single)
+                                     : nlohmann::json()}};
+  return j;
+}
+
+}  // namespace emaphm::diagnosis
