@@ -223,7 +223,13 @@ class Compiler {
           p_->errors.emplace_back(c.to.mark, c.to.key, "a connection must join two blocks");
         } else {
           conn.emplace_back(f, t);
-          connected_.insert(PairKey(f, t));
+          // A connection between two blocks also joins their ancestors (a wire from the drive's
+          // switches to the motor's windings connects the drive and the motor).
+          for (int32_t x = f; x >= 0; x = cm_->block_parent[x]) {
+            for (int32_t y = t; y >= 0; y = cm_->block_parent[y]) {
+              if (x != y) connected_.insert(PairKey(x, y));
+            }
+          }
         }
       }
     }
@@ -242,7 +248,7 @@ class Compiler {
   }
 
   /// True if an effect may propagate from block a to block b: same block, one contains the
-  /// other, or a connection joins a (or an ancestor) to b (or an ancestor).
+  /// other, or a connection runs from a's subtree or ancestors to b's subtree or ancestors.
   bool MayPropagate(int32_t a, int32_t b) const {
     if (a < 0 || b < 0 || a == b) return true;
     if (IsAncestorOrSelf(a, b) || IsAncestorOrSelf(b, a)) return true;

@@ -200,9 +200,10 @@ FailureMode ParseFailureMode(const Node& n) {
     s->CheckKeys({"target", "kind", "severity_range"});
     SimulatorLink link;
     link.target = s->Require<std::string>("target");
-    link.kind = s->Get<std::string>("kind", "value");
-    static const std::vector<std::string> kinds = {"gain", "bias", "offset", "stuck",
-                                                   "drift", "noise", "value"};
+    link.kind = s->Require<std::string>("kind");
+    // The simulator's fault kinds (libs/sim FaultKind).
+    static const std::vector<std::string> kinds = {"gain", "bias", "offset", "stuck", "drift",
+                                                   "noise"};
     if (std::find(kinds.begin(), kinds.end(), link.kind) == kinds.end()) {
       std::string msg = fmt::format("unknown fault kind '{}' (expected one of: {})", link.kind,
                                     fmt::join(kinds, ", "));

@@ -47,7 +47,7 @@ struct Connection {
 /// signal name (e.g. test.motor.phase_a.turns_fraction) of a given kind with a severity range.
 struct SimulatorLink {
   std::string target;           ///< dotted parameter or signal name
-  std::string kind;             ///< gain | bias | offset | stuck | drift | noise | value
+  std::string kind;             ///< gain | bias | offset | stuck | drift | noise
   double severity_min = 0.0;    ///< severity range realizing this mode (units of the target)
   double severity_max = 0.0;
 };
