@@ -1,6 +1,132 @@
-// Placeholder until the simulate command lands: registers nothing.
+// `emaphm simulate SCENARIO -o run.h5|run.csv` and `emaphm targets [SCENARIO]`.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "cli_util.h"
 #include "commands.h"
+#include "emaphm/core/atomic_file.h"
+#include "emaphm/core/error.h"
+#include "emaphm/ema/run.h"
+#include "emaphm/ema/scenario.h"
+#include "emaphm/io/csv.h"
+#include "emaphm/io/hdf5.h"
 
 namespace emaphm::cli {
-void RegisterSimulate(CLI::App& /*app*/, int& /*exit_code*/) {}
+
+namespace {
+
+struct SimulateOptions {
+  std::string scenario;
+  std::string output;
+  std::string format;  // "", "hdf5", "csv"
+  std::vector<std::string> sets;
+  std::vector<std::string> channels;
+  std::string summary_json;
+  bool quiet = false;
+};
+
+std::string ResolveFormat(const SimulateOptions& o) {
+  if (!o.format.empty()) {
+    if (o.format == "hdf5" || o.format == "h5") return "hdf5";
+    if (o.format == "csv") return "csv";
+    throw InputError(fmt::format("--format: unknown format '{}' (expected hdf5 or csv)", o.format));
+  }
+  const auto dot = o.output.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : o.output.substr(dot + 1);
+  if (ext == "h5" || ext == "hdf5") return "hdf5";
+  if (ext == "csv") return "csv";
+  throw InputError(fmt::format(
+      "-o {}: cannot infer the format from the extension (use .h5 or .csv, or --format)",
+      o.output));
+}
+
+int RunSimulate(const SimulateOptions& o) {
+  const std::string format = o.output.empty() ? "" : ResolveFormat(o);
+  ema::Scenario scenario = ema::LoadScenarioFile(o.scenario, o.sets);
+  if (!o.channels.empty()) scenario.channel_patterns = o.channels;
+  Progress progress("simulate " + scenario.name);
+  ema::RunResult result = ema::RunScenario(scenario, [&](double f) { progress.Update(f); });
+  progress.Finish();
+  const TimeSeries out = ema::SelectScenarioChannels(result.series, scenario.channel_patterns);
+  const bool ok = result.summary.sim.ok();
+  if (!ok) {
+    std::fprintf(stderr, "emaphm: error: simulation stopped: %s\n",
+                 result.summary.sim.message.c_str());
+  } else if (!o.output.empty()) {
+    if (format == "hdf5") {
+      io::WriteTimeSeriesHdf5(o.output, out);
+    } else {
+      io::WriteTimeSeriesCsv(o.output, out);
+    }
+  }
+  if (!o.summary_json.empty()) WriteFileAtomically(o.summary_json, result.summary.ToJson());
+  if (!o.quiet) {
+    std::printf("scenario %s: %s, %s fidelity, %g s\n", scenario.name.c_str(),
+                ema::ToString(scenario.bed.configuration), ema::ToString(scenario.bed.fidelity),
+                scenario.sim.duration);
+    std::printf("%s", result.summary.Report().c_str());
+    if (ok && !o.output.empty()) {
+      std::printf("wrote %zu channels x %zu samples to %s\n", out.channel_count(), out.size(),
+                  o.output.c_str());
+    }
+  }
+  return ok ? 0 : 1;
+}
+
+int RunTargets(const std::string& scenario_path) {
+  ema::BedConfiguration configuration = ema::BedConfiguration::kTestBed;
+  ema::BedParams params;
+  if (!scenario_path.empty()) {
+    const auto s = ema::LoadScenarioFile(scenario_path);
+    configuration = s.bed.configuration;
+    params = s.params;
+  }
+  std::printf("# signals (fault kinds: gain, bias, noise, stuck, drift)\n");
+  for (const auto& s : ema::TestBed::Signals(configuration)) {
+    std::printf("signal     %-40s [%s]  %s\n", s.name.c_str(), s.unit.c_str(),
+                s.description.c_str());
+  }
+  std::printf("# parameters (fault kinds: gain, offset); value, valid range\n");
+  const auto& table = ema::BedParameterTable();
+  const bool two = configuration == ema::BedConfiguration::kTestBed;
+  for (int i = 0; i < table.size(); ++i) {
+    const auto& info = table.info(i);
+    if (!two && info.name.rfind("load.", 0) == 0) continue;
+    std::printf("parameter  %-40s [%s]  %.6g in %s  %s\n", info.name.c_str(), info.unit.c_str(),
+                table.Get(params, i), info.RangeText().c_str(), info.description.c_str());
+  }
+  std::printf("# fault presets\n");
+  for (const auto& p : ema::FaultPresets()) {
+    std::printf("preset     %-18s %s  (%s)\n", p.name.c_str(), p.description.c_str(),
+                p.keys.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void RegisterSimulate(CLI::App& app, int& exit_code) {
+  auto opts = std::make_shared<SimulateOptions>();
+  CLI::App* sim = app.add_subcommand("simulate", "Simulate a test-bed scenario (YAML)");
+  sim->add_option("scenario", opts->scenario, "Scenario file (YAML)")->required();
+  sim->add_option("-o,--output", opts->output, "Output file (.h5 or .csv)");
+  sim->add_option("--format", opts->format, "Output format: hdf5 or csv (default: from -o)");
+  sim->add_option("--set", opts->sets, "Override a scenario value: key=value (repeatable)");
+  sim->add_option("--channels", opts->channels,
+                  "Channel glob patterns to write (default: the scenario's logging.channels)")
+      ->delimiter(',');
+  sim->add_option("--summary-json", opts->summary_json, "Write the run summary as JSON");
+  sim->add_flag("-q,--quiet", opts->quiet, "Print nothing on success");
+  sim->callback([opts, &exit_code]() { exit_code = RunSimulate(*opts); });
+
+  auto path = std::make_shared<std::string>();
+  CLI::App* targets = app.add_subcommand(
+      "targets", "List every signal and parameter faults can target, with units");
+  targets->add_option("scenario", *path, "Scenario (selects the configuration and values)");
+  targets->callback([path, &exit_code]() { exit_code = RunTargets(*path); });
+}
+
 }  // namespace emaphm::cli

@@ -1,0 +1,232 @@
+#pragma once
+// The actuator's component equations as small inline functions over typed parameters, so the
+// test bed can evaluate the whole plant without a virtual call per block and every block can be
+// unit-tested directly against its equation. Units SI; angles in rad; speeds in rad/s.
+
+#include <algorithm>
+#include <cmath>
+
+#include "emaphm/core/units.h"
+#include "emaphm/ema/parameters.h"
+
+namespace emaphm::ema {
+
+enum class BackEmfShape { kTrapezoidal, kSinusoidal };
+
+inline constexpr double kTwoPi = 2.0 * units::kPi;
+inline constexpr double kPhaseShift = kTwoPi / 3.0;
+
+/// Smooth sign s(u) = u / sqrt(1 + u^2): odd, |s| < 1, s'(0) = 1. Used for Coulomb terms.
+inline double SmoothSign(double u) { return u / std::sqrt(1.0 + u * u); }
+
+/// theta wrapped into [0, 2 pi).
+inline double WrapAngle(double theta) {
+  double w = theta - kTwoPi * std::floor(theta / kTwoPi);
+  if (w >= kTwoPi) w -= kTwoPi;
+  return w;
+}
+
+/// Normalised back-EMF shape f(theta_e), peak 1.
+///  trapezoidal: +1 on [pi/6, 5pi/6], -1 on [7pi/6, 11pi/6], linear in between (120 deg flat top);
+///  sinusoidal:  sin(theta_e).
+inline double BackEmfShapeValue(BackEmfShape shape, double theta_e) {
+  if (shape == BackEmfShape::kSinusoidal) return std::sin(theta_e);
+  const double w = WrapAngle(theta_e);
+  constexpr double a = units::kPi / 6.0;
+  constexpr double slope = 1.0 / a;  // 2 / (pi / 3)
+  if (w < a) return w * slope;
+  if (w <= 5.0 * a) return 1.0;
+  if (w < 7.0 * a) return 1.0 - (w - 5.0 * a) * slope;
+  if (w <= 11.0 * a) return -1.0;
+  return -1.0 + (w - 11.0 * a) * slope;
+}
+
+/// f for the three phases, f_k = f(theta_e - 2 pi k / 3), sharing one angle reduction.
+inline void BackEmfShapes(BackEmfShape shape, double theta_e, double f[3]) {
+  if (shape == BackEmfShape::kSinusoidal) {
+    const double s = std::sin(theta_e), c = std::cos(theta_e);
+    constexpr double kC = -0.5, kS = 0.86602540378443864676;  // cos, sin of 2 pi / 3
+    f[0] = s;
+    f[1] = s * kC - c * kS;
+    f[2] = s * kC + c * kS;
+    return;
+  }
+  const double w0 = WrapAngle(theta_e);
+  double w1 = w0 - kPhaseShift;
+  if (w1 < 0.0) w1 += kTwoPi;
+  double w2 = w0 - 2.0 * kPhaseShift;
+  if (w2 < 0.0) w2 += kTwoPi;
+  f[0] = BackEmfShapeValue(shape, w0);
+  f[1] = BackEmfShapeValue(shape, w1);
+  f[2] = BackEmfShapeValue(shape, w2);
+}
+
+/// Commutation pattern g_k(theta_e) for the current references i_k* = I g_k:
+///  trapezoidal (six-step, two phases conduct): +1 / 0 / -1 where f is +1 / sloped / -1;
+///  sinusoidal: sin(theta_e).
+inline double CommutationValue(BackEmfShape shape, double theta_e) {
+  if (shape == BackEmfShape::kSinusoidal) return std::sin(theta_e);
+  const double w = WrapAngle(theta_e);
+  constexpr double a = units::kPi / 6.0;
+  if (w >= a && w < 5.0 * a) return 1.0;
+  if (w >= 7.0 * a && w < 11.0 * a) return -1.0;
+  return 0.0;
+}
+
+/// Torque per DC-equivalent amp with the commutation above: 2 ke (six-step), 1.5 ke (sine).
+inline double TorqueConstant(BackEmfShape shape, double ke) {
+  return shape == BackEmfShape::kSinusoidal ? 1.5 * ke : 2.0 * ke;
+}
+
+/// Per-phase circuit constants. Turns-fraction scaling law (docs/model.md): a phase with a
+/// fraction n of its turns effective has R = R0 n (1 + alpha (T_w - T_ref)), L = L0 n^2,
+/// ke = ke0 n phi (phi = flux fraction).
+struct PhaseConstants {
+  double r[3];
+  double l[3];
+  double inv_l[3];
+  double ke[3];
+};
+
+inline void ComputePhaseConstants(const MotorParams& m, double winding_temperature,
+                                  PhaseConstants* out) {
+  const double n[3] = {m.phase_a.turns_fraction, m.phase_b.turns_fraction,
+                       m.phase_c.turns_fraction};
+  const double thermal =
+      1.0 + m.temperature_coefficient * (winding_temperature - m.reference_temperature);
+  for (int k = 0; k < 3; ++k) {
+    out->r[k] = m.resistance * n[k] * thermal;
+    out->l[k] = m.inductance * n[k] * n[k];
+    out->inv_l[k] = 1.0 / out->l[k];
+    out->ke[k] = m.ke * n[k] * m.flux_fraction;
+  }
+}
+
+struct MotorElectricalOutput {
+  double di[3];        ///< [A/s]
+  double torque;       ///< [N*m] electromagnetic
+  double v_neutral;    ///< [V] star point w.r.t. the inverter mid-point
+  double p_copper;     ///< [W] sum R_k i_k^2
+  double p_input;      ///< [W] sum v_k i_k (electrical power into the motor terminals)
+  double emf[3];       ///< [V]
+};
+
+/// Star-connected three-phase R-L circuits with back-EMF, no neutral wire:
+///   v_k - v_n = R_k i_k + L_k di_k/dt + e_k,   e_k = ke_k omega f(p theta - 2 pi k / 3),
+///   sum_k di_k/dt = 0  =>  v_n = sum_k (v_k - R_k i_k - e_k) / L_k / sum_k 1 / L_k,
+///   torque = sum_k ke_k f_k i_k.
+/// `shape_values` are f_k. `v` are terminal voltages w.r.t. the inverter mid-point.
+inline void MotorElectrical(const PhaseConstants& c, const double v[3], const double i[3],
+                            double omega, const double shape_values[3],
+                            MotorElectricalOutput* out) {
+  double num = 0.0, den = 0.0;
+  double drive[3];
+  for (int k = 0; k < 3; ++k) {
+    out->emf[k] = c.ke[k] * omega * shape_values[k];
+    drive[k] = v[k] - c.r[k] * i[k] - out->emf[k];
+    num += drive[k] * c.inv_l[k];
+    den += c.inv_l[k];
+  }
+  out->v_neutral = num / den;
+  out->torque = 0.0;
+  out->p_copper = 0.0;
+  out->p_input = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    out->di[k] = (drive[k] - out->v_neutral) * c.inv_l[k];
+    out->torque += c.ke[k] * shape_values[k] * i[k];
+    out->p_copper += c.r[k] * i[k] * i[k];
+    out->p_input += v[k] * i[k];
+  }
+}
+
+/// Bearing friction torque opposing rotation:
+///   tau = (coulomb + friction * tau_capacity) s(omega / omega_s) + viscous * omega.
+inline double BearingTorque(const BearingParams& b, double tau_capacity, double omega) {
+  return (b.coulomb + b.friction * tau_capacity) * SmoothSign(omega / b.smoothing_speed) +
+         b.viscous * omega;
+}
+
+/// Gearbox + screw transmission. r = lead / (2 pi N) [m/rad] maps motor angle to nut travel.
+/// Efficiencies: eta_f = eta_gear eta_screw_fwd (driving), eta_b = eta_gear eta_screw_bwd.
+struct Transmission {
+  double r;      ///< [m/rad]
+  double eta_f;  ///< [1]
+  double eta_b;  ///< [1]
+};
+
+inline Transmission MakeTransmission(const GearboxParams& g, const ScrewParams& s, bool gearbox) {
+  const double ratio = gearbox ? g.ratio : 1.0;
+  const double eta_g = gearbox ? g.efficiency : 1.0;
+  return Transmission{s.lead / (kTwoPi * ratio), eta_g * s.efficiency_forward,
+                      eta_g * s.efficiency_backward};
+}
+
+/// Motor-side torque that transmits the axial force F at the nut (F > 0 pushes the ram out):
+///   tau = r F / eta_f   when the motor drives the load   (P = r F omega > 0),
+///   tau = r F eta_b     when the load back-drives it     (P < 0),
+/// blended smoothly by w = (1 + s(P / P_s)) / 2 so the loss r F omega (w/eta_f + (1-w) eta_b - 1)
+/// stays continuous through zero power.
+inline double TransmissionMotorTorque(const Transmission& t, double smoothing_power, double force,
+                                      double omega) {
+  const double power = t.r * force * omega;
+  const double w = 0.5 * (1.0 + SmoothSign(power / smoothing_power));
+  return t.r * force * (w / t.eta_f + (1.0 - w) * t.eta_b);
+}
+
+/// Axial drivetrain force (screw on ram) with free play b (total) as a dead zone:
+///   delta = r theta - x (nut wind-up), delta_e = delta - clamp(delta, -b/2, b/2),
+///   F = k delta_e + c d(delta)/dt while in contact (delta_e != 0), else 0.
+inline double DrivetrainForce(const ScrewParams& s, double delta, double delta_rate) {
+  const double half = 0.5 * s.backlash;
+  double de = 0.0;
+  if (delta > half) {
+    de = delta - half;
+  } else if (delta < -half) {
+    de = delta + half;
+  } else {
+    return 0.0;
+  }
+  return s.stiffness * de + s.damping * delta_rate;
+}
+
+/// Elastic energy stored in the drivetrain, 1/2 k delta_e^2.
+inline double DrivetrainEnergy(const ScrewParams& s, double delta) {
+  const double half = 0.5 * s.backlash;
+  const double de = delta > half ? delta - half : (delta < -half ? delta + half : 0.0);
+  return 0.5 * s.stiffness * de * de;
+}
+
+/// End-stop force on the ram (positive = pushing it back in):
+///   x > x_max: F = max(0, k (x - x_max) + c v);  x < x_min: F = min(0, -k (x_min - x) + c v).
+inline double EndStopForce(const RamParams& r, double x, double v) {
+  if (x > r.stroke_max) return std::max(0.0, r.end_stop_stiffness * (x - r.stroke_max) +
+                                                 r.end_stop_damping * v);
+  if (x < r.stroke_min) return std::min(0.0, -r.end_stop_stiffness * (r.stroke_min - x) +
+                                                 r.end_stop_damping * v);
+  return 0.0;
+}
+
+inline double EndStopEnergy(const RamParams& r, double x) {
+  const double pen = x > r.stroke_max ? x - r.stroke_max : (x < r.stroke_min ? r.stroke_min - x : 0.0);
+  return 0.5 * r.end_stop_stiffness * pen * pen;
+}
+
+/// Two-node thermal network:
+///   C_w dT_w/dt = P - (T_w - T_s) / R_ws
+///   C_s dT_s/dt = (T_w - T_s) / R_ws - h A (T_s - T_a) - eps sigma A (T_s^4 - T_a^4)
+inline void ThermalDerivatives(const ThermalParams& p, double heat, double t_w, double t_s,
+                               double t_ambient, double* dt_w, double* dt_s) {
+  const double q_ws = (t_w - t_s) / p.winding_to_surface;
+  const double t_s2 = t_s * t_s, t_a2 = t_ambient * t_ambient;
+  const double q_out = p.convection * p.area * (t_s - t_ambient) +
+                       p.emissivity * units::kStefanBoltzmann * p.area * (t_s2 * t_s2 - t_a2 * t_a2);
+  *dt_w = (heat - q_ws) / p.winding_capacitance;
+  *dt_s = (q_ws - q_out) / p.surface_capacitance;
+}
+
+/// Sensor reading: y = q(x + sigma n) with q(u) = resolution * round(u / resolution).
+inline double Quantize(double u, double resolution) {
+  return resolution > 0.0 ? resolution * std::nearbyint(u / resolution) : u;
+}
+
+}  // namespace emaphm::ema

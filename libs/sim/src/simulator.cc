@@ -1,0 +1,158 @@
+#include "emaphm/sim/simulator.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "emaphm/core/error.h"
+
+namespace emaphm::sim {
+
+int64_t TicksOf(double value, double step) {
+  if (!(step > 0.0) || !std::isfinite(value)) return -1;
+  const double ratio = value / step;
+  const double rounded = std::round(ratio);
+  if (std::fabs(ratio - rounded) > 1e-6 * std::max(1.0, std::fabs(ratio))) return -1;
+  return static_cast<int64_t>(rounded);
+}
+
+bool SimulatorOptions::IsValid(std::string* error) const {
+  auto fail = [&](std::string m) {
+    if (error) *error = std::move(m);
+    return false;
+  };
+  if (!(step > 0.0) || !std::isfinite(step)) return fail("step must be positive");
+  if (!(duration > 0.0) || !std::isfinite(duration)) return fail("duration must be positive");
+  if (TicksOf(duration, step) < 1) return fail("duration must be an integer multiple of step");
+  if (TicksOf(log_period, step) < 1) {
+    return fail("logging period must be an integer multiple of the step");
+  }
+  return integrator.IsValid(error);
+}
+
+std::string SimulationSummary::BriefReport() const {
+  const char* what = termination == Termination::kFinished    ? "finished"
+                     : termination == Termination::kNonFinite ? "stopped (non-finite state)"
+                                                               : "stopped (solver failure)";
+  std::string s = fmt::format("{} at t = {:.6g} s: {} steps, {} derivative evaluations, {} log "
+                              "samples, {:.3f} s wall",
+                              what, end_time, steps, derivative_evaluations, log_samples,
+                              wall_seconds);
+  if (!message.empty()) s += "; " + message;
+  return s;
+}
+
+Simulator::Simulator(const System& system, Context& context, SimulatorOptions options)
+    : system_(system), context_(context), options_(std::move(options)) {
+  std::string error;
+  EMAPHM_CHECK(options_.IsValid(&error), error);
+  integrator_ = MakeIntegrator(system_, options_.integrator);
+  for (const auto& e : system_.periodic_events()) {
+    const int64_t ticks = TicksOf(e.period, options_.step);
+    const int64_t offset = TicksOf(e.offset, options_.step);
+    EMAPHM_CHECK(ticks >= 1 && offset >= 0,
+                 fmt::format("event '{}' (period {} s, offset {} s) is not on the {} s step grid",
+                             e.name, e.period, e.offset, options_.step));
+    event_ticks_.push_back(ticks);
+    event_offsets_.push_back(offset);
+  }
+  next_event_.assign(event_ticks_.size(), 0);
+  log_ticks_ = TicksOf(options_.log_period, options_.step);
+  total_ticks_ = TicksOf(options_.duration, options_.step);
+  const auto& outs = system_.outputs();
+  if (options_.channels.empty()) {
+    for (std::size_t i = 0; i < outs.size(); ++i) logged_.push_back(static_cast<int>(i));
+  } else {
+    for (const auto& name : options_.channels) {
+      const int idx = system_.FindOutput(name);
+      EMAPHM_CHECK(idx >= 0, fmt::format("no output named '{}'", name));
+      logged_.push_back(idx);
+    }
+  }
+  y_.assign(outs.size(), 0.0);
+  const auto n_log = static_cast<std::size_t>(total_ticks_ / log_ticks_ + 1);
+  log_.time().assign(n_log, 0.0);
+  for (int idx : logged_) {
+    const auto& o = outs[static_cast<std::size_t>(idx)];
+    log_.Add(o.name, o.unit, o.description, std::vector<double>(n_log, 0.0));
+  }
+}
+
+SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  SimulationSummary summary;
+  const double h = options_.step;
+  const int64_t start_tick = TicksOf(context_.time(), h);
+  EMAPHM_CHECK(start_tick >= 0, "context time is not on the step grid");
+  const std::size_t n_events = event_ticks_.size();
+  for (std::size_t e = 0; e < n_events; ++e) {
+    // first firing at or after start_tick
+    int64_t first = event_offsets_[e];
+    if (first < start_tick) {
+      first += (start_tick - first + event_ticks_[e] - 1) / event_ticks_[e] * event_ticks_[e];
+    }
+    next_event_[e] = first;
+  }
+  const auto& names = system_.continuous_state_names();
+  std::vector<double>& x = context_.continuous_state();
+  const std::size_t nx = x.size();
+  auto& channels = log_.channels();
+  std::size_t log_row = 0;
+  const int64_t progress_every = std::max<int64_t>(1, total_ticks_ / 100);
+  for (int64_t n = start_tick;; ++n) {
+    const double t = static_cast<double>(n) * h;
+    context_.set_time(t);
+    for (std::size_t e = 0; e < n_events; ++e) {
+      if (n == next_event_[e]) {
+        system_.ApplyEvent(static_cast<int>(e), context_);
+        next_event_[e] += event_ticks_[e];
+      }
+    }
+    if (n % log_ticks_ == 0 && log_row < log_.time().size()) {
+      system_.CalcOutputs(context_, y_);
+      log_.time()[log_row] = t;
+      for (std::size_t c = 0; c < logged_.size(); ++c) {
+        channels[c].values[log_row] = y_[static_cast<std::size_t>(logged_[c])];
+      }
+      ++log_row;
+    }
+    if (n >= total_ticks_) {
+      summary.end_time = t;
+      break;
+    }
+    if (!integrator_->Advance(context_, t, static_cast<double>(n + 1) * h, x.data())) {
+      summary.termination = Termination::kSolverFailed;
+      summary.message = integrator_->last_error();
+      summary.end_time = t;
+      break;
+    }
+    ++summary.steps;
+    bool finite = true;
+    for (std::size_t i = 0; i < nx; ++i) {
+      if (!std::isfinite(x[i])) [[unlikely]] {
+        summary.termination = Termination::kNonFinite;
+        summary.end_time = static_cast<double>(n + 1) * h;
+        summary.message = fmt::format("state '{}' became {} at t = {:.9g} s", names[i], x[i],
+                                      summary.end_time);
+        finite = false;
+        break;
+      }
+    }
+    if (!finite) break;
+    if (progress && (n % progress_every) == 0) progress(static_cast<double>(n) / total_ticks_);
+  }
+  context_.set_time(summary.end_time);
+  if (log_row < log_.time().size()) {
+    log_.time().resize(log_row);
+    for (auto& c : channels) c.values.resize(log_row);
+  }
+  summary.log_samples = static_cast<int64_t>(log_row);
+  summary.derivative_evaluations = integrator_->derivative_evaluations();
+  summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (progress) progress(1.0);
+  return summary;
+}
+
+}  // namespace emaphm::sim
