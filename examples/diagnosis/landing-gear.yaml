@@ -37,6 +37,9 @@ estimator:
   min_valid_fraction: 0.5
   min_position_range: 0.002  # m
   max_kappa_sigma: 0.05
+  min_direction_fraction: 0.15 # both directions of motion needed to separate friction from load
+  prior_resistance: 0.2      # relative sigma of the R_ref prior (around the calibrated value)
+  prior_viscous: 5.0e-5      # N*m*s/rad, sigma of the viscous-friction prior
 recursive:
   enabled: true
   forgetting_time: 2.0       # s
@@ -48,6 +51,6 @@ detection:
   max_margin: 1.25
   min_threshold: {winding: 0.02, friction: 0.005, bias: 0.0002, gain: 0.005, residual: 3.0}
 evaluation:
-  full_scale: {winding_short: 0.5, bearing_wear: 0.2, position_sensor: 0.005}
+  full_scale: {winding_short: 1.0, bearing_wear: 0.2, position_sensor: 0.005}
   detect_level: {winding_short: 0.05, bearing_wear: 0.01, position_sensor: 0.0005}
   mild_fraction: 0.3

@@ -108,7 +108,8 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
   if (auto n = root.Optional("estimator")) {
     n->CheckKeys({"loss", "loss_scale", "max_iterations", "estimate_viscous",
                   "estimate_resistance", "min_speed", "min_moving_fraction", "min_valid_fraction",
-                  "min_position_range", "max_kappa_sigma"});
+                  "min_position_range", "max_kappa_sigma", "min_direction_fraction",
+                  "prior_resistance", "prior_viscous"});
     WindowEstimatorOptions& e = c.options.estimator;
     if (auto l = n->Optional("loss")) {
       const std::string s = l->As<std::string>();
@@ -134,6 +135,9 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
     Range(*n, "min_valid_fraction", 0.0, 1.0, &e.min_valid_fraction);
     NonNegative(*n, "min_position_range", &e.min_position_range);
     Positive(*n, "max_kappa_sigma", &e.max_kappa_sigma);
+    Range(*n, "min_direction_fraction", 0.0, 0.5, &e.min_direction_fraction);
+    NonNegative(*n, "prior_resistance", &e.prior_resistance);
+    NonNegative(*n, "prior_viscous", &e.prior_viscous);
   }
   if (auto n = root.Optional("recursive")) {
     n->CheckKeys({"enabled", "forgetting_time", "filter_time_constant", "min_speed",

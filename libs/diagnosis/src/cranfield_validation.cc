@@ -61,8 +61,8 @@ class Protocol {
         {"baseline_T2", "published baseline: PCA on 20 features, Hotelling T^2", {{0, 0}}, baseline, false},
         {"baseline_Q", "published baseline: PCA on 20 features, Q (SPE)", {{0, 1}}, baseline, false},
         {"baseline_T2_Q", "published baseline, alarm on T^2 or Q", {{0, 0}, {0, 1}}, baseline, false},
-        {"rig_model", "reduced-order rig model parameters, load-conditioned Mahalanobis", {{1, 0}}, model, true},
-        {"conditioned_pca", "load-conditioned PCA on all 76 features, T^2 or Q", {{2, 0}, {2, 1}}, all, true},
+        {"rig_model", "reduced-order rig model parameters, load-conditioned Mahalanobis", {{1, 0}}, all, true},
+        {"conditioned_pca", "load-conditioned PCA on all 80 features, T^2 or Q", {{2, 0}, {2, 1}}, all, true},
         {"fused", "rig_model and conditioned_pca fused (max of normalized statistics)",
          {{1, 0}, {2, 0}, {2, 1}}, all, true},
     };

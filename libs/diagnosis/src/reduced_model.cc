@@ -209,12 +209,19 @@ std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t
     }
     bins.push_back(b);
   }
-  const std::size_t m = bins.size();
-  for (std::size_t j = 0; j < m; ++j) {
-    if (m < 2) break;
-    const std::size_t lo = j == 0 ? 0 : j - 1;
-    const std::size_t hi = j + 1 < m ? j + 1 : m - 1;
-    bins[j].dw = (bins[hi].w - bins[lo].w) / (bins[hi].t - bins[lo].t);
+  // Bin-mean acceleration (w(end) - w(start)) / T from the speeds at the bin edges, each a
+  // central angle difference over +-2 samples: matches the bin mean of J dw/dt in the torque
+  // balance even when the speed ripples within the bin.
+  auto edge_speed = [&](std::size_t s) {
+    const std::size_t h = 2;
+    const std::size_t lo = s >= begin + h ? s - h : begin;
+    const std::size_t hi = std::min(s + h, end - 1);
+    return (data.theta[hi] - data.theta[lo]) / (data.t[hi] - data.t[lo]);
+  };
+  for (std::size_t j = 0; j < bins.size(); ++j) {
+    const std::size_t s0 = begin + j * bin_samples;
+    const std::size_t s1 = std::min(s0 + bin_samples, end - 1);
+    bins[j].dw = (edge_speed(s1) - edge_speed(s0)) / (data.t[s1] - data.t[s0]);
   }
   return bins;
 }

@@ -38,13 +38,64 @@ void LoadConditioning::Fit(const Eigen::MatrixXd& x, const std::vector<double>& 
   for (Eigen::Index j = 0; j < scale_.size(); ++j) {
     if (!(scale_(j) > 1e-300)) scale_(j) = 1.0;
   }
+  // Discrete load levels.
+  levels_.clear();
+  if (!conditioned_) return;
+  std::vector<double> levels;
+  std::vector<int> member(load.size(), -1);
+  for (std::size_t i = 0; i < load.size(); ++i) {
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+      if (std::abs(load[i] - levels[l]) <= 0.005 * std::max(1.0, std::abs(levels[l]))) {
+        member[i] = int(l);
+        break;
+      }
+    }
+    if (member[i] < 0) {
+      member[i] = int(levels.size());
+      levels.push_back(load[i]);
+    }
+  }
+  if (levels.size() > 10) return;
+  std::vector<int> count(levels.size(), 0);
+  for (int m : member) ++count[std::size_t(m)];
+  for (int c : count) {
+    if (c < kMinLevelCycles) return;
+  }
+  const auto nl = Eigen::Index(levels.size());
+  level_mean_ = Eigen::MatrixXd::Zero(nl, x.cols());
+  level_scale_ = Eigen::MatrixXd::Zero(nl, x.cols());
+  for (Eigen::Index i = 0; i < n; ++i) level_mean_.row(member[std::size_t(i)]) += x.row(i);
+  for (Eigen::Index l = 0; l < nl; ++l) level_mean_.row(l) /= double(count[std::size_t(l)]);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int l = member[std::size_t(i)];
+    level_scale_.row(l) += (x.row(i) - level_mean_.row(l)).cwiseAbs2();
+  }
+  for (Eigen::Index l = 0; l < nl; ++l) {
+    level_scale_.row(l) = (level_scale_.row(l) / double(count[std::size_t(l)] - 1)).cwiseSqrt();
+    for (Eigen::Index j = 0; j < x.cols(); ++j) {
+      if (!(level_scale_(l, j) > 1e-300)) level_scale_(l, j) = 1.0;
+    }
+  }
+  levels_ = levels;
+}
+
+int LoadConditioning::LevelOf(double load) const {
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
+    if (std::abs(load - levels_[l]) <= 0.005 * std::max(1.0, std::abs(levels_[l]))) return int(l);
+  }
+  return -1;
 }
 
 Eigen::MatrixXd LoadConditioning::Residuals(const Eigen::MatrixXd& x,
                                             const std::vector<double>& load) const {
   Eigen::MatrixXd r(x.rows(), x.cols());
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
-    r.row(i) = (x.row(i) - Basis(load[std::size_t(i)]) * beta_).cwiseQuotient(scale_.transpose());
+    const int l = LevelOf(load[std::size_t(i)]);
+    if (l >= 0) {
+      r.row(i) = (x.row(i) - level_mean_.row(l)).cwiseQuotient(level_scale_.row(l));
+    } else {
+      r.row(i) = (x.row(i) - Basis(load[std::size_t(i)]) * beta_).cwiseQuotient(scale_.transpose());
+    }
   }
   return r;
 }
@@ -91,6 +142,22 @@ Eigen::MatrixXd MahalanobisRigDetector::Evaluate(const Eigen::MatrixXd& x,
     const Eigen::VectorXd v = r.row(i).transpose();
     out(i, 0) = v.dot(llt_.solve(v));
   }
+  return out;
+}
+
+}  // namespace emaphm::diagnosis
+
+namespace emaphm::diagnosis {
+
+void MaxResidualRigDetector::Fit(const Eigen::MatrixXd& x, const std::vector<double>& load) {
+  conditioning_.Fit(SelectColumns(x, columns_), load);
+}
+
+Eigen::MatrixXd MaxResidualRigDetector::Evaluate(const Eigen::MatrixXd& x,
+                                                 const std::vector<double>& load) const {
+  const Eigen::MatrixXd r = conditioning_.Residuals(SelectColumns(x, columns_), load);
+  Eigen::MatrixXd out(x.rows(), 1);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) out(i, 0) = r.row(i).cwiseAbs().maxCoeff();
   return out;
 }
 

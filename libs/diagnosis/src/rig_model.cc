@@ -1,5 +1,6 @@
 #include "emaphm/diagnosis/rig_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -33,6 +34,7 @@ bool SolveLs(const Eigen::MatrixXd& a, const Eigen::VectorXd& y, Eigen::VectorXd
 
 std::vector<std::string> RigModelFeatureNames() {
   return {"hold_current",      "friction_current",  "load_current",      "inertia",
+          "friction_slope",    "friction_curvature", "load_slope",       "load_curvature",
           "current_rms_ext",   "current_rms_dwell", "current_rms_ret",   "track_a1",
           "track_a2",          "track_b0",          "track_b1",          "lag_extension",
           "lag_retraction",    "track_rms_ext",     "track_rms_dwell",   "track_rms_ret"};
@@ -55,13 +57,26 @@ RigModelFit FitRigModel(const RigCycle& c, const CycleSegments& s) {
   for (std::size_t k = 0; k < n; ++k) {
     if (PhaseOf(s, k) >= 0) rows.push_back(k);
   }
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(Eigen::Index(rows.size()), 4);
+  // Stroke coordinate in [-1, 1] for the position-dependent friction terms (Legendre P1, P2).
+  double lo = c.set_point[0], hi = lo;
+  for (double v : c.set_point) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  const auto xi = [&](std::size_t k) { return hi > lo ? 2.0 * (c.set_point[k] - lo) / (hi - lo) - 1.0 : 0.0; };
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(Eigen::Index(rows.size()), 8);
   Eigen::VectorXd y(Eigen::Index(rows.size()));
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const std::size_t k = rows[r];
     const int p = PhaseOf(s, k);
     a(Eigen::Index(r), p == 1 ? 0 : (p == 0 ? 1 : 2)) = 1.0;
     a(Eigen::Index(r), 3) = acc[k];
+    if (p != 1) {
+      const Eigen::Index col = p == 0 ? 4 : 6;
+      const double u1 = xi(k);
+      a(Eigen::Index(r), col) = u1;
+      a(Eigen::Index(r), col + 1) = 0.5 * (3.0 * u1 * u1 - 1.0);
+    }
     y(Eigen::Index(r)) = c.current[k];
   }
   Eigen::VectorXd x;
@@ -70,6 +85,10 @@ RigModelFit FitRigModel(const RigCycle& c, const CycleSegments& s) {
   fit.friction_current = 0.5 * (x(1) + x(2)) - x(0);
   fit.load_current = 0.5 * (x(2) - x(1));
   fit.inertia = x(3);
+  fit.friction_slope = 0.5 * (x(4) + x(6));
+  fit.friction_curvature = 0.5 * (x(5) + x(7));
+  fit.load_slope = 0.5 * (x(6) - x(4));
+  fit.load_curvature = 0.5 * (x(7) - x(5));
   {
     const Eigen::VectorXd res = y - a * x;
     double ss[3] = {0, 0, 0}, cnt[3] = {0, 0, 0};
@@ -126,6 +145,7 @@ RigModelFit FitRigModel(const RigCycle& c, const CycleSegments& s) {
 
 std::vector<double> RigModelFeatures(const RigModelFit& f) {
   return {f.hold_current,     f.friction_current, f.load_current,     f.inertia,
+          f.friction_slope,   f.friction_curvature, f.load_slope,     f.load_curvature,
           f.current_rms[0],   f.current_rms[1],   f.current_rms[2],   f.a1,
           f.a2,               f.b0,               f.b1,               f.lag_extension,
           f.lag_retraction,   f.tracking_rms[0],  f.tracking_rms[1],  f.tracking_rms[2]};

@@ -61,6 +61,25 @@ double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& 
   return 0.0;
 }
 
+// Prior residual (p[index] - mean) / sigma.
+class PriorCost final : public ceres::SizedCostFunction<1, kNumParams> {
+ public:
+  PriorCost(int index, double mean, double sigma) : index_(index), mean_(mean), sigma_(sigma) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    residuals[0] = (parameters[0][index_] - mean_) / sigma_;
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      std::fill(jacobians[0], jacobians[0] + kNumParams, 0.0);
+      jacobians[0][index_] = 1.0 / sigma_;
+    }
+    return true;
+  }
+
+ private:
+  int index_;
+  double mean_, sigma_;
+};
+
 class BinCost final : public ceres::SizedCostFunction<1, kNumParams> {
  public:
   BinCost(Equation eq, const ReducedModelParams* m, const ResidualScales* sc, const Bin* b)
@@ -134,6 +153,10 @@ bool WindowEstimatorOptions::IsValid(std::string* error) const {
     return fail("min_valid_fraction must be in [0, 1]");
   if (!(min_position_range >= 0.0)) return fail("min_position_range must be >= 0");
   if (!(max_kappa_sigma > 0.0)) return fail("max_kappa_sigma must be > 0");
+  if (!(min_direction_fraction >= 0.0 && min_direction_fraction <= 0.5))
+    return fail("min_direction_fraction must be in [0, 0.5]");
+  if (!(prior_resistance >= 0.0)) return fail("prior_resistance must be >= 0");
+  if (!(prior_viscous >= 0.0)) return fail("prior_viscous must be >= 0");
   return true;
 }
 
@@ -166,14 +189,17 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
   est.t_end = bins.back().t;
 
   // Excitation checks.
-  int valid = 0, moving = 0;
+  int valid = 0, moving = 0, forward = 0;
   double th_min = bins.front().theta, th_max = th_min;
   for (const Bin& b : bins) {
     th_min = std::min(th_min, b.theta);
     th_max = std::max(th_max, b.theta);
     if (!b.electrical_valid) continue;
     ++valid;
-    if (std::abs(b.w) > options.min_speed) ++moving;
+    if (std::abs(b.w) > options.min_speed) {
+      ++moving;
+      if (b.w > 0.0) ++forward;
+    }
   }
   est.electrical_bins = valid;
   const double n_bins = static_cast<double>(bins.size());
@@ -181,7 +207,8 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
   if (valid < 2 * kNumParams || valid < options.min_valid_fraction * n_bins) {
     electrical = false;
     est.flags |= kFlagInsufficientData;
-  } else if (moving < options.min_moving_fraction * valid) {
+  } else if (moving < options.min_moving_fraction * valid ||
+             std::min(forward, moving - forward) < options.min_direction_fraction * moving) {
     electrical = false;
     est.flags |= kFlagLowExcitation;
   }
@@ -211,7 +238,7 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
   eqs.reserve(3 * bins.size());
   eq_bins.reserve(3 * bins.size());
   for (const Bin& b : bins) {
-    if (electrical && b.electrical_valid) {
+    if (electrical && b.electrical_valid && std::abs(b.w) > options.min_speed) {
       eqs.push_back(Equation::kTorque);
       eq_bins.push_back(&b);
       eqs.push_back(Equation::kPower);
@@ -240,6 +267,13 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
       costs.emplace_back(eqs[k], &model, &scales, eq_bins[k]);
       problem.AddResidualBlock(&costs.back(), loss.get(), p);
     }
+    const bool fixed_r = std::binary_search(constant.begin(), constant.end(), kResistance);
+    const bool fixed_b = std::binary_search(constant.begin(), constant.end(), kViscous);
+    PriorCost prior_r(kResistance, model.resistance_ref,
+                      options.prior_resistance * model.resistance_ref);
+    PriorCost prior_b(kViscous, model.viscous, options.prior_viscous);
+    if (!fixed_r && options.prior_resistance > 0.0) problem.AddResidualBlock(&prior_r, nullptr, p);
+    if (!fixed_b && options.prior_viscous > 0.0) problem.AddResidualBlock(&prior_b, nullptr, p);
     std::unique_ptr<ceres::SubsetManifold> manifold;
     if (!constant.empty()) {
       manifold = std::make_unique<ceres::SubsetManifold>(kNumParams, constant);
@@ -300,6 +334,16 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
   est.rms_torque = cnt[0] > 0 ? std::sqrt(ss[0] / cnt[0]) : kNaN;
   est.rms_power = cnt[1] > 0 ? std::sqrt(ss[1] / cnt[1]) : kNaN;
   est.rms_position = cnt[2] > 0 ? std::sqrt(ss[2] / cnt[2]) : kNaN;
+  // Prior rows.
+  for (int a = 0; a < nf; ++a) {
+    const int k = free_idx[a];
+    double sig = 0.0;
+    if (k == kResistance && options.prior_resistance > 0.0) {
+      sig = options.prior_resistance * model.resistance_ref;
+    }
+    if (k == kViscous && options.prior_viscous > 0.0) sig = options.prior_viscous;
+    if (sig > 0.0) jtj(a, a) += 1.0 / (sig * sig);
+  }
   const int m = static_cast<int>(eqs.size());
   if (nf > 0 && m > nf) {
     const double s2 = std::max(cost2 / (m - nf), 1e-12);

@@ -95,7 +95,7 @@ TEST(CycleFeatures, NamesMatchValues) {
   const auto names = CycleFeatureNames();
   const auto values = ComputeCycleFeatures(c, SegmentCycle(c));
   ASSERT_EQ(names.size(), values.size());
-  EXPECT_EQ(names.size(), 20u + 40u + 16u);
+  EXPECT_EQ(names.size(), 20u + 40u + 20u);
   EXPECT_EQ(names[2], "baseline.extension.position_error.steady");
   // Constant current 0.5 A: extension current steady value and every profile bin are 0.5.
   EXPECT_NEAR(values[7], 0.5, 1e-12);

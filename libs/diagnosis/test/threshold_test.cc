@@ -64,20 +64,20 @@ TEST(Threshold, RequestedFalseAlarmRateOnSyntheticData) {
   EXPECT_NEAR(double(a05) / n, 0.05, 0.01);
 }
 
-// Runs that drift: every group has its own offset (sd 1) on top of within-group noise (sd 0.3).
+// Runs that drift: every group has its own offset (sd 0.5) on top of within-group noise (sd 0.5).
 // Thresholds from leave-one-group-out statistics hold the requested false-alarm rate on new
 // groups; thresholds from in-sample statistics of the same detector raise more alarms.
 TEST(Threshold, LeaveOneGroupOutHoldsFarOnNewGroups) {
   RandomStream rng(3, "groups");
-  const int groups = 12, per = 30;
+  const int groups = 30, per = 20;
   Eigen::MatrixXd x(groups * per, 2);
   std::vector<double> load(std::size_t(groups * per), 0.0);
   std::vector<int> group;
   for (int g = 0; g < groups; ++g) {
-    const double o0 = rng.Normal(), o1 = 0.5 * rng.Normal();
+    const double o0 = 0.5 * rng.Normal(), o1 = 0.5 * rng.Normal();
     for (int i = 0; i < per; ++i) {
-      x(g * per + i, 0) = o0 + 0.3 * rng.Normal();
-      x(g * per + i, 1) = o1 + 0.3 * rng.Normal();
+      x(g * per + i, 0) = o0 + 0.5 * rng.Normal();
+      x(g * per + i, 1) = o1 + 0.5 * rng.Normal();
       group.push_back(g);
     }
   }
@@ -94,10 +94,10 @@ TEST(Threshold, LeaveOneGroupOutHoldsFarOnNewGroups) {
   Eigen::MatrixXd y(per, 2);
   const std::vector<double> yl(per, 0.0);
   for (int g = 0; g < 400; ++g) {
-    const double o0 = rng.Normal(), o1 = 0.5 * rng.Normal();
+    const double o0 = 0.5 * rng.Normal(), o1 = 0.5 * rng.Normal();
     for (int i = 0; i < per; ++i) {
-      y(i, 0) = o0 + 0.3 * rng.Normal();
-      y(i, 1) = o1 + 0.3 * rng.Normal();
+      y(i, 0) = o0 + 0.5 * rng.Normal();
+      y(i, 1) = o1 + 0.5 * rng.Normal();
     }
     const Eigen::MatrixXd s = det->Evaluate(y, yl);
     for (int i = 0; i < per; ++i, ++n) {

@@ -12,7 +12,7 @@
 //  * "profile" (40): per movement and signal, means in `profile_bins` equal bins of the
 //    commanded stroke; RMS of x - xs (ripple) per movement and signal; dwell mean and standard
 //    deviation of current and position error.
-//  * "model" (16): parameters and residuals of the reduced-order rig model fitted to the cycle
+//  * "model" (20): parameters and residuals of the reduced-order rig model fitted to the cycle
 //    alone (rig_model.h).
 
 #include <string>

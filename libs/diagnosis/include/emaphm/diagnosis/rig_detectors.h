@@ -5,7 +5,10 @@
 // cycles it regresses feature j on the basis b(F) = [1, F, |F|] of the external load F (fewer
 // terms when fewer distinct loads are present), and returns standardized residuals
 //   r_j = (x_j - b(F)^T beta_j) / s_j,   s_j^2 = sum of squared residuals / (n - p).
-// With three load levels this is the per-load mean; the model interpolates other loads.
+// When the loads come in discrete levels (every level within 0.5 % of its first value holding
+// at least `min_level_cycles` cycles), each level gets its own mean and standard deviation
+// instead (heteroscedastic conditioning); a load that matches no level falls back to the
+// regression.
 //
 // A RigDetector maps feature vectors to one or more non-negative statistics that grow with the
 // departure from the healthy reference; every detector is fitted on healthy cycles only.
@@ -32,7 +35,11 @@ class LoadConditioning {
 
  private:
   [[nodiscard]] Eigen::RowVectorXd Basis(double load) const;
+  static constexpr int kMinLevelCycles = 5;
+  [[nodiscard]] int LevelOf(double load) const;
   bool conditioned_ = true;
+  std::vector<double> levels_;
+  Eigen::MatrixXd level_mean_, level_scale_;  // levels x features
   int basis_size_ = 1;
   Eigen::MatrixXd beta_;   // basis x features
   Eigen::VectorXd scale_;  // features
@@ -93,6 +100,23 @@ class MahalanobisRigDetector final : public RigDetector {
   double shrinkage_;
   LoadConditioning conditioning_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
+};
+
+/// Largest absolute load-conditioned residual over the selected columns: max_j |r_j|.
+class MaxResidualRigDetector final : public RigDetector {
+ public:
+  explicit MaxResidualRigDetector(std::vector<int> columns) : columns_(std::move(columns)) {}
+  [[nodiscard]] std::vector<std::string> statistic_names() const override { return {"max_r"}; }
+  void Fit(const Eigen::MatrixXd& x, const std::vector<double>& load) override;
+  [[nodiscard]] Eigen::MatrixXd Evaluate(const Eigen::MatrixXd& x,
+                                         const std::vector<double>& load) const override;
+  [[nodiscard]] std::unique_ptr<RigDetector> Clone() const override {
+    return std::make_unique<MaxResidualRigDetector>(columns_);
+  }
+
+ private:
+  std::vector<int> columns_;
+  LoadConditioning conditioning_;
 };
 
 /// The selected columns of `x`.

@@ -4,7 +4,9 @@
 //
 // Unknowns p = (kappa, tau_c, b, R_ref, g, bias). Residuals per bin j (reduced_model.h):
 //   r_tau,j / sigma_tau,  r_P,j / sigma_P,  r_x,j / sigma_x
-// minimised as sum rho(r^2) with a Huber (or Cauchy) loss rho, p inside box bounds.
+// minimised as sum rho(r^2) with a Huber (or Cauchy) loss rho, p inside box bounds, plus
+// Gaussian prior terms ((R_ref - R_0) / (p_R R_0))^2 and ((b - b_0) / p_b)^2 that keep the weakly
+// observable resistance and viscous friction from trading off against kappa.
 // Covariance: C = s^2 (J^T J)^-1 at the solution (robustified Jacobian of the free parameters),
 // s^2 = 2 cost / (m - n).
 
@@ -37,6 +39,13 @@ struct WindowEstimatorOptions {
   double min_valid_fraction = 0.5;   ///< [1] electrically valid bins (not current-limited)
   double min_position_range = 0.002; ///< [m] of the encoder-derived position in the window
   double max_kappa_sigma = 0.05;     ///< [1] beyond this the window is not identifiable
+  /// Both directions of motion are needed to separate Coulomb friction from the load: each
+  /// direction must hold at least this fraction of the moving bins.
+  double min_direction_fraction = 0.15;
+  /// Gaussian priors (MAP regularisation) of the weakly observable parameters around their
+  /// calibrated values: R_ref with relative sigma, b with absolute sigma [N m s/rad].
+  double prior_resistance = 0.2;
+  double prior_viscous = 5e-5;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
