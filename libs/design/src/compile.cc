@@ -270,10 +270,11 @@ class Compiler {
     for (int32_t i = 0; i < nm; ++i) {
       const FailureMode& f = m.failure_modes[i];
       cm_->mode_block[i] = Resolve(f.block, {Kind::kBlock}, "block").second;
-      const double hazard = f.life.weibull
-                                ? f.mode_ratio * std::pow(t_ref / f.life.scale_h, f.life.shape)
-                                : f.mode_ratio * f.life.rate_per_mh * 1e-6 * t_ref;
-      cm_->mode_rate[i] = 1e6 * hazard / t_ref;
+      // Exponential: alpha * lambda_p exactly; Weibull: the mean rate over T, 1e6 H(T) / T.
+      cm_->mode_rate[i] =
+          f.life.weibull
+              ? 1e6 * f.mode_ratio * std::pow(t_ref / f.life.scale_h, f.life.shape) / t_ref
+              : f.mode_ratio * f.life.rate_per_mh;
       cm_->mode_critical[i] = (f.safety_critical || f.flight_critical) ? 1 : 0;
       for (const Ref& c : f.causes) {
         const int32_t j = Resolve(c, {Kind::kMode}, "failure mode").second;

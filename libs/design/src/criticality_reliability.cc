@@ -384,6 +384,22 @@ ReachabilityResult AnalyzeReachability(const CompiledModel& model,
   std::vector<int32_t> down, up;
   Bfs(model.causal_out, seeds, &mark_down, &down);
   Bfs(model.causal_in, seeds, &mark_up, &up);
+  // The symptoms and effects of upstream modes are upstream evidence (diagnostic opportunities
+  // for the causes) unless they are also consequences of the target.
+  const std::size_t n_up = up.size();
+  for (std::size_t k = 0; k < n_up; ++k) {
+    if (model.kind(up[k]) != NodeKind::kFailureMode) continue;
+    std::vector<int32_t> queue{up[k]};
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      for (const int32_t* p = model.causal_out.begin(queue[q]); p != model.causal_out.end(queue[q]);
+           ++p) {
+        if (*p < model.num_modes || mark_up[*p] || mark_down[*p]) continue;
+        mark_up[*p] = 1;
+        up.push_back(*p);
+        queue.push_back(*p);
+      }
+    }
+  }
   Attach(model, seeds, &r.at_target, true);
   Attach(model, up, &r.upstream, true);
   Attach(model, down, &r.downstream, true);
