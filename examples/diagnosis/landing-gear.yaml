@@ -40,6 +40,7 @@ estimator:
   min_direction_fraction: 0.15 # both directions of motion needed to separate friction from load
   prior_resistance: 0.2      # relative sigma of the R_ref prior (around the calibrated value)
   prior_viscous: 5.0e-5      # N*m*s/rad, sigma of the viscous-friction prior
+  power_weight: 0.1          # weight of the bus-power equation (1 = its healthy residual scale)
 recursive:
   enabled: true
   forgetting_time: 2.0       # s
@@ -49,7 +50,9 @@ detection:
   persistence: 2             # windows
   clear_ratio: 0.7
   max_margin: 1.25
-  min_threshold: {winding: 0.02, friction: 0.005, bias: 0.0002, gain: 0.005, residual: 3.0}
+  # floors of the thresholds; friction 1.5% of capacity keeps the cross-talk of a severe winding
+  # short (>50% of a phase's turns, friction estimate up to ~1.9%) from isolating as bearing wear
+  min_threshold: {winding: 0.02, friction: 0.015, bias: 0.0002, gain: 0.005, residual: 3.0}
 evaluation:
   full_scale: {winding_short: 1.0, bearing_wear: 0.2, position_sensor: 0.005}
   detect_level: {winding_short: 0.05, bearing_wear: 0.01, position_sensor: 0.0005}

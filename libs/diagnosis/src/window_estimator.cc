@@ -157,6 +157,7 @@ bool WindowEstimatorOptions::IsValid(std::string* error) const {
     return fail("min_direction_fraction must be in [0, 0.5]");
   if (!(prior_resistance >= 0.0)) return fail("prior_resistance must be >= 0");
   if (!(prior_viscous >= 0.0)) return fail("prior_viscous must be >= 0");
+  if (!(power_weight > 0.0)) return fail("power_weight must be > 0");
   return true;
 }
 
@@ -171,9 +172,11 @@ ModelState WindowEstimate::State() const {
   return s;
 }
 
-WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualScales& scales,
+WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualScales& scales_in,
                               const WindowEstimatorOptions& options, const std::vector<Bin>& bins,
                               double limited_fraction) {
+  ResidualScales scales = scales_in;
+  scales.power = scales_in.power / options.power_weight;
   WindowEstimate est;
   est.value.fill(kNaN);
   est.sigma.fill(kNaN);
@@ -332,7 +335,7 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
     }
   }
   est.rms_torque = cnt[0] > 0 ? std::sqrt(ss[0] / cnt[0]) : kNaN;
-  est.rms_power = cnt[1] > 0 ? std::sqrt(ss[1] / cnt[1]) : kNaN;
+  est.rms_power = cnt[1] > 0 ? std::sqrt(ss[1] / cnt[1]) / options.power_weight : kNaN;
   est.rms_position = cnt[2] > 0 ? std::sqrt(ss[2] / cnt[2]) : kNaN;
   // Prior rows.
   for (int a = 0; a < nf; ++a) {

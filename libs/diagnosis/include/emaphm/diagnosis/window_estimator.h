@@ -46,6 +46,10 @@ struct WindowEstimatorOptions {
   /// calibrated values: R_ref with relative sigma, b with absolute sigma [N m s/rad].
   double prior_resistance = 0.2;
   double prior_viscous = 5e-5;
+  /// Weight of the power equation relative to its healthy residual scale (its model error
+  /// grows with the fault: the bus power also carries inverter and ripple effects that the
+  /// averaged model omits, so by default it informs R_ref more than kappa).
+  double power_weight = 0.1;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
