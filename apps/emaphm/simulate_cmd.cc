@@ -50,7 +50,8 @@ int RunSimulate(const SimulateOptions& o) {
   Progress progress("simulate " + scenario.name);
   ema::RunResult result = ema::RunScenario(scenario, [&](double f) { progress.Update(f); });
   progress.Finish();
-  const TimeSeries out = ema::SelectScenarioChannels(result.series, scenario.channel_patterns);
+  const TimeSeries out =
+      ema::SelectScenarioChannels(std::move(result.series), scenario.channel_patterns);
   const bool ok = result.summary.sim.ok();
   if (!ok) {
     std::fprintf(stderr, "emaphm: error: simulation stopped: %s\n",

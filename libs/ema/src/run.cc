@@ -147,11 +147,11 @@ void AddScenarioMetadata(const Scenario& sc, TimeSeries* ts) {
   m["overrides"] = overrides + "}";
 }
 
-TimeSeries SelectScenarioChannels(const TimeSeries& ts, const std::vector<std::string>& patterns) {
+TimeSeries SelectScenarioChannels(TimeSeries ts, const std::vector<std::string>& patterns) {
   std::vector<std::string> names;
   for (const auto& c : ts.channels()) names.push_back(c.name);
   const auto keep = SelectChannels(names, patterns);
-  if (keep.size() == names.size()) return ts;
+  if (keep.size() == names.size()) return ts;  // moved out, no copy
   TimeSeries out;
   out.time() = ts.time();
   out.metadata() = ts.metadata();

@@ -345,8 +345,7 @@ Scenario ParseScenario(const yaml::Node& root, const std::string& base_dir) {
     if (r->Has("position_loop")) s.bed.rates.position_loop = r->RequirePositive("position_loop");
   }
   // Solver.
-  double step = s.bed.fidelity == Fidelity::kFull ? 1.0 / s.bed.rates.current_loop
-                                                  : 1.0 / s.bed.rates.velocity_loop;
+  double step = s.bed.fidelity == Fidelity::kFull ? 1.0 / s.bed.rates.current_loop : 2.0e-3;
   std::optional<yaml::Node> solver = root.Optional("solver");
   if (solver) {
     solver->CheckKeys({"method", "step", "rtol", "atol"});
@@ -372,6 +371,11 @@ Scenario ParseScenario(const yaml::Node& root, const std::string& base_dir) {
   if (full || s.bed.configuration == BedConfiguration::kMotorAlone) {
     CheckGrid(step_where, 1.0 / s.bed.rates.current_loop, step, "the current-loop period");
   }
+  if (!full) {
+    // Reduced fidelity: loops faster than the step run once per step.
+    s.bed.rates.velocity_loop = std::min(s.bed.rates.velocity_loop, 1.0 / step);
+    s.bed.rates.position_loop = std::min(s.bed.rates.position_loop, 1.0 / step);
+  }
   CheckGrid(step_where, 1.0 / s.bed.rates.velocity_loop, step, "the velocity-loop period");
   CheckGrid(step_where, 1.0 / s.bed.rates.position_loop, step, "the position-loop period");
   // Logging.
@@ -387,6 +391,7 @@ Scenario ParseScenario(const yaml::Node& root, const std::string& base_dir) {
     }
   }
   s.sim.log_period = 1.0 / log_rate;
+  s.bed.log_period = s.sim.log_period;
   if (sim::TicksOf(s.sim.log_period, step) < 1) {
     throw (root.Has("logging") ? root.Child("logging") : root)
         .Error(fmt::format("the logging period {:g} s is not an integer multiple of the step {:g} s",

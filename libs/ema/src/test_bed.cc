@@ -191,13 +191,23 @@ TestBed::TestBed(BedConfig config, BedParams params)
 
 void TestBed::AddEvent(const std::string& name, double rate, EventType type, int ema) {
   EMAPHM_CHECK(rate > 0.0, fmt::format("rate of '{}' must be positive", name));
-  // A sampler faster than the integration step samples once per step.
+  // A sampler faster than the integration step samples once per step. In reduced fidelity the
+  // samplers no controller reads (phase currents, bus, temperatures) run at most at the
+  // logging rate: their only consumer is the log.
   double period = 1.0 / rate;
+  if (config_.fidelity == Fidelity::kReduced &&
+      (type == EventType::kSampleCurrents || type == EventType::kSampleBus ||
+       type == EventType::kSampleTemperatures)) {
+    period = std::max(period, config_.log_period);
+  }
   const double step = config_.step;
   const double ticks = std::max(1.0, std::round(period / step));
   period = ticks * step;
   DeclarePeriodicEvent(name, period, 0.0);
   event_entries_.push_back({type, ema});
+  if (type == EventType::kCurrentLoop) period_current_ = period;
+  if (type == EventType::kVelocityLoop) period_velocity_ = period;
+  if (type == EventType::kMaster) period_master_ = period;
 }
 
 // ---- Outputs ------------------------------------------------------------------------------
@@ -354,7 +364,8 @@ double TestBed::LoadCellForce(const BedParams& p, const double* x) const {
 
 // ---- Continuous dynamics ------------------------------------------------------------------
 
-void TestBed::ReducedCurrents(int e, const BedContext& c, const double* x, double i[3]) const {
+void TestBed::ReducedCurrents(int e, const BedContext& c, const double* x, double i[3],
+                              double* g_out) const {
   const EmaParams& p = e == 0 ? c.params.test : c.params.load;
   const EmaConfig& cfg = e == 0 ? config_.test : config_.load;
   const EmaDerived& d = c.derived[e];
@@ -364,9 +375,7 @@ void TestBed::ReducedCurrents(int e, const BedContext& c, const double* x, doubl
   const double thermal =
       1.0 + p.motor.temperature_coefficient * (xe[kTw] - p.motor.reference_temperature);
   double g[3];
-  g[0] = CommutationValue(cfg.back_emf, theta_e);
-  g[1] = CommutationValue(cfg.back_emf, theta_e - kPhaseShift);
-  g[2] = CommutationValue(cfg.back_emf, theta_e - 2.0 * kPhaseShift);
+  CommutationValues(cfg.back_emf, theta_e, g);
   double r_path = 0.0, ke_path = 0.0;
   for (int k = 0; k < 3; ++k) {
     r_path += d.phase.r[k] * thermal * g[k] * g[k];
@@ -384,6 +393,9 @@ void TestBed::ReducedCurrents(int e, const BedContext& c, const double* x, doubl
     if (v_avail == 0.0) cmd = hi;  // no power: windings shorted through the inverter
   }
   for (int k = 0; k < 3; ++k) i[k] = cmd * g[k];
+  if (g_out) {
+    for (int k = 0; k < 3; ++k) g_out[k] = g[k];
+  }
 }
 
 inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, const double* x,
@@ -414,9 +426,11 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
     p_input = me.p_input;
   } else {
     double i[3];
-    ReducedCurrents(e, c, x, i);
     double f[3];
-    BackEmfShapes(cfg.back_emf, d.pole_pairs * xe[kTheta], f);
+    ReducedCurrents(e, c, x, i, f);
+    if (cfg.back_emf == BackEmfShape::kSinusoidal) {
+      BackEmfShapes(cfg.back_emf, d.pole_pairs * xe[kTheta], f);
+    }
     torque = 0.0;
     p_copper = 0.0;
     for (int k = 0; k < 3; ++k) {
@@ -560,7 +574,7 @@ void TestBed::CurrentLoop(int e, BedContext& c) const {
   const EmaParams& p = e == 0 ? c.params.test : c.params.load;
   const EmaConfig& cfg = e == 0 ? config_.test : config_.load;
   EmaDiscrete& d = c.ema[e];
-  const double dt = 1.0 / config_.rates.current_loop;
+  const double dt = period_current_;
   const double theta_e = c.derived[e].pole_pairs * d.motor_angle;
   double u[3];
   double e_k[3];
@@ -568,8 +582,10 @@ void TestBed::CurrentLoop(int e, BedContext& c) const {
   double f_hat[3];
   BackEmfShapes(cfg.back_emf, theta_e, f_hat);
   const double emf_scale = p.drive.emf_feedforward * c.nominal_ke[e] * d.omega_meas;
+  double g[3];
+  CommutationValues(cfg.back_emf, theta_e, g);
   for (int k = 0; k < 3; ++k) {
-    const double ref = d.i_cmd * CommutationValue(cfg.back_emf, theta_e - k * kPhaseShift);
+    const double ref = d.i_cmd * g[k];
     e_k[k] = ref - d.phase_current[k];
     u[k] = p.drive.current_kp * e_k[k] + d.xi_current[k] + emf_scale * f_hat[k];
   }
@@ -593,7 +609,7 @@ void TestBed::CurrentLoop(int e, BedContext& c) const {
 void TestBed::VelocityLoop(int e, BedContext& c) const {
   const EmaParams& p = e == 0 ? c.params.test : c.params.load;
   EmaDiscrete& d = c.ema[e];
-  const double dt = 1.0 / config_.rates.velocity_loop;
+  const double dt = period_velocity_;
   d.omega_meas = (d.motor_angle - d.theta_prev) / dt;
   d.theta_prev = d.motor_angle;
   const double limit = p.drive.current_limit;
@@ -632,7 +648,7 @@ void TestBed::Master(BedContext& c) const {
   const double t = c.time();
   const BedParams& p = c.params;
   MasterDiscrete& m = c.master;
-  const double dt = 1.0 / config_.rates.position_loop;
+  const double dt = period_master_;
   m.position_cmd = Fault(c, kSigCmdPosition, t, config_.command.Value(t));
   m.load_cmd = Fault(c, kSigCmdLoad, t, config_.load_profile.Value(t));
   EmaDiscrete& dt_ema = c.ema[0];

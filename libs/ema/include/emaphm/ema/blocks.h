@@ -21,9 +21,25 @@ inline double SmoothSign(double u) { return u / std::sqrt(1.0 + u * u); }
 
 /// theta wrapped into [0, 2 pi).
 inline double WrapAngle(double theta) {
-  double w = theta - kTwoPi * std::floor(theta / kTwoPi);
+  constexpr double kInvTwoPi = 1.0 / kTwoPi;
+  const double q = theta * kInvTwoPi;
+  double k = static_cast<double>(static_cast<long long>(q));  // truncation, then floor
+  if (k > q) k -= 1.0;
+  double w = theta - kTwoPi * k;
   if (w >= kTwoPi) w -= kTwoPi;
+  if (w < 0.0) w += kTwoPi;
   return w;
+}
+
+/// Trapezoidal shape for an angle already wrapped into [0, 2 pi).
+inline double TrapezoidWrapped(double w) {
+  constexpr double a = units::kPi / 6.0;
+  constexpr double slope = 1.0 / a;  // rises 2 over pi / 3
+  if (w < a) return w * slope;
+  if (w <= 5.0 * a) return 1.0;
+  if (w < 7.0 * a) return 1.0 - (w - 5.0 * a) * slope;
+  if (w <= 11.0 * a) return -1.0;
+  return -1.0 + (w - 11.0 * a) * slope;
 }
 
 /// Normalised back-EMF shape f(theta_e), peak 1.
@@ -31,14 +47,7 @@ inline double WrapAngle(double theta) {
 ///  sinusoidal:  sin(theta_e).
 inline double BackEmfShapeValue(BackEmfShape shape, double theta_e) {
   if (shape == BackEmfShape::kSinusoidal) return std::sin(theta_e);
-  const double w = WrapAngle(theta_e);
-  constexpr double a = units::kPi / 6.0;
-  constexpr double slope = 1.0 / a;  // 2 / (pi / 3)
-  if (w < a) return w * slope;
-  if (w <= 5.0 * a) return 1.0;
-  if (w < 7.0 * a) return 1.0 - (w - 5.0 * a) * slope;
-  if (w <= 11.0 * a) return -1.0;
-  return -1.0 + (w - 11.0 * a) * slope;
+  return TrapezoidWrapped(WrapAngle(theta_e));
 }
 
 /// f for the three phases, f_k = f(theta_e - 2 pi k / 3), sharing one angle reduction.
@@ -56,9 +65,9 @@ inline void BackEmfShapes(BackEmfShape shape, double theta_e, double f[3]) {
   if (w1 < 0.0) w1 += kTwoPi;
   double w2 = w0 - 2.0 * kPhaseShift;
   if (w2 < 0.0) w2 += kTwoPi;
-  f[0] = BackEmfShapeValue(shape, w0);
-  f[1] = BackEmfShapeValue(shape, w1);
-  f[2] = BackEmfShapeValue(shape, w2);
+  f[0] = TrapezoidWrapped(w0);
+  f[1] = TrapezoidWrapped(w1);
+  f[2] = TrapezoidWrapped(w2);
 }
 
 /// Commutation pattern g_k(theta_e) for the current references i_k* = I g_k:
@@ -71,6 +80,30 @@ inline double CommutationValue(BackEmfShape shape, double theta_e) {
   if (w >= a && w < 5.0 * a) return 1.0;
   if (w >= 7.0 * a && w < 11.0 * a) return -1.0;
   return 0.0;
+}
+
+/// Six-step pattern for an angle already wrapped into [0, 2 pi).
+inline double SixStepWrapped(double w) {
+  constexpr double a = units::kPi / 6.0;
+  if (w >= a && w < 5.0 * a) return 1.0;
+  if (w >= 7.0 * a && w < 11.0 * a) return -1.0;
+  return 0.0;
+}
+
+/// g_k for the three phases (shared angle reduction), g_k = g(theta_e - 2 pi k / 3).
+inline void CommutationValues(BackEmfShape shape, double theta_e, double g[3]) {
+  if (shape == BackEmfShape::kSinusoidal) {
+    BackEmfShapes(shape, theta_e, g);
+    return;
+  }
+  const double w0 = WrapAngle(theta_e);
+  double w1 = w0 - kPhaseShift;
+  if (w1 < 0.0) w1 += kTwoPi;
+  double w2 = w0 - 2.0 * kPhaseShift;
+  if (w2 < 0.0) w2 += kTwoPi;
+  g[0] = SixStepWrapped(w0);
+  g[1] = SixStepWrapped(w1);
+  g[2] = SixStepWrapped(w2);
 }
 
 /// Torque per DC-equivalent amp with the commutation above: 2 ke (six-step), 1.5 ke (sine).

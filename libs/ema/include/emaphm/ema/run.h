@@ -48,7 +48,7 @@ struct RunResult {
 void AddScenarioMetadata(const Scenario& scenario, TimeSeries* ts);
 
 /// Keeps only the channels matching the scenario's channel patterns (and time).
-[[nodiscard]] TimeSeries SelectScenarioChannels(const TimeSeries& ts,
+[[nodiscard]] TimeSeries SelectScenarioChannels(TimeSeries ts,
                                                 const std::vector<std::string>& patterns);
 
 }  // namespace emaphm::ema

@@ -65,7 +65,7 @@ struct Rates {
   double ram_position = 2000.0;
   double motor_angle = 10000.0;
   double phase_current = 10000.0;
-  double bus = 10000.0;
+  double bus = 2000.0;
   double temperature = 10.0;
   double load_cell = 2000.0;
 };
@@ -77,6 +77,7 @@ struct BedConfig {
   EmaConfig test, load;
   Rates rates;
   double step = 1.0e-4;  ///< integration step [s]; sample periods are rounded to its multiples
+  double log_period = 1.0e-3;  ///< [s] reduced fidelity samples log-only sensors at this period
   /// position [m] (position mode), ram velocity [m/s] (velocity mode), current [A] (torque mode)
   sim::Profile command = sim::Profile::Constant(0.05);
   /// load force [N] (compression positive), or load torque [N*m] for motor-alone
@@ -226,7 +227,8 @@ class TestBed final : public sim::System {
                       double* xdot) const;
   void MotorAloneDerivatives(const BedContext& c, double t, const double* x, double* xdot) const;
   /// Reduced fidelity: the algebraic phase currents for a DC-equivalent command.
-  void ReducedCurrents(int e, const BedContext& c, const double* x, double i[3]) const;
+  void ReducedCurrents(int e, const BedContext& c, const double* x, double i[3],
+                       double* g_out = nullptr) const;
   double SampleSensor(BedContext& c, int stream, int slot, double truth, const SensorParams& s) const;
   double Fault(BedContext& c, int slot, double t, double y) const {
     return signal_faults_.Any(slot) ? signal_faults_.Apply(slot, t, y, c.fault_state) : y;
@@ -246,6 +248,7 @@ class TestBed final : public sim::System {
   int first_fault_output_ = 0;
   std::vector<std::string> sensor_stream_names_;
   double load_cell_zero_ = 0.0;
+  double period_current_ = 1e-4, period_velocity_ = 5e-4, period_master_ = 5e-4;
 };
 
 }  // namespace emaphm::ema
