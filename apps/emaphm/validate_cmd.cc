@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "emaphm/core/atomic_file.h"
 #include "emaphm/core/error.h"
 #include "emaphm/core/yaml.h"
 #include "emaphm/diagnosis/cranfield_validation.h"
@@ -24,6 +25,7 @@ struct ValidateCranfieldArgs {
   std::string test_dir;
   std::string json_path;
   std::string channel_map_path;
+  std::string features_csv;
   double false_alarm_rate = 0.10;
   double explained_variance = 0.80;
   bool skip_bad_cycles = false;
@@ -31,6 +33,14 @@ struct ValidateCranfieldArgs {
 };
 
 int RunValidateCranfield(const ValidateCranfieldArgs& args) {
+  if (!(args.false_alarm_rate > 0.0 && args.false_alarm_rate < 0.5)) {
+    throw InputError(fmt::format("option --far: expected a false-alarm rate in (0, 0.5), got {}",
+                                 args.false_alarm_rate));
+  }
+  if (!(args.explained_variance > 0.0 && args.explained_variance <= 1.0)) {
+    throw InputError(fmt::format("option --explained-variance: expected a fraction in (0, 1], got {}",
+                                 args.explained_variance));
+  }
   diagnosis::ValidationOptions options;
   options.false_alarm_rate = args.false_alarm_rate;
   options.pca.explained_variance = args.explained_variance;
@@ -52,6 +62,20 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
   if (train.skipped + test.skipped > 0) {
     std::fprintf(stderr, "emaphm: skipped %d unusable cycle(s) (--skip-bad-cycles):\n%s",
                  train.skipped + test.skipped, (train.skip_log + test.skip_log).c_str());
+  }
+  if (!args.features_csv.empty()) {
+    std::string csv = "set,source,condition,run,cycle,load_N";
+    for (const std::string& n : diagnosis::CycleFeatureNames(options.features)) csv += "," + n;
+    csv += "\n";
+    for (const auto* set : {&train, &test}) {
+      for (const diagnosis::CycleRecord& r : set->records) {
+        csv += fmt::format("{},{},{},{},{},{}", set == &train ? "train" : "test", r.source,
+                           r.condition, r.run, r.cycle, r.load);
+        for (double v : r.features) csv += fmt::format(",{}", v);
+        csv += "\n";
+      }
+    }
+    WriteFileAtomically(args.features_csv, csv);
   }
   const diagnosis::ValidationReport report =
       diagnosis::RunRigValidation(train.records, test.records, options);
@@ -86,6 +110,8 @@ void RegisterValidate(CLI::App& app, int& exit_code) {
                   "PCA: keep components up to this explained-variance fraction (default 0.80)");
   cmd->add_option("--channel-map", args->channel_map_path,
                   "YAML channel map for the CSV columns (default: bundled map)");
+  cmd->add_option("--features-csv", args->features_csv,
+                  "also write every cycle's features (CycleFeatureNames order) to this CSV");
   cmd->add_flag("--skip-bad-cycles", args->skip_bad_cycles,
                 "skip cycles that cannot be segmented (counted on stderr) instead of failing");
   cmd->add_flag("-q,--quiet", args->quiet, "do not print the table");

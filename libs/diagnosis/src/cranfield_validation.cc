@@ -395,6 +395,7 @@ ValidationReport RunRigValidation(const std::vector<CycleRecord>& train,
     ++report.folds;
   }
   report.test_runs = report.train_runs;
+  report.test_cycles = report.train_cycles;
   return report;
 }
 
