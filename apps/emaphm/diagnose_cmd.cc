@@ -9,6 +9,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "diagnose_campaign.h"
 #include "emaphm/core/error.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
@@ -31,6 +32,11 @@ struct DiagnoseArgs {
   std::string format;
   std::string summary_json;
   std::string calibration;
+  std::string scenario;
+  int runs = 1;
+  uint64_t first_seed = 1;
+  std::vector<std::string> sets;
+  std::vector<std::string> disperse;
 };
 
 struct Loaded {
@@ -157,6 +163,18 @@ int RunEvaluate(const DiagnoseArgs& a) {
   dx::EvaluationTotals tot;
   Progress progress("diagnose evaluate");
   nlohmann::json per_run = nlohmann::json::array();
+  if (!a.scenario.empty()) {
+    CampaignOptions co;
+    co.scenario = a.scenario;
+    co.runs = a.runs;
+    co.first_seed = a.first_seed;
+    co.overrides = a.sets;
+    co.dispersions = ParseDispersions(a.disperse);
+    tot.Merge(RunCampaign(co, cal, l.config.options, l.config.evaluation, &per_run));
+  }
+  if (a.scenario.empty() && a.data.empty()) {
+    throw InputError("diagnose evaluate needs data files or --scenario");
+  }
   for (std::size_t r = 0; r < a.data.size(); ++r) {
     TimeSeries raw;
     const dx::SampleData d = LoadRun(l, a.data[r], &raw);
@@ -209,7 +227,15 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
       "evaluate", "run the diagnosis over runs with fault-truth channels and report severity "
                   "RMSE, detection delay, false-alarm and missed-detection rates, confusion matrix");
   ev->add_option("config", args->config, "diagnosis config (YAML)")->required()->check(CLI::ExistingFile);
-  ev->add_option("data", args->data, "runs with truth (HDF5 or CSV)")->required()->check(CLI::ExistingFile);
+  ev->add_option("data", args->data, "runs with truth (HDF5 or CSV)")->check(CLI::ExistingFile);
+  ev->add_option("--scenario", args->scenario,
+                 "also simulate this scenario in memory for --runs seeds and evaluate each run")
+      ->check(CLI::ExistingFile);
+  ev->add_option("--runs", args->runs, "number of seeded runs of --scenario")->check(CLI::Range(1, 1000000));
+  ev->add_option("--first-seed", args->first_seed, "seed of the first run of --scenario");
+  ev->add_option("--set", args->sets, "scenario override key=value (repeatable)");
+  ev->add_option("--disperse", args->disperse,
+                 "parameter dispersion key=relative_sigma per run (repeatable)");
   ev->add_option("-o,--output", args->output, "write the report as JSON");
   ev->add_option("--calibration", args->calibration, "calibration file (overrides the config)");
   ev->callback([args, &exit_code] { exit_code = RunEvaluate(*args); });
