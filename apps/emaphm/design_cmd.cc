@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
@@ -133,6 +134,17 @@ int RunCheck(const std::string& path, bool quiet_warnings) {
     for (auto& e : more.errors) problems.errors.push_back(std::move(e));
     for (auto& w : more.warnings) problems.warnings.push_back(std::move(w));
   }
+  // In file order: root file first, then by line and column.
+  auto by_position = [&](const InputError& a, const InputError& b) {
+    auto file_rank = [&](const std::string& f) {
+      const auto& files = m.model.files;
+      return std::find(files.begin(), files.end(), f) - files.begin();
+    };
+    return std::make_tuple(file_rank(a.mark().file), a.mark().line, a.mark().column) <
+           std::make_tuple(file_rank(b.mark().file), b.mark().line, b.mark().column);
+  };
+  std::stable_sort(problems.errors.begin(), problems.errors.end(), by_position);
+  std::stable_sort(problems.warnings.begin(), problems.warnings.end(), by_position);
   for (const InputError& e : problems.errors) std::fprintf(stderr, "error: %s\n", e.what());
   if (!quiet_warnings) {
     for (const InputError& w : problems.warnings) std::fprintf(stderr, "warning: %s\n", w.what());
