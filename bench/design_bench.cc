@@ -142,6 +142,44 @@ void BM_AllReports(benchmark::State& state) {
 }
 BENCHMARK(BM_AllReports)->Unit(benchmark::kMillisecond);
 
+// The bundled generic EMA model: exact trade study (2^14 candidate sets) and all analyses.
+const CompiledModel& Bundled() {
+  static const CompiledModel cm =
+      LoadAndCompile(std::string(EMAPHM_SOURCE_DIR) + "/examples/models/ema-generic.yaml");
+  return cm;
+}
+
+void BM_BundledTradeExact(benchmark::State& state) {
+  const CompiledModel& cm = Bundled();
+  TradeOptions options = TradeOptions::FromModel(cm.model.settings);
+  options.method = TradeMethod::kExact;
+  int64_t evaluations = 0;
+  for (auto _ : state) {
+    auto r = AnalyzeTrade(cm, options);
+    evaluations = r.evaluations;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["evaluations"] = static_cast<double>(evaluations);
+}
+BENCHMARK(BM_BundledTradeExact)->Unit(benchmark::kMillisecond);
+
+void BM_BundledAllButTrade(benchmark::State& state) {
+  const CompiledModel& cm = Bundled();
+  const ModelSettings& s = cm.model.settings;
+  for (auto _ : state) {
+    DesignReport r;
+    r.criticality = AnalyzeCriticality(cm, CriticalityOptions::FromModel(s));
+    r.reliability = AnalyzeReliability(cm, ReliabilityOptions::FromModel(s));
+    for (int32_t m : r.criticality->high_risk) {
+      r.reachability.push_back(AnalyzeReachability(cm, {cm.node_id(m)}));
+    }
+    r.diagnosability = AnalyzeDiagnosability(cm, DiagnosabilityOptions{});
+    r.coverage = AnalyzeCoverage(cm, *r.criticality, CoverageOptions::FromModel(s));
+    benchmark::DoNotOptimize(RenderTable(cm, r));
+  }
+}
+BENCHMARK(BM_BundledAllButTrade)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
