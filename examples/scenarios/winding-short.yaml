@@ -1,5 +1,5 @@
-# Winding short in phase A of the test EMA (reference study, fig. 14): a mild short (10 % of the
-# turns) from 5 s, deteriorating to 45 % from 20 s to 30 s, then slowly recovering by 45 s, under
+# Winding short in phase A of the test EMA (reference study, fig. 14): a mild short (24 % of the
+# turns) from 5 s, deteriorating to 60 % from 20 s to 30 s, then slowly recovering by 45 s, under
 # a sine position profile and a rectangular load. The drive raises current to compensate for
 # the lower torque constant until its current limit is reached; then position deviates.
 name: winding-short
@@ -14,12 +14,12 @@ parameters:
   load.ram.initial_position: 0.08
 profiles:
   position: {type: sine, offset: 0.05, amplitude: 0.03, frequency: 0.5, phase: -1.5707963267948966}
-  load: {type: rectangular, low: 2000, high: 8000, period: 4, duty: 0.5, start: 2}
+  load: {type: rectangular, low: 2000, high: 8500, period: 4, duty: 0.5, start: 2}
 faults:
-  # turns_fraction = 1 - level * 0.45: level 0.222 -> 0.9 (mild), level 1 -> 0.55 (severe)
+  # turns_fraction = 1 - level * 0.6: level 0.4 -> 0.76 (mild), level 1 -> 0.4 (severe)
   - preset: winding-short
     phase: a
-    severity: 0.45
+    severity: 0.6
     profile:
       shape: piecewise
-      points: [[0, 0], [5, 0], [5.001, 0.2222], [20, 0.2222], [30, 1.0], [45, 0.0]]
+      points: [[0, 0], [5, 0], [5.001, 0.4], [20, 0.4], [30, 1.0], [45, 0.0]]
