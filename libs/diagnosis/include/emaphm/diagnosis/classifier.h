@@ -16,7 +16,7 @@
 namespace emaphm::diagnosis {
 
 struct DirectionClassifierOptions {
-  double shrinkage = 0.3;  ///< a in (0, 1]
+  double shrinkage = 0.05;  ///< a in (0, 1]
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 

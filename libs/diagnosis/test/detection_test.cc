@@ -1,0 +1,105 @@
+// Thresholds from healthy statistics (hand-worked), persistence logic, isolation and
+// confidence on constructed window estimates.
+#include "emaphm/diagnosis/detection.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace emaphm::diagnosis {
+namespace {
+
+TEST(Detection, NormalQuantileMatchesTables) {
+  EXPECT_NEAR(NormalQuantile(0.975), 1.959963985, 1e-8);
+  EXPECT_NEAR(NormalQuantile(0.999), 3.090232306, 1e-8);
+  EXPECT_NEAR(NormalQuantile(1e-6), -4.753424309, 1e-7);
+  EXPECT_NEAR(NormalCdf(NormalQuantile(0.3)), 0.3, 1e-9);
+}
+
+TEST(Detection, ThresholdForTargetFalseAlarmRate) {
+  // 0.1 alarms/h over 5 indicators with a window every 0.25 s (14400 per hour):
+  // q = 0.1 / (5 * 14400) = 1.3889e-6 -> one-sided z = 4.6866; two-sided (q/2) z = 4.8266.
+  std::array<HealthyStats, kNumIndicators> s{};
+  for (auto& h : s) {
+    h.windows = 1000;
+    h.stddev = 0.01;
+    h.max_abs_deviation = 0.03;
+  }
+  DetectionOptions o;
+  o.min_threshold.fill(0.0);
+  const Thresholds th = SetThresholds(s, o, 0.25);
+  EXPECT_NEAR(th.window_probability, 1.3889e-6, 1e-9);
+  EXPECT_NEAR(th.z, 4.6866, 2e-4);
+  EXPECT_NEAR(th.h[kIndWinding], 0.046866, 2e-6);
+  EXPECT_NEAR(th.h[kIndBias], 0.048266, 2e-6);
+  // The max-deviation margin dominates when the healthy tail is heavier than Gaussian.
+  s[kIndFriction].max_abs_deviation = 0.05;
+  EXPECT_NEAR(SetThresholds(s, o, 0.25).h[kIndFriction], 1.25 * 0.05, 1e-12);
+  // The floor dominates when healthy data are very clean.
+  o.min_threshold[kIndGain] = 0.2;
+  EXPECT_DOUBLE_EQ(SetThresholds(s, o, 0.25).h[kIndGain], 0.2);
+}
+
+WindowEstimate Window(double kappa, double coulomb, double bias, bool identifiable = true) {
+  WindowEstimate e;
+  e.electrical_identifiable = identifiable;
+  e.position_identifiable = true;
+  e.value = {kappa, coulomb, 0.0, 1.0, 1.0, bias};
+  e.sigma = {0.001, 0.001, 0.0, 0.01, 1e-4, 1e-5};
+  e.rms_torque = e.rms_power = e.rms_position = 1.0;
+  if (!identifiable) {
+    e.value[kKappa] = e.value[kCoulomb] = NAN;
+  }
+  return e;
+}
+
+TEST(Detection, PersistenceConfirmsClearsAndHoldsThroughUnidentifiableWindows) {
+  ReducedModelParams m;  // k_t 0.5, I_max 7 -> capacity 3.5 N m; tau_c0 0.02
+  Thresholds th;
+  th.h = {0.05, 0.01, 2e-4, 0.005, 3.0};
+  th.stddev = {0.01, 0.002, 3e-5, 1e-3, 0.3};
+  DetectionOptions o;
+  o.persistence = 2;
+  Detector det(th, o);
+  // kappa 0.97 -> winding indicator 3 * 0.03 = 0.09 > 0.05.
+  EXPECT_FALSE(det.Step(m, Window(0.97, 0.02, 0.0)).alarm[kIndWinding]);  // 1st exceedance
+  const WindowDiagnosis d2 = det.Step(m, Window(0.97, 0.02, 0.0));      // 2nd: confirmed
+  EXPECT_TRUE(d2.alarm[kIndWinding]);
+  EXPECT_TRUE(d2.mode_active[kModeWindingShort]);
+  EXPECT_FALSE(d2.mode_active[kModeBearingWear]);
+  EXPECT_EQ(d2.mode_mask, 1);
+  EXPECT_NEAR(d2.severity[kModeWindingShort], 0.09, 1e-12);
+  EXPECT_NEAR(d2.severity_sigma[kModeWindingShort], 0.003, 1e-12);
+  // Confidence Phi((0.09 - 0.05) / sqrt(0.003^2 + 0.01^2)) = Phi(3.83).
+  EXPECT_NEAR(d2.confidence[kModeWindingShort], NormalCdf(0.04 / std::sqrt(9e-6 + 1e-4)), 1e-12);
+  // A non-identifiable window holds the alarm.
+  EXPECT_TRUE(det.Step(m, Window(NAN, NAN, 0.0, false)).alarm[kIndWinding]);
+  // Below clear_ratio * h (0.7 * 0.05 = 0.035) twice -> cleared.
+  EXPECT_TRUE(det.Step(m, Window(0.995, 0.02, 0.0)).alarm[kIndWinding]);
+  EXPECT_FALSE(det.Step(m, Window(0.995, 0.02, 0.0)).alarm[kIndWinding]);
+}
+
+TEST(Detection, IsolationFollowsThePatternOfDeviatingParameters) {
+  ReducedModelParams m;
+  Thresholds th;
+  th.h = {0.05, 0.01, 2e-4, 0.005, 3.0};
+  DetectionOptions o;
+  o.persistence = 1;
+  Detector det(th, o);
+  // Friction +0.07 N m = 0.02 of capacity, bias 0.5 mm: bearing wear and position sensor.
+  const WindowDiagnosis d = det.Step(m, Window(1.0, 0.09, 5e-4));
+  EXPECT_FALSE(d.mode_active[kModeWindingShort]);
+  EXPECT_TRUE(d.mode_active[kModeBearingWear]);
+  EXPECT_TRUE(d.mode_active[kModePositionSensor]);
+  EXPECT_FALSE(d.mode_active[kModeUnknown]);
+  EXPECT_NEAR(d.severity[kModeBearingWear], 0.07 / 3.5, 1e-12);
+  EXPECT_NEAR(d.severity[kModePositionSensor], 5e-4, 1e-15);
+  // A large unexplained residual alone is "unknown".
+  WindowEstimate e = Window(1.0, 0.02, 0.0);
+  e.rms_torque = 10.0;
+  const WindowDiagnosis u = det.Step(m, e);
+  EXPECT_TRUE(u.mode_active[kModeUnknown]);
+}
+
+}  // namespace
+}  // namespace emaphm::diagnosis
