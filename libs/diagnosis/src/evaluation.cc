@@ -21,25 +21,32 @@ std::array<std::vector<double>, 3> TruthSignals(const TimeSeries& ts,
   std::array<std::vector<double>, 3> out;
   for (auto& v : out) v.assign(n, 0.0);
   sensor_gain_error->assign(n, 0.0);
+  // A name repeated by several faults on one target gets a ".<index>" suffix (simulator).
+  auto matches = [](const std::string& name, const std::string& base) {
+    return name == base || (name.size() > base.size() + 1 && name.compare(0, base.size(), base) == 0 &&
+                            name[base.size()] == '.' &&
+                            name.find('.', base.size() + 1) == std::string::npos);
+  };
   for (const char* ph : {"a", "b", "c"}) {
     const std::string base = fmt::format("fault.test.motor.phase_{}.turns_fraction", ph);
-    const Channel* g = ts.Find(base + ".gain");
-    const Channel* o = ts.Find(base + ".offset");
-    for (std::size_t k = 0; k < n; ++k) {
-      double turns = 1.0;
-      if (g != nullptr) turns *= g->values[k];
-      if (o != nullptr) turns += o->values[k];
-      out[0][k] = std::max(out[0][k], 1.0 - turns);
+    std::vector<double> turns(n, 1.0), add(n, 0.0);
+    for (const Channel& c : ts.channels()) {
+      if (matches(c.name, base + ".gain")) {
+        for (std::size_t k = 0; k < n; ++k) turns[k] *= c.values[k];
+      } else if (matches(c.name, base + ".offset")) {
+        for (std::size_t k = 0; k < n; ++k) add[k] += c.values[k];
+      }
     }
+    for (std::size_t k = 0; k < n; ++k) out[0][k] = std::max(out[0][k], 1.0 - (turns[k] + add[k]));
   }
-  if (const Channel* c = ts.Find("fault.test.bearing.friction.offset")) {
-    for (std::size_t k = 0; k < n; ++k) out[1][k] = c->values[k];
-  }
-  if (const Channel* c = ts.Find("fault.test.sensor.ram_position.bias")) {
-    for (std::size_t k = 0; k < n; ++k) out[2][k] = c->values[k];
-  }
-  if (const Channel* c = ts.Find("fault.test.sensor.ram_position.gain")) {
-    for (std::size_t k = 0; k < n; ++k) (*sensor_gain_error)[k] = c->values[k] - 1.0;
+  for (const Channel& c : ts.channels()) {
+    if (matches(c.name, "fault.test.bearing.friction.offset")) {
+      for (std::size_t k = 0; k < n; ++k) out[1][k] += c.values[k];
+    } else if (matches(c.name, "fault.test.sensor.ram_position.bias")) {
+      for (std::size_t k = 0; k < n; ++k) out[2][k] += c.values[k];
+    } else if (matches(c.name, "fault.test.sensor.ram_position.gain")) {
+      for (std::size_t k = 0; k < n; ++k) (*sensor_gain_error)[k] += c.values[k] - 1.0;
+    }
   }
   return out;
 }

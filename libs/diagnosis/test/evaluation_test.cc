@@ -1,0 +1,75 @@
+// Evaluation metrics on a hand-built run: truth channels and per-window results whose delays,
+// errors, false alarms and confusion counts are worked out by hand.
+#include "emaphm/diagnosis/evaluation.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace emaphm::diagnosis {
+namespace {
+
+// 10 s at 100 Hz; phase-a turns fraction 0.7 (severity 0.3) from t = 4 s, no other fault.
+TimeSeries Truth() {
+  TimeSeries ts;
+  std::vector<double> g;
+  for (int k = 0; k <= 1000; ++k) {
+    ts.time().push_back(0.01 * k);
+    g.push_back(0.01 * k >= 4.0 ? 0.7 : 1.0);
+  }
+  ts.Add("fault.test.motor.phase_a.turns_fraction.gain", "1", "", g);
+  return ts;
+}
+
+// Windows [t, t + 1] every 0.5 s; winding severity estimate = truth mean + 0.02 (steady
+// windows), alarm from the window ending at 5.0 s; one bearing alarm at the 2.0 s window.
+DiagnosisResult Result() {
+  DiagnosisResult r;
+  for (double t0 = 0.0; t0 + 1.0 <= 10.0 + 1e-9; t0 += 0.5) {
+    WindowRecord w;
+    w.estimate.t_start = t0;
+    w.estimate.t_end = t0 + 1.0;
+    const double truth = t0 >= 4.0 ? 0.3 : (t0 + 1.0 <= 4.0 ? 0.0 : NAN);
+    w.diagnosis.severity = {std::isfinite(truth) ? truth + 0.02 : 0.15, 0.0, 0.0, 0.0};
+    w.diagnosis.mode_active[kModeWindingShort] = w.estimate.t_end >= 5.0 - 1e-9;
+    w.diagnosis.mode_active[kModeBearingWear] = std::abs(w.estimate.t_end - 2.0) < 1e-9;
+    r.windows.push_back(w);
+  }
+  return r;
+}
+
+TEST(Evaluation, HandWorkedMetrics) {
+  EvaluationOptions ev;  // FS winding 0.5 (default), mild below 0.15, detect level 0.05
+  ev.full_scale = {1.0, 0.2, 0.005};
+  const EvaluationTotals t = EvaluateRun(Result(), Truth(), DiagnosisOptions{}, ev);
+  // Onset at 4.0 s, first alarm at the window ending at 5.0 s: delay 1.0 s, reaching 0.3 FS.
+  ASSERT_EQ(t.onsets[0], 1);
+  ASSERT_EQ(t.delays[0].size(), 1u);
+  EXPECT_NEAR(t.delays[0][0], 1.0, 1e-9);
+  EXPECT_EQ(t.delays_moderate[0].size(), 1u);
+  EXPECT_EQ(t.missed[0], 0);
+  // Steady faulty windows: t0 = 4.0 ... 9.0 -> 11 windows, error 0.02 each (severe class).
+  EXPECT_EQ(t.n_severe[0], 11);
+  EXPECT_NEAR(std::sqrt(t.sq_err_severe[0] / t.n_severe[0]), 0.02, 1e-12);
+  // Healthy windows: t0 = 0 ... 2.5 -> 6 windows with error 0.02 (nominal class); the window
+  // [3, 4] includes the sample at t = 4.0 where the fault is on, so it is neither.
+  EXPECT_EQ(t.n_nominal[0], 6);
+  // The bearing alarm at 2.0 s has no bearing fault: one false alarm over 10 s of bearing-free
+  // time; the winding alarm is not false.
+  EXPECT_EQ(t.false_alarms[kModeBearingWear], 1);
+  EXPECT_EQ(t.false_alarms[kModeWindingShort], 0);
+  EXPECT_NEAR(t.fault_free_seconds[1], 10.0, 0.02);
+  EXPECT_NEAR(t.healthy_seconds, 4.0, 0.02);
+  // Confusion: healthy windows (6): 5 predicted healthy, 1 bearing (the 1.0-2.0 window).
+  // Winding windows (11, truth active throughout): t0 = 4.0 (end 5.0) onwards all alarmed.
+  EXPECT_EQ(t.confusion[0][0], 5);
+  EXPECT_EQ(t.confusion[0][2], 1);
+  EXPECT_EQ(t.confusion[1][1], 11);
+  const auto j = EvaluationToJson(t, ev);
+  EXPECT_NEAR(j["isolation"]["accuracy_of_detected"].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(j["severity"]["winding_short"]["rmse_moderate_severe_pct_fs"].get<double>(), 2.0,
+              1e-9);
+}
+
+}  // namespace
+}  // namespace emaphm::diagnosis
