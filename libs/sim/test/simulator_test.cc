@@ -1,0 +1,258 @@
+// Simulator, integrators, profiles and fault envelopes against their definitions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "emaphm/core/yaml.h"
+#include "emaphm/sim/fault.h"
+#include "emaphm/sim/profile.h"
+#include "emaphm/sim/simulator.h"
+
+namespace emaphm::sim {
+namespace {
+
+// x'' = -w^2 x as (x, v); a discrete event counts its firings and samples x.
+class Oscillator final : public System {
+ public:
+  explicit Oscillator(double w, double sample_period) : w_(w) {
+    DeclareContinuousState("x");
+    DeclareContinuousState("v");
+    DeclareDiscreteStates(2);  // count, last sample
+    DeclarePeriodicEvent("sampler", sample_period);
+    DeclareOutput("x", "m", "position");
+    DeclareOutput("count", "1", "sampler firings");
+  }
+
+ private:
+  std::unique_ptr<Context> DoCreateContext() const override {
+    auto c = std::make_unique<Context>();
+    c->continuous_state() = {1.0, 0.0};
+    c->discrete_state() = {0.0, 0.0};
+    return c;
+  }
+  void DoCalcDerivatives(const Context&, double, const double* x, double* xd) const override {
+    xd[0] = x[1];
+    xd[1] = -w_ * w_ * x[0];
+  }
+  void DoApplyEvent(int, Context& c) const override {
+    c.discrete_state()[0] += 1.0;
+    c.discrete_state()[1] = c.continuous_state()[0];
+  }
+  void DoCalcOutputs(const Context& c, double* y) const override {
+    y[0] = c.continuous_state()[0];
+    y[1] = c.discrete_state()[0];
+  }
+  double w_;
+};
+
+double Rk4Error(double h) {
+  Oscillator osc(2.0 * 3.141592653589793, 0.1);
+  auto c = osc.CreateDefaultContext();
+  SimulatorOptions o;
+  o.duration = 1.0;
+  o.step = h;
+  o.log_period = 0.1;
+  Simulator sim(osc, *c, o);
+  EXPECT_TRUE(sim.Run().ok());
+  // Global error against the exact solution at t = 1: (x, v) = (cos w, -w sin w).
+  const double w = 2.0 * 3.141592653589793;
+  return std::hypot(c->continuous_state()[0] - std::cos(w), c->continuous_state()[1] + w * std::sin(w));
+}
+
+TEST(Rk4, FourthOrderConvergenceOnHarmonicOscillator) {
+  const double e1 = Rk4Error(1e-2), e2 = Rk4Error(5e-3);
+  EXPECT_LT(e1, 1e-4);
+  const double order = std::log2(e1 / e2);
+  EXPECT_NEAR(order, 4.0, 0.3);
+}
+
+TEST(Cvode, MatchesAnalyticSolution) {
+  Oscillator osc(3.0, 0.05);
+  auto c = osc.CreateDefaultContext();
+  SimulatorOptions o;
+  o.duration = 2.0;
+  o.step = 0.05;
+  o.log_period = 0.05;
+  o.integrator.kind = IntegratorKind::kCvode;
+  o.integrator.rtol = 1e-9;
+  o.integrator.atol = 1e-12;
+  Simulator sim(osc, *c, o);
+  ASSERT_TRUE(sim.Run().ok());
+  EXPECT_NEAR(c->continuous_state()[0], std::cos(6.0), 1e-6);
+  EXPECT_NEAR(c->continuous_state()[1], -3.0 * std::sin(6.0), 1e-5);
+}
+
+TEST(Simulator, EventsFireOnTheirGridAndLogIsSampled) {
+  Oscillator osc(1.0, 0.01);
+  auto c = osc.CreateDefaultContext();
+  SimulatorOptions o;
+  o.duration = 1.0;
+  o.step = 1e-3;
+  o.log_period = 0.1;
+  Simulator sim(osc, *c, o);
+  const auto s = sim.Run();
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s.steps, 1000);
+  EXPECT_EQ(s.derivative_evaluations, 4000);
+  // Sampler at t = 0, 0.01, ..., 1.0: 101 firings.
+  EXPECT_EQ(c->discrete_state()[0], 101.0);
+  ASSERT_EQ(sim.log().size(), 11u);
+  EXPECT_DOUBLE_EQ(sim.log().time()[10], 1.0);
+  EXPECT_EQ(sim.log().Get("count").values[5], 51.0);  // after the firing at t = 0.5
+  EXPECT_NEAR(sim.log().Get("x").values[5], std::cos(0.5), 1e-9);
+}
+
+class Blowup final : public System {
+ public:
+  Blowup() {
+    DeclareContinuousState("calm");
+    DeclareContinuousState("wild");
+    DeclareOutput("wild", "1", "");
+  }
+
+ private:
+  std::unique_ptr<Context> DoCreateContext() const override {
+    auto c = std::make_unique<Context>();
+    c->continuous_state() = {1.0, 1.0};
+    return c;
+  }
+  void DoCalcDerivatives(const Context&, double, const double* x, double* xd) const override {
+    xd[0] = 0.0;
+    xd[1] = 1e300 * x[1];  // overflows to Inf within the first step
+  }
+  void DoApplyEvent(int, Context&) const override {}
+  void DoCalcOutputs(const Context& c, double* y) const override { y[0] = c.continuous_state()[1]; }
+};
+
+TEST(Simulator, NonFiniteStateStopsWithNameAndTime) {
+  Blowup b;
+  auto c = b.CreateDefaultContext();
+  SimulatorOptions o;
+  o.duration = 1.0;
+  o.step = 0.1;
+  o.log_period = 0.1;
+  Simulator sim(b, *c, o);
+  const auto s = sim.Run();
+  EXPECT_EQ(s.termination, Termination::kNonFinite);
+  EXPECT_NE(s.message.find("state 'wild'"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("at t = 0.1 s"), std::string::npos) << s.message;
+  EXPECT_EQ(sim.log().size(), 1u);  // truncated at the stop
+}
+
+TEST(SimulatorOptions, RejectsOffGridValues) {
+  SimulatorOptions o;
+  o.step = 1e-4;
+  o.duration = 1.00005;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("multiple"), std::string::npos);
+}
+
+Profile P(const std::string& yaml) {
+  return ParseProfile(yaml::Node::LoadString(yaml, "p.yaml"), "");
+}
+
+TEST(Profile, ShapesMatchTheirDefinitions) {
+  const double pi = 3.141592653589793;
+  auto sine = P("{type: sine, offset: 1, amplitude: 2, frequency: 0.5, phase: 0.3, start: 1}");
+  EXPECT_DOUBLE_EQ(sine.Value(2.0), 1.0 + 2.0 * std::sin(pi + 0.3));
+  EXPECT_NEAR(sine.Rate(2.0), 2.0 * pi * std::cos(pi + 0.3), 1e-12);
+  auto step = P("{type: step, initial: 1, final: 4, time: 2}");
+  EXPECT_EQ(step.Value(1.999), 1.0);
+  EXPECT_EQ(step.Value(2.0), 4.0);
+  auto ramp = P("{type: ramp, initial: 0, final: 10, start: 1, end: 3}");
+  EXPECT_DOUBLE_EQ(ramp.Value(2.0), 5.0);
+  EXPECT_DOUBLE_EQ(ramp.Rate(2.0), 5.0);
+  auto rect = P("{type: rectangular, low: -1, high: 3, period: 2, duty: 0.25}");
+  EXPECT_EQ(rect.Value(0.4), 3.0);
+  EXPECT_EQ(rect.Value(0.6), -1.0);
+  EXPECT_EQ(rect.Value(2.1), 3.0);
+  auto chirp = P("{type: chirp, amplitude: 1, f0: 1, f1: 3, sweep_time: 2}");
+  // phi(tau) = 2 pi (f0 tau + (f1 - f0) tau^2 / (2 T)); at tau = 1: 2 pi * 1.5
+  EXPECT_NEAR(chirp.Value(1.0), std::sin(2.0 * pi * 1.5), 1e-12);
+  EXPECT_NEAR(chirp.Rate(1.0), 2.0 * pi * 2.0 * std::cos(2.0 * pi * 1.5), 1e-9);
+  auto table = P("{type: table, points: [[0, 0], [1, 2], [3, 0]]}");
+  EXPECT_DOUBLE_EQ(table.Value(0.5), 1.0);
+  EXPECT_DOUBLE_EQ(table.Value(2.0), 1.0);
+  EXPECT_DOUBLE_EQ(table.Rate(2.0), -1.0);
+  EXPECT_DOUBLE_EQ(table.Value(10.0), 0.0);
+  double lo = 0, hi = 0;
+  sine.Bounds(10.0, &lo, &hi);
+  EXPECT_EQ(lo, -1.0);
+  EXPECT_EQ(hi, 3.0);
+}
+
+TEST(Profile, BadInputNamesTheKey) {
+  try {
+    (void)P("{type: sine, amplitude: 1, frequency: -2}");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frequency"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)P("{type: step, initial: 1, final: 2, time: 1, slope: 3}"), InputError);
+}
+
+FaultEnvelope E(const std::string& yaml) {
+  return ParseFaultEnvelope(yaml::Node::LoadString(yaml, "e.yaml"));
+}
+
+TEST(FaultEnvelope, ShapesMatchTheirDefinitions) {
+  auto step = E("{shape: step, start: 1, end: 2}");
+  EXPECT_EQ(step.At(0.99), 0.0);
+  EXPECT_EQ(step.At(1.0), 1.0);
+  EXPECT_EQ(step.At(2.0), 0.0);
+  auto ramp = E("{shape: ramp, start: 1, full: 3}");
+  EXPECT_DOUBLE_EQ(ramp.At(2.0), 0.5);
+  EXPECT_EQ(ramp.At(100.0), 1.0);
+  auto inter = E("{shape: intermittent, start: 0, end: 10, period: 1, duty: 0.3}");
+  EXPECT_EQ(inter.At(2.2), 1.0);
+  EXPECT_EQ(inter.At(2.4), 0.0);
+  auto prog = E("{shape: progressive, start: 0, full: 4, exponent: 2}");
+  EXPECT_DOUBLE_EQ(prog.At(2.0), 0.25);
+  auto pw = E("{shape: piecewise, points: [[0, 0], [2, 1], [4, 0.5]]}");
+  EXPECT_DOUBLE_EQ(pw.At(1.0), 0.5);
+  EXPECT_DOUBLE_EQ(pw.At(3.0), 0.75);
+}
+
+TEST(SignalFaults, KindsActAsDefined) {
+  SignalFaults sf(2);
+  Fault gain{"s0", FaultKind::kGain, 0.5, true, E("{shape: step, start: 1}"), "", {}};
+  Fault bias{"s0", FaultKind::kBias, 2.0, true, E("{shape: ramp, start: 0, full: 2}"), "", {}};
+  Fault stuck{"s1", FaultKind::kStuck, 0.0, false, E("{shape: step, start: 1, end: 2}"), "", {}};
+  Fault drift{"s1", FaultKind::kDrift, 0.1, true, E("{shape: step, start: 3}"), "", {}};
+  sf.Add(0, gain);
+  sf.Add(0, bias);
+  sf.Add(1, stuck);
+  sf.Add(1, drift);
+  auto st = sf.MakeState(1);
+  EXPECT_DOUBLE_EQ(sf.Apply(0, 0.5, 10.0, st), 10.0 + 0.25 * 2.0);
+  EXPECT_DOUBLE_EQ(sf.Apply(0, 1.5, 10.0, st), 10.0 * 0.5 + 0.75 * 2.0);
+  EXPECT_DOUBLE_EQ(sf.Apply(1, 0.5, 7.0, st), 7.0);
+  EXPECT_DOUBLE_EQ(sf.Apply(1, 1.0, 8.0, st), 8.0);   // captured at onset
+  EXPECT_DOUBLE_EQ(sf.Apply(1, 1.5, 9.0, st), 8.0);   // held
+  EXPECT_DOUBLE_EQ(sf.Apply(1, 2.5, 9.0, st), 9.0);   // released
+  EXPECT_DOUBLE_EQ(sf.Apply(1, 5.0, 9.0, st), 9.0 + 0.1 * 2.0);
+  EXPECT_DOUBLE_EQ(gain.Truth(1.5), 0.5);
+  EXPECT_DOUBLE_EQ(drift.Truth(5.0), 0.2);
+}
+
+TEST(SignalFaults, NoiseIsSeededPerFault) {
+  SignalFaults sf(1);
+  sf.Add(0, Fault{"s", FaultKind::kNoise, 1.0, true, E("{shape: step, start: 0}"), "", {}});
+  auto a = sf.MakeState(7), b = sf.MakeState(7), c = sf.MakeState(8);
+  double sa = 0, sb = 0, sc = 0, sq = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double va = sf.Apply(0, 1.0, 0.0, a);
+    sa += va;
+    sq += va * va;
+    sb += sf.Apply(0, 1.0, 0.0, b);
+    sc += sf.Apply(0, 1.0, 0.0, c);
+  }
+  EXPECT_EQ(sa, sb);
+  EXPECT_NE(sa, sc);
+  EXPECT_NEAR(sq / 20000.0, 1.0, 0.05);  // unit variance
+}
+
+}  // namespace
+}  // namespace emaphm::sim
