@@ -106,9 +106,7 @@ int RunAnalyze(const AnalyzeArgs& a) {
     report.trade = AnalyzeTrade(m, topt);
   }
   // Only the analyses asked for are printed (criticality may have been computed as an input).
-  if (!wants("criticality")) {
-    if (a.format != "table" || !wants("coverage")) report.criticality.reset();
-  }
+  if (!wants("criticality")) report.criticality.reset();
   std::string text;
   if (a.format == "json") {
     text = ToJson(m, report).dump(2) + "\n";

@@ -141,6 +141,9 @@ CoverageResult AnalyzeCoverage(const CompiledModel& m, const CriticalityResult& 
     ++r.counts[area][static_cast<int>(c.condition)];
     r.mean_weighted += m.mode_weight[i] * c.coverage;
   }
+  r.levels = crit.levels;
+  r.risk = crit.risk;
+  r.cells = crit.cells;
   r.by_coverage.resize(m.num_modes);
   std::iota(r.by_coverage.begin(), r.by_coverage.end(), 0);
   std::stable_sort(r.by_coverage.begin(), r.by_coverage.end(), [&r](int32_t a, int32_t b) {

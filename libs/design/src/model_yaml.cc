@@ -513,17 +513,13 @@ Model LoadModelString(const std::string& text, const std::string& name, Problems
 }
 
 Model LoadModelFile(const std::string& path, Problems* problems) {
-  std::string text;
-  try {
-    Node probe = Node::LoadFile(path);  // reports I/O and syntax errors with positions
-    (void)probe;
-  } catch (const InputError& e) {
-    problems->errors.push_back(e);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    problems->errors.emplace_back(SourceMark{path, 0, 0}, "", "cannot open file");
     Model model;
     model.files.push_back(path);
     return model;
   }
-  std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   return LoadModelString(ss.str(), path, problems);

@@ -169,6 +169,15 @@ Json CoverageJson(const CompiledModel& m, const CoverageResult& c) {
                          {"alarm", c.counts[a][2]}};
   }
   j["counts"] = counts;
+  j["matrix"] = Json::array();
+  for (std::size_t s = 0; s < c.cells.size(); ++s) {
+    for (std::size_t l = 0; l < c.levels.size(); ++l) {
+      j["matrix"].push_back({{"severity", s + 1},
+                             {"level", c.levels[l].name},
+                             {"region", ToString(c.risk[s][l])},
+                             {"modes", Ids(m, c.cells[s][l])}});
+    }
+  }
   j["modes"] = Json::array();
   for (int32_t i : c.by_coverage) {
     const ModeCoverage& x = c.modes[i];

@@ -253,8 +253,7 @@ void DiagnosabilityTable(const CompiledModel& m, const DiagnosabilityResult& d, 
                           [&](std::size_t k) { return m.node_id(d.undetected[k]); }));
 }
 
-void CoverageTable(const CompiledModel& m, const CriticalityResult* crit, const CoverageResult& c,
-                   std::string& o) {
+void CoverageTable(const CompiledModel& m, const CoverageResult& c, std::string& o) {
   o += fmt::format("PROGNOSTIC COVERAGE  (rate-weighted mean {:.3f})\n\n", c.mean_weighted);
   static const char* kAreas[] = {"sc", "fc", "-"};
   static const CoverageCondition kConds[] = {CoverageCondition::kAlarm,
@@ -290,10 +289,12 @@ void CoverageTable(const CompiledModel& m, const CriticalityResult* crit, const 
   if (c.by_coverage.size() > 60) {
     o += fmt::format("  ... ({} more)\n", c.by_coverage.size() - 60);
   }
-  if (crit) {
-    o += "\n3. Criticality matrix with the failure modes in each cell:\n";
-    o += CriticalityGrid(*crit, &m);
-  }
+  o += "\n3. Criticality matrix with the failure modes in each cell:\n";
+  CriticalityResult grid;
+  grid.levels = c.levels;
+  grid.risk = c.risk;
+  grid.cells = c.cells;
+  o += CriticalityGrid(grid, &m);
   o += "\n";
 }
 
@@ -343,7 +344,7 @@ std::string RenderTable(const CompiledModel& m, const DesignReport& r) {
     }
   }
   if (r.diagnosability) DiagnosabilityTable(m, *r.diagnosability, o);
-  if (r.coverage) CoverageTable(m, r.criticality ? &*r.criticality : nullptr, *r.coverage, o);
+  if (r.coverage) CoverageTable(m, *r.coverage, o);
   if (r.trade) TradeTable(m, *r.trade, o);
   return o;
 }

@@ -228,6 +228,10 @@ struct CoverageResult {
   /// counts[area][condition], areas in order sc, fc, -.
   std::array<std::array<int32_t, 3>, 3> counts{};
   double mean_weighted = 0.0;  ///< sum w_m coverage_m
+  /// The criticality matrix the classification used (third view): levels, regions, cells.
+  std::vector<OccurrenceLevel> levels;
+  std::vector<std::vector<RiskRegion>> risk;
+  std::vector<std::vector<std::vector<int32_t>>> cells;
 };
 
 /// Uses the criticality result for each mode's risk region (alarm only in medium/high).
