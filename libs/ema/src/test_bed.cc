@@ -713,7 +713,7 @@ void TestBed::Commutate(BedContext& c) const {
     return;
   }
   const double theta_e = c.derived[0].pole_pairs * d.motor_angle;
-  const double w = WrapAngle(theta_e + units::kPi / 6.0);
+  const double w = WrapAngle(theta_e - units::kPi / 6.0);
   // Sector s covers theta_e in [pi/6 + s pi/3, pi/6 + (s+1) pi/3).
   int sector = static_cast<int>(w / (units::kPi / 3.0));
   sector = std::clamp(sector, 0, 5);
