@@ -6,7 +6,7 @@ configuration: test-bed
 duration: 30
 seed: 6
 logging: {rate: 1000}
-parameters: {test.ram.initial_position: 0.02, load.ram.initial_position: 0.08}
+parameters: {test.ram.initial_position: 0.03, load.ram.initial_position: 0.07}
 profiles:
   position: {type: sine, offset: 0.05, amplitude: 0.02, frequency: 0.5, phase: -1.5707963267948966}
   load: {type: constant, value: 2000}

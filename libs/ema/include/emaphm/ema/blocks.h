@@ -257,9 +257,12 @@ inline void ThermalDerivatives(const ThermalParams& p, double heat, double t_w, 
   *dt_s = (q_ws - q_out) / p.surface_capacitance;
 }
 
-/// Sensor reading: y = q(x + sigma n) with q(u) = resolution * round(u / resolution).
+/// Sensor reading: y = q(x + sigma n) with q(u) = resolution * round(u / resolution), rounding
+/// half away from zero (counts beyond +-9.2e18 are not representable and not expected).
 inline double Quantize(double u, double resolution) {
-  return resolution > 0.0 ? resolution * std::nearbyint(u / resolution) : u;
+  if (!(resolution > 0.0)) return u;
+  const double c = u / resolution;
+  return resolution * static_cast<double>(static_cast<long long>(c + (c >= 0.0 ? 0.5 : -0.5)));
 }
 
 }  // namespace emaphm::ema
