@@ -1,5 +1,7 @@
 // `emaphm design analyze|graph|check|synth`: PHM design model (FMECA extended for PHM).
 // Parses options, calls libs/design, prints. Definitions: docs/design-model.md.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -7,8 +9,6 @@
 #include <string>
 #include <tuple>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "commands.h"
 #include "emaphm/core/atomic_file.h"
@@ -63,8 +63,8 @@ int RunAnalyze(const AnalyzeArgs& a) {
   CriticalityOptions copt = CriticalityOptions::FromModel(s);
   if (a.operating_time_h > 0) copt.operating_time_h = a.operating_time_h;
   CheckOption(copt.IsValid(&error), error, "analysis.criticality");
-  const bool need_crit = wants("criticality") || wants("coverage") ||
-                         (wants("reachability") && a.targets.empty());
+  const bool need_crit =
+      wants("criticality") || wants("coverage") || (wants("reachability") && a.targets.empty());
   if (need_crit) report.criticality = AnalyzeCriticality(m, copt);
   if (wants("reliability")) {
     ModelSettings rs = s;
@@ -148,15 +148,16 @@ int RunCheck(const std::string& path, bool quiet_warnings) {
     for (const InputError& w : problems.warnings) std::fprintf(stderr, "warning: %s\n", w.what());
   }
   if (!problems.ok()) {
-    std::fprintf(stderr, "%s: %zu error(s), %zu warning(s)\n", path.c_str(),
-                 problems.errors.size(), problems.warnings.size());
+    std::fprintf(stderr, "%s: %zu error(s), %zu warning(s)\n", path.c_str(), problems.errors.size(),
+                 problems.warnings.size());
     return 2;
   }
-  std::printf("%s: ok: %d blocks, %zu connections, %d failure modes, %d symptoms, %d effects, "
-              "%d sensors, %d algorithms, %d maintenance tasks, %zu causal links; %zu warning(s)\n",
-              path.c_str(), m.num_blocks(), m.model.connections.size(), m.num_modes,
-              m.num_symptoms, m.num_effects, m.num_sensors, m.num_algorithms, m.num_tasks,
-              m.causal_out.cols.size(), problems.warnings.size());
+  std::printf(
+      "%s: ok: %d blocks, %zu connections, %d failure modes, %d symptoms, %d effects, "
+      "%d sensors, %d algorithms, %d maintenance tasks, %zu causal links; %zu warning(s)\n",
+      path.c_str(), m.num_blocks(), m.model.connections.size(), m.num_modes, m.num_symptoms,
+      m.num_effects, m.num_sensors, m.num_algorithms, m.num_tasks, m.causal_out.cols.size(),
+      problems.warnings.size());
   return 0;
 }
 
@@ -185,8 +186,9 @@ void RegisterDesign(CLI::App& app, int& exit_code) {
   analyze->add_option("-t,--target", aa->targets,
                       "Reachability target id (block, failure mode, symptom, effect); "
                       "repeatable. Default: every high-risk failure mode");
-  analyze->add_option("--operating-time", aa->operating_time_h,
-                      "Operating time t [h] for Cm (overrides the model)")
+  analyze
+      ->add_option("--operating-time", aa->operating_time_h,
+                   "Operating time t [h] for Cm (overrides the model)")
       ->check(CLI::PositiveNumber);
   analyze->add_option("--horizon", aa->horizon_h, "Reliability time horizon [h]")
       ->check(CLI::PositiveNumber);
@@ -196,8 +198,9 @@ void RegisterDesign(CLI::App& app, int& exit_code) {
       ->check(CLI::PositiveNumber);
   analyze->add_option("--budget-cost", aa->budget_cost, "Trade-study cost budget (0 = none)")
       ->check(CLI::NonNegativeNumber);
-  analyze->add_option("--budget-weight", aa->budget_weight_kg,
-                      "Trade-study weight budget [kg] (0 = none)")
+  analyze
+      ->add_option("--budget-weight", aa->budget_weight_kg,
+                   "Trade-study weight budget [kg] (0 = none)")
       ->check(CLI::NonNegativeNumber);
   analyze->add_option("--method", aa->method, "Trade-study search: auto, greedy, exact")
       ->check(CLI::IsMember({"auto", "greedy", "exact"}));
@@ -233,9 +236,8 @@ void RegisterDesign(CLI::App& app, int& exit_code) {
       "check", "Validate a model: lists every problem found (file:line:column), exit 2 if any");
   check->add_option("model", *check_model, "Design model YAML file")->required();
   check->add_flag("--no-warnings", *check_quiet, "Do not print warnings");
-  check->callback([check_model, check_quiet, &exit_code] {
-    exit_code = RunCheck(*check_model, *check_quiet);
-  });
+  check->callback(
+      [check_model, check_quiet, &exit_code] { exit_code = RunCheck(*check_model, *check_quiet); });
 
   // synth
   struct SynthArgs {
@@ -261,8 +263,7 @@ void RegisterDesign(CLI::App& app, int& exit_code) {
     so.failure_modes = sa->failure_modes;
     so.blocks = sa->blocks > 0 ? sa->blocks : std::max(2, sa->failure_modes / 5);
     so.sensors = sa->sensors >= 0 ? sa->sensors : std::max(1, sa->failure_modes * 3 / 100);
-    so.algorithms =
-        sa->algorithms >= 0 ? sa->algorithms : std::max(1, sa->failure_modes * 2 / 100);
+    so.algorithms = sa->algorithms >= 0 ? sa->algorithms : std::max(1, sa->failure_modes * 2 / 100);
     so.causal_links = sa->links > 0 ? sa->links : int64_t{5} * sa->failure_modes;
     so.seed = sa->seed;
     std::string error;

@@ -1,12 +1,12 @@
 // Compile(): resolve ids, check the model, build the CSR graphs.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <tuple>
 #include <unordered_map>
 #include <unordered_set>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/yaml.h"
 #include "emaphm/design/compiled_model.h"
@@ -53,13 +53,20 @@ enum class Kind { kBlock, kMode, kSymptom, kEffect, kSensor, kAlgorithm, kTask }
 
 const char* KindName(Kind k) {
   switch (k) {
-    case Kind::kBlock: return "block";
-    case Kind::kMode: return "failure_mode";
-    case Kind::kSymptom: return "symptom";
-    case Kind::kEffect: return "effect";
-    case Kind::kSensor: return "sensor";
-    case Kind::kAlgorithm: return "algorithm";
-    case Kind::kTask: return "maintenance";
+    case Kind::kBlock:
+      return "block";
+    case Kind::kMode:
+      return "failure_mode";
+    case Kind::kSymptom:
+      return "symptom";
+    case Kind::kEffect:
+      return "effect";
+    case Kind::kSensor:
+      return "sensor";
+    case Kind::kAlgorithm:
+      return "algorithm";
+    case Kind::kTask:
+      return "maintenance";
   }
   return "?";
 }
@@ -88,11 +95,10 @@ class Compiler {
     SortById(&m.sensors);
     SortById(&m.algorithms);
     SortById(&m.maintenance);
-    std::stable_sort(m.connections.begin(), m.connections.end(),
-                     [](const Connection& a, const Connection& b) {
-                       return std::tie(a.from.id, a.to.id, a.type) <
-                              std::tie(b.from.id, b.to.id, b.type);
-                     });
+    std::stable_sort(
+        m.connections.begin(), m.connections.end(), [](const Connection& a, const Connection& b) {
+          return std::tie(a.from.id, a.to.id, a.type) < std::tie(b.from.id, b.to.id, b.type);
+        });
     cm_->num_modes = static_cast<int32_t>(m.failure_modes.size());
     cm_->num_symptoms = static_cast<int32_t>(m.symptoms.size());
     cm_->num_effects = static_cast<int32_t>(m.effects.size());
@@ -124,9 +130,8 @@ class Compiler {
       auto [it, inserted] = ids_.emplace(e.id, Entry{kind, static_cast<int32_t>(i), e.mark});
       if (!inserted) {
         p_->errors.emplace_back(e.mark, e.key + ".id",
-                                fmt::format("duplicate id '{}' (already defined as {} at {})",
-                                            e.id, KindName(it->second.kind),
-                                            it->second.mark.ToString()));
+                                fmt::format("duplicate id '{}' (already defined as {} at {})", e.id,
+                                            KindName(it->second.kind), it->second.mark.ToString()));
       }
     }
   }
@@ -136,6 +141,10 @@ class Compiler {
                                    const char* what) {
     auto it = ids_.find(ref.id);
     if (it == ids_.end()) {
+      const auto& invalid = cm_->model.invalid_ids;
+      if (std::find(invalid.begin(), invalid.end(), ref.id) != invalid.end()) {
+        return {Kind::kBlock, -1};  // its definition was already reported as bad
+      }
       std::vector<std::string> candidates;
       for (const auto& [id, entry] : ids_) {
         if (std::find(kinds.begin(), kinds.end(), entry.kind) != kinds.end()) {
@@ -152,9 +161,9 @@ class Compiler {
       return {Kind::kBlock, -1};
     }
     if (std::find(kinds.begin(), kinds.end(), it->second.kind) == kinds.end()) {
-      p_->errors.emplace_back(ref.mark, ref.key,
-                              fmt::format("'{}' is a {}, expected a {}", ref.id,
-                                          KindName(it->second.kind), what));
+      p_->errors.emplace_back(
+          ref.mark, ref.key,
+          fmt::format("'{}' is a {}, expected a {}", ref.id, KindName(it->second.kind), what));
       return {Kind::kBlock, -1};
     }
     return {it->second.kind, it->second.index};
@@ -163,10 +172,14 @@ class Compiler {
   int32_t EventNode(std::pair<Kind, int32_t> r) const {
     if (r.second < 0) return -1;
     switch (r.first) {
-      case Kind::kMode: return r.second;
-      case Kind::kSymptom: return cm_->symptom_node(r.second);
-      case Kind::kEffect: return cm_->effect_node(r.second);
-      default: return -1;
+      case Kind::kMode:
+        return r.second;
+      case Kind::kSymptom:
+        return cm_->symptom_node(r.second);
+      case Kind::kEffect:
+        return cm_->effect_node(r.second);
+      default:
+        return -1;
     }
   }
 
@@ -195,10 +208,9 @@ class Compiler {
         for (auto it = start; it != walk.end(); ++it) names.push_back(m.blocks[*it].id);
         names.push_back(m.blocks[x].id);
         const Block& bx = m.blocks[x];
-        p_->errors.emplace_back(bx.parent ? bx.parent->mark : bx.mark,
-                                bx.parent ? bx.parent->key : bx.key,
-                                fmt::format("cycle in the block hierarchy: {}",
-                                            fmt::join(names, " -> parent ")));
+        p_->errors.emplace_back(
+            bx.parent ? bx.parent->mark : bx.mark, bx.parent ? bx.parent->key : bx.key,
+            fmt::format("cycle in the block hierarchy: {}", fmt::join(names, " -> parent ")));
         for (auto it = start; it != walk.end(); ++it) cm_->block_parent[*it] = -1;
       }
       for (int32_t w : walk) state[w] = 2;
@@ -465,9 +477,9 @@ class Compiler {
         if (s >= 0) alg_sensors.emplace_back(a, s);
       }
       if (alg.detects.empty() && alg.sensors.empty()) {
-        p_->errors.emplace_back(alg.mark, alg.key + ".detects",
-                                fmt::format("algorithm '{}' has neither sensors nor detects",
-                                            alg.id));
+        p_->errors.emplace_back(
+            alg.mark, alg.key + ".detects",
+            fmt::format("algorithm '{}' has neither sensors nor detects", alg.id));
       }
       if (alg.detects.empty()) {
         for (const Ref& r : alg.sensors) {
@@ -513,8 +525,7 @@ class Compiler {
   void CheckSettings() {
     const ModelSettings& s = cm_->model.settings;
     if (!s.risk.empty() && !s.levels.empty() && s.risk[0].size() != s.levels.size()) {
-      p_->errors.emplace_back(SourceMark{cm_->model.files.empty() ? "" : cm_->model.files[0], 0,
-                                         0},
+      p_->errors.emplace_back(SourceMark{cm_->model.files.empty() ? "" : cm_->model.files[0], 0, 0},
                               "analysis.criticality.risk_matrix",
                               fmt::format("the risk matrix has {} columns but {} occurrence "
                                           "levels are defined",

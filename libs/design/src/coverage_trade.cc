@@ -1,11 +1,11 @@
 // Prognostic coverage and the sensor/algorithm trade study.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
-
-#include <fmt/format.h>
 
 #include "emaphm/design/analyses.h"
 
@@ -13,18 +13,24 @@ namespace emaphm::design {
 
 const char* ToString(CoverageCondition c) {
   switch (c) {
-    case CoverageCondition::kOk: return "ok";
-    case CoverageCondition::kWarning: return "warning";
-    case CoverageCondition::kAlarm: return "alarm";
+    case CoverageCondition::kOk:
+      return "ok";
+    case CoverageCondition::kWarning:
+      return "warning";
+    case CoverageCondition::kAlarm:
+      return "alarm";
   }
   return "?";
 }
 
 const char* ToString(TradeMethod m) {
   switch (m) {
-    case TradeMethod::kAuto: return "auto";
-    case TradeMethod::kGreedy: return "greedy";
-    case TradeMethod::kExact: return "exact";
+    case TradeMethod::kAuto:
+      return "auto";
+    case TradeMethod::kGreedy:
+      return "greedy";
+    case TradeMethod::kExact:
+      return "exact";
   }
   return "?";
 }
@@ -223,7 +229,8 @@ class Evaluator {
       double miss = 1.0;
       const uint64_t* c = cov_.row(i);
       for (int32_t w = 0; w < words; ++w) {
-        for (uint64_t x = c[w] & prog[w]; x; x &= x - 1) miss *= 1.0 - e_[w * 64 + std::countr_zero(x)];
+        for (uint64_t x = c[w] & prog[w]; x; x &= x - 1)
+          miss *= 1.0 - e_[w * 64 + std::countr_zero(x)];
       }
       p.coverage += m_.mode_weight[i] * (1.0 - miss);
     }
@@ -421,9 +428,9 @@ class Greedy {
     }
     // The incremental bookkeeping must agree with a full evaluation of the final set.
     const TradePoint check = ev_->Evaluate(fitted);
-    EMAPHM_CHECK(std::abs(check.objective - current.objective) < 1e-9 &&
-                     check.selected == current.selected,
-                 "greedy incremental objective disagrees with the full evaluation");
+    EMAPHM_CHECK(
+        std::abs(check.objective - current.objective) < 1e-9 && check.selected == current.selected,
+        "greedy incremental objective disagrees with the full evaluation");
     r.best = check;
     r.greedy_path.back() = check;
     return r;
@@ -455,8 +462,8 @@ class Greedy {
     NewTests(fitted, *move, &move_tests_);
     *gain = Gain(move_tests_);
     // Free moves first (largest gain), then the best gain per unit cost.
-    *ratio = cost > 0 ? *gain / cost
-                      : (*gain > 1e-12 ? std::numeric_limits<double>::infinity() : 0.0);
+    *ratio =
+        cost > 0 ? *gain / cost : (*gain > 1e-12 ? std::numeric_limits<double>::infinity() : 0.0);
     return true;
   }
 
@@ -718,9 +725,10 @@ TradeResult AnalyzeTrade(const CompiledModel& m, const TradeOptions& options) {
                  : TradeMethod::kGreedy;
   }
   if (method == TradeMethod::kExact && candidates.size() > 24) {
-    throw InputError(fmt::format("the exact trade study enumerates 2^n sets; {} candidates is "
-                                 "too many (at most 24): use the greedy method",
-                                 candidates.size()));
+    throw InputError(
+        fmt::format("the exact trade study enumerates 2^n sets; {} candidates is "
+                    "too many (at most 24): use the greedy method",
+                    candidates.size()));
   }
   TradeResult r;
   r.method = method;

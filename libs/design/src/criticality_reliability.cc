@@ -1,9 +1,9 @@
 // Criticality, reliability and reachability analyses.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "emaphm/design/analyses.h"
 
@@ -296,9 +296,15 @@ void Attach(const CompiledModel& m, const std::vector<int32_t>& nodes, ReachSet*
   for (int32_t v : nodes) {
     if (include_nodes) {
       switch (m.kind(v)) {
-        case NodeKind::kFailureMode: set->modes.push_back(v); break;
-        case NodeKind::kSymptom: set->symptoms.push_back(v - m.num_modes); break;
-        case NodeKind::kEffect: set->effects.push_back(v - m.num_modes - m.num_symptoms); break;
+        case NodeKind::kFailureMode:
+          set->modes.push_back(v);
+          break;
+        case NodeKind::kSymptom:
+          set->symptoms.push_back(v - m.num_modes);
+          break;
+        case NodeKind::kEffect:
+          set->effects.push_back(v - m.num_modes - m.num_symptoms);
+          break;
       }
     }
     const int32_t b = m.event_block[v];
@@ -347,9 +353,9 @@ ReachabilityResult AnalyzeReachability(const CompiledModel& model,
   r.target = options.target;
   int32_t index = -1;
   if (!model.Find(options.target, &r.target_kind, &index)) {
-    throw InputError(SourceMark{}, "--target",
-                     fmt::format("no block, failure mode, symptom or effect '{}' in the model",
-                                 options.target));
+    throw InputError(
+        SourceMark{}, "--target",
+        fmt::format("no block, failure mode, symptom or effect '{}' in the model", options.target));
   }
   std::vector<int32_t> seeds;
   if (r.target_kind == "failure_mode") {

@@ -1,12 +1,12 @@
 // Signatures (bitset dynamic programming over the condensed causal graph) and the
 // diagnosability analysis (ambiguity groups by hashing signatures, isolation fractions, split
 // suggestions).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <unordered_map>
-
-#include <fmt/format.h>
 
 #include "emaphm/design/analyses.h"
 
@@ -228,7 +228,8 @@ DiagnosabilityResult AnalyzeDiagnosability(const CompiledModel& m,
     double miss = 1.0;
     const uint64_t* s = row(i);
     for (int32_t ww = 0; ww < words; ++ww) {
-      for (uint64_t x = s[ww]; x; x &= x - 1) miss *= 1.0 - m.test_pd[ww * 64 + std::countr_zero(x)];
+      for (uint64_t x = s[ww]; x; x &= x - 1)
+        miss *= 1.0 - m.test_pd[ww * 64 + std::countr_zero(x)];
     }
     expected_w += w * (1.0 - miss);
     const std::size_t size = r.groups[g].modes.size();
@@ -266,9 +267,12 @@ DiagnosabilityResult AnalyzeDiagnosability(const CompiledModel& m,
     int32_t stamp = 0;
     auto kind_rank = [&m](int32_t v) {
       switch (m.kind(v)) {
-        case NodeKind::kSymptom: return 0;
-        case NodeKind::kEffect: return 1;
-        case NodeKind::kFailureMode: return 2;
+        case NodeKind::kSymptom:
+          return 0;
+        case NodeKind::kEffect:
+          return 1;
+        case NodeKind::kFailureMode:
+          return 2;
       }
       return 3;
     };
@@ -302,7 +306,8 @@ DiagnosabilityResult AnalyzeDiagnosability(const CompiledModel& m,
         const int32_t split = std::min(c, k - c);
         if (split <= 0) continue;
         if (best < 0 || split > best_split ||
-            (split == best_split && std::pair(kind_rank(v), v) < std::pair(kind_rank(best), best))) {
+            (split == best_split &&
+             std::pair(kind_rank(v), v) < std::pair(kind_rank(best), best))) {
           best = v;
           best_split = split;
         }

@@ -1,14 +1,14 @@
 // Reading the design model from YAML (with includes) and writing it back.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/yaml.h"
 #include "emaphm/design/model.h"
@@ -17,38 +17,52 @@ namespace emaphm::design {
 
 const char* ToString(ConnectionType type) {
   switch (type) {
-    case ConnectionType::kMechanical: return "mechanical";
-    case ConnectionType::kElectrical: return "electrical";
-    case ConnectionType::kFluid: return "fluid";
-    case ConnectionType::kSignal: return "signal";
-    case ConnectionType::kThermal: return "thermal";
+    case ConnectionType::kMechanical:
+      return "mechanical";
+    case ConnectionType::kElectrical:
+      return "electrical";
+    case ConnectionType::kFluid:
+      return "fluid";
+    case ConnectionType::kSignal:
+      return "signal";
+    case ConnectionType::kThermal:
+      return "thermal";
   }
   return "?";
 }
 
 const char* ToString(EffectLevel level) {
   switch (level) {
-    case EffectLevel::kLocal: return "local";
-    case EffectLevel::kNextHigher: return "next_higher";
-    case EffectLevel::kEnd: return "end";
+    case EffectLevel::kLocal:
+      return "local";
+    case EffectLevel::kNextHigher:
+      return "next_higher";
+    case EffectLevel::kEnd:
+      return "end";
   }
   return "?";
 }
 
 const char* ToString(AlgorithmType type) {
   switch (type) {
-    case AlgorithmType::kBit: return "bit";
-    case AlgorithmType::kDiagnostic: return "diagnostic";
-    case AlgorithmType::kPrognostic: return "prognostic";
+    case AlgorithmType::kBit:
+      return "bit";
+    case AlgorithmType::kDiagnostic:
+      return "diagnostic";
+    case AlgorithmType::kPrognostic:
+      return "prognostic";
   }
   return "?";
 }
 
 const char* ToString(RiskRegion region) {
   switch (region) {
-    case RiskRegion::kLow: return "low";
-    case RiskRegion::kMedium: return "medium";
-    case RiskRegion::kHigh: return "high";
+    case RiskRegion::kLow:
+      return "low";
+    case RiskRegion::kMedium:
+      return "medium";
+    case RiskRegion::kHigh:
+      return "high";
   }
   return "?";
 }
@@ -93,8 +107,8 @@ double Probability(const Node& map, std::string_view key, double def, bool allow
   if (!c) return def;
   const double v = c->As<double>();
   if (!(v <= 1.0) || !(allow_zero ? v >= 0.0 : v > 0.0)) {
-    throw c->Error(fmt::format("must be a probability in {}0, 1], got {}", allow_zero ? "[" : "(",
-                               v));
+    throw c->Error(
+        fmt::format("must be a probability in {}0, 1], got {}", allow_zero ? "[" : "(", v));
   }
   return v;
 }
@@ -119,8 +133,8 @@ E ParseEnum(const Node& n, const std::vector<std::pair<std::string, E>>& table) 
     if (name == s) return value;
     names.push_back(name);
   }
-  std::string msg = fmt::format("unknown value '{}' (expected one of: {})", s,
-                                fmt::join(names, ", "));
+  std::string msg =
+      fmt::format("unknown value '{}' (expected one of: {})", s, fmt::join(names, ", "));
   const std::string near = yaml::ClosestMatch(s, names);
   if (!near.empty()) msg += fmt::format("; did you mean '{}'?", near);
   throw n.Error(msg);
@@ -168,8 +182,8 @@ FailureMode ParseFailureMode(const Node& n) {
     const Node s = n.Child("severity");
     m.severity = s.As<int>();
     if (m.severity < 1 || m.severity > 4) {
-      throw s.Error(fmt::format("severity must be 1 (catastrophic) .. 4 (minor), got {}",
-                                m.severity));
+      throw s.Error(
+          fmt::format("severity must be 1 (catastrophic) .. 4 (minor), got {}", m.severity));
     }
   }
   const bool has_rate = n.Has("rate");
@@ -202,8 +216,8 @@ FailureMode ParseFailureMode(const Node& n) {
     link.target = s->Require<std::string>("target");
     link.kind = s->Require<std::string>("kind");
     // The simulator's fault kinds (libs/sim FaultKind).
-    static const std::vector<std::string> kinds = {"gain", "bias", "offset", "stuck", "drift",
-                                                   "noise"};
+    static const std::vector<std::string> kinds = {"gain",  "bias",  "offset",
+                                                   "stuck", "drift", "noise"};
     if (std::find(kinds.begin(), kinds.end(), link.kind) == kinds.end()) {
       std::string msg = fmt::format("unknown fault kind '{}' (expected one of: {})", link.kind,
                                     fmt::join(kinds, ", "));
@@ -250,8 +264,8 @@ Event ParseEvent(const Node& n, bool effect) {
 }
 
 Sensor ParseSensor(const Node& n) {
-  n.CheckKeys({"id", "name", "block", "observes", "cost", "weight_kg", "rate", "baseline",
-               "description"});
+  n.CheckKeys(
+      {"id", "name", "block", "observes", "cost", "weight_kg", "rate", "baseline", "description"});
   Sensor s;
   s.id = Id(n);
   s.name = n.Get<std::string>("name", s.id);
@@ -308,9 +322,8 @@ MaintenanceTask ParseTask(const Node& n) {
 }
 
 RiskRegion ParseRegion(const Node& n) {
-  return ParseEnum<RiskRegion>(n, {{"low", RiskRegion::kLow},
-                                   {"medium", RiskRegion::kMedium},
-                                   {"high", RiskRegion::kHigh}});
+  return ParseEnum<RiskRegion>(
+      n, {{"low", RiskRegion::kLow}, {"medium", RiskRegion::kMedium}, {"high", RiskRegion::kHigh}});
 }
 
 void ParseSettings(const Node& n, ModelSettings* s) {
@@ -322,9 +335,9 @@ void ParseSettings(const Node& n, ModelSettings* s) {
     if (auto o = c->Optional("occurrence")) {
       o->CheckKeys({"method", "levels"});
       if (auto m = o->Optional("method")) {
-        s->occurrence_method = ParseEnum<OccurrenceMethod>(
-            *m, {{"rate_limits", OccurrenceMethod::kRateLimits},
-                 {"mil1629a", OccurrenceMethod::kMil1629a}});
+        s->occurrence_method =
+            ParseEnum<OccurrenceMethod>(*m, {{"rate_limits", OccurrenceMethod::kRateLimits},
+                                             {"mil1629a", OccurrenceMethod::kMil1629a}});
       }
       if (auto lv = o->Optional("levels")) {
         double previous = INFINITY;
@@ -398,7 +411,7 @@ void ParseSettings(const Node& n, ModelSettings* s) {
 
 template <typename T, typename F>
 void ParseList(const Node& root, std::string_view key, std::vector<T>* out, Problems* problems,
-               F parse) {
+               std::vector<std::string>* invalid_ids, F parse) {
   auto list = root.Optional(key);
   if (!list || list->IsNull()) return;
   if (!list->IsSequence()) {
@@ -410,6 +423,10 @@ void ParseList(const Node& root, std::string_view key, std::vector<T>* out, Prob
       out->push_back(parse(item));
     } catch (const InputError& e) {
       problems->errors.push_back(e);
+      const YAML::Node& raw = item.raw();
+      if (raw.IsMap() && raw["id"] && raw["id"].IsScalar()) {
+        invalid_ids->push_back(raw["id"].Scalar());
+      }
     }
   }
 }
@@ -442,16 +459,17 @@ void LoadInto(const Node& root, const std::string& base_dir, Model* model, Probl
   } catch (const InputError& e) {
     problems->errors.push_back(e);
   }
-  ParseList(root, "blocks", &model->blocks, problems, ParseBlock);
-  ParseList(root, "connections", &model->connections, problems, ParseConnection);
-  ParseList(root, "failure_modes", &model->failure_modes, problems, ParseFailureMode);
-  ParseList(root, "symptoms", &model->symptoms, problems,
+  std::vector<std::string>* bad = &model->invalid_ids;
+  ParseList(root, "blocks", &model->blocks, problems, bad, ParseBlock);
+  ParseList(root, "connections", &model->connections, problems, bad, ParseConnection);
+  ParseList(root, "failure_modes", &model->failure_modes, problems, bad, ParseFailureMode);
+  ParseList(root, "symptoms", &model->symptoms, problems, bad,
             [](const Node& n) { return ParseEvent(n, false); });
-  ParseList(root, "effects", &model->effects, problems,
+  ParseList(root, "effects", &model->effects, problems, bad,
             [](const Node& n) { return ParseEvent(n, true); });
-  ParseList(root, "sensors", &model->sensors, problems, ParseSensor);
-  ParseList(root, "algorithms", &model->algorithms, problems, ParseAlgorithm);
-  ParseList(root, "maintenance", &model->maintenance, problems, ParseTask);
+  ParseList(root, "sensors", &model->sensors, problems, bad, ParseSensor);
+  ParseList(root, "algorithms", &model->algorithms, problems, bad, ParseAlgorithm);
+  ParseList(root, "maintenance", &model->maintenance, problems, bad, ParseTask);
 
   std::vector<Node> includes;
   try {
@@ -476,8 +494,8 @@ void LoadInto(const Node& root, const std::string& base_dir, Model* model, Probl
       if (std::find(stack->begin(), stack->end(), canon) != stack->end()) {
         throw inc.Error(fmt::format("include cycle: '{}' is already being read", full.string()));
       }
-      if (!fs::exists(full)) throw inc.Error(fmt::format("included file '{}' not found",
-                                                         full.string()));
+      if (!fs::exists(full))
+        throw inc.Error(fmt::format("included file '{}' not found", full.string()));
       const Node child = Node::LoadFile(full.string());
       model->files.push_back(full.string());
       stack->push_back(canon);
@@ -557,8 +575,7 @@ std::string IdList(const std::vector<Ref>& refs) {
 std::string ModelToYaml(const Model& m) {
   std::string o;
   o.reserve(256 * (m.failure_modes.size() + m.blocks.size() + 16));
-  o += fmt::format("model:\n  name: {}\n  description: {}\n", Quote(m.name),
-                   Quote(m.description));
+  o += fmt::format("model:\n  name: {}\n  description: {}\n", Quote(m.name), Quote(m.description));
   o += "blocks:\n";
   for (const Block& b : m.blocks) {
     o += fmt::format("  - {{id: {}, name: {}", b.id, Quote(b.name));

@@ -1,7 +1,7 @@
 // JSON and CSV rendering of design analyses (schema: docs/design-model.md).
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 
 #include "emaphm/design/report.h"
 
@@ -92,9 +92,8 @@ Json ReliabilityJson(const CompiledModel& m, const ReliabilityResult& r) {
   for (int32_t i = 0; i < m.num_modes; ++i) {
     std::vector<double> v(r.mode_reliability.begin() + static_cast<std::ptrdiff_t>(i * nt),
                           r.mode_reliability.begin() + static_cast<std::ptrdiff_t>((i + 1) * nt));
-    j["modes"].push_back({{"id", m.node_id(i)},
-                          {"block", BlockId(m, m.mode_block[i])},
-                          {"reliability", v}});
+    j["modes"].push_back(
+        {{"id", m.node_id(i)}, {"block", BlockId(m, m.mode_block[i])}, {"reliability", v}});
   }
   j["total_paths"] = r.total_paths;
   j["paths_truncated"] = r.paths_truncated;
@@ -119,9 +118,12 @@ Json ReachSetJson(const CompiledModel& m, const ReachSet& s) {
 
 const char* KindName(const CompiledModel& m, int32_t v) {
   switch (m.kind(v)) {
-    case NodeKind::kFailureMode: return "failure_mode";
-    case NodeKind::kSymptom: return "symptom";
-    case NodeKind::kEffect: return "effect";
+    case NodeKind::kFailureMode:
+      return "failure_mode";
+    case NodeKind::kSymptom:
+      return "symptom";
+    case NodeKind::kEffect:
+      return "effect";
   }
   return "?";
 }
@@ -165,8 +167,8 @@ Json CoverageJson(const CompiledModel& m, const CoverageResult& c) {
   static const char* kAreas[] = {"sc", "fc", "-"};
   Json counts;
   for (int a = 0; a < 3; ++a) {
-    counts[kAreas[a]] = {{"ok", c.counts[a][0]}, {"warning", c.counts[a][1]},
-                         {"alarm", c.counts[a][2]}};
+    counts[kAreas[a]] = {
+        {"ok", c.counts[a][0]}, {"warning", c.counts[a][1]}, {"alarm", c.counts[a][2]}};
   }
   j["counts"] = counts;
   j["matrix"] = Json::array();
@@ -192,9 +194,12 @@ Json CoverageJson(const CompiledModel& m, const CoverageResult& c) {
 }
 
 Json PointJson(const CompiledModel& m, const TradePoint& p) {
-  return Json{{"selected", TestIds(m, p.selected)}, {"cost", p.cost},
-              {"weight_kg", p.weight_kg},         {"detection", p.detection},
-              {"isolation", p.isolation},         {"coverage", p.coverage},
+  return Json{{"selected", TestIds(m, p.selected)},
+              {"cost", p.cost},
+              {"weight_kg", p.weight_kg},
+              {"detection", p.detection},
+              {"isolation", p.isolation},
+              {"coverage", p.coverage},
               {"objective", p.objective}};
 }
 
@@ -336,9 +341,9 @@ std::string RenderCsv(const CompiledModel& m, const DesignReport& r) {
       const int32_t g = d.mode_group[i];
       const int32_t b = m.mode_block[i];
       t += fmt::format("{},{},{},{},{},{},{},{}\n", m.node_id(i), BlockId(m, b),
-                       b >= 0 ? BlockId(m, m.block_lru[b]) : "", g, g >= 0 ? d.groups[g].modes.size() : 0,
-                       g >= 0 ? d.groups[g].lru_count : 0, g >= 0 ? 1 : 0,
-                       g >= 0 ? Joined(m, d.groups[g].tests) : "");
+                       b >= 0 ? BlockId(m, m.block_lru[b]) : "", g,
+                       g >= 0 ? d.groups[g].modes.size() : 0, g >= 0 ? d.groups[g].lru_count : 0,
+                       g >= 0 ? 1 : 0, g >= 0 ? Joined(m, d.groups[g].tests) : "");
     }
     tables.emplace_back("diagnosability", std::move(t));
   }
@@ -356,14 +361,14 @@ std::string RenderCsv(const CompiledModel& m, const DesignReport& r) {
     const TradeResult& tr = *r.trade;
     std::string t = "point,cost,weight_kg,detection,isolation,coverage,objective,selected\n";
     auto row = [&](const std::string& name, const TradePoint& p) {
-      t += fmt::format("{},{},{},{},{},{},{},{}\n", name, G(p.cost), G(p.weight_kg),
-                       G(p.detection), G(p.isolation), G(p.coverage), G(p.objective),
-                       Joined(m, p.selected));
+      t += fmt::format("{},{},{},{},{},{},{},{}\n", name, G(p.cost), G(p.weight_kg), G(p.detection),
+                       G(p.isolation), G(p.coverage), G(p.objective), Joined(m, p.selected));
     };
     row("none", tr.none);
     row("best", tr.best);
     row("all", tr.all);
-    for (std::size_t k = 0; k < tr.pareto.size(); ++k) row(fmt::format("pareto{}", k), tr.pareto[k]);
+    for (std::size_t k = 0; k < tr.pareto.size(); ++k)
+      row(fmt::format("pareto{}", k), tr.pareto[k]);
     for (std::size_t k = 0; k < tr.greedy_path.size(); ++k) {
       row(fmt::format("greedy{}", k), tr.greedy_path[k]);
     }

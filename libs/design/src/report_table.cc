@@ -1,8 +1,8 @@
 // Readable terminal tables for design analyses, and the Graphviz DOT export.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "emaphm/design/report.h"
 
@@ -50,8 +50,9 @@ std::string CriticalityGrid(const CriticalityResult& c, const CompiledModel* m_w
   const int width = m_with_ids ? 28 : 13;
   o += fmt::format("{:<18}", "severity \\ level");
   for (std::size_t l = 0; l < nl; ++l) {
-    o += fmt::format("| {:<{}}", fmt::format("{} {}", c.levels[l].name, c.levels[l].label)
-                                     .substr(0, static_cast<std::size_t>(width - 1)),
+    o += fmt::format("| {:<{}}",
+                     fmt::format("{} {}", c.levels[l].name, c.levels[l].label)
+                         .substr(0, static_cast<std::size_t>(width - 1)),
                      width - 1);
   }
   o += "\n" + Rule(18 + nl * static_cast<std::size_t>(width + 1));
@@ -89,11 +90,10 @@ std::string CriticalityGrid(const CriticalityResult& c, const CompiledModel* m_w
 }
 
 void CriticalityTable(const CompiledModel& m, const CriticalityResult& c, std::string& o) {
-  o += fmt::format("CRITICALITY  (MIL-STD-1629A; t = {} h; occurrence by {})\n\n",
-                   c.operating_time_h,
-                   c.method == OccurrenceMethod::kMil1629a
-                       ? "share of the failure probability"
-                       : "mode failure rate alpha*lambda_p per 10^6 h");
+  o += fmt::format(
+      "CRITICALITY  (MIL-STD-1629A; t = {} h; occurrence by {})\n\n", c.operating_time_h,
+      c.method == OccurrenceMethod::kMil1629a ? "share of the failure probability"
+                                              : "mode failure rate alpha*lambda_p per 10^6 h");
   o += "occurrence levels: ";
   for (std::size_t l = 0; l < c.levels.size(); ++l) {
     if (l) o += ", ";
@@ -109,14 +109,13 @@ void CriticalityTable(const CompiledModel& m, const CriticalityResult& c, std::s
     const ModeCriticality& x = c.modes[i];
     o += fmt::format("  {:<34} {:<22} {:>4} {:>5} {:>12.4g} {:>12.4g}\n", m.node_id(i),
                      m.mode_block[i] >= 0 ? m.model.blocks[m.mode_block[i]].id : "",
-                     Roman(m.model.failure_modes[i].severity), c.levels[x.level].name,
-                     x.mode_rate, x.cm);
+                     Roman(m.model.failure_modes[i].severity), c.levels[x.level].name, x.mode_rate,
+                     x.cm);
   }
   if (c.high_risk.size() > 40) o += fmt::format("  ... ({} more)\n", c.high_risk.size() - 40);
-  o += fmt::format("Medium-risk failure modes ({}): {}\n", c.medium_risk.size(),
-                   ListOf(c.medium_risk.size(), [&](std::size_t k) {
-                     return m.node_id(c.medium_risk[k]);
-                   }));
+  o += fmt::format(
+      "Medium-risk failure modes ({}): {}\n", c.medium_risk.size(),
+      ListOf(c.medium_risk.size(), [&](std::size_t k) { return m.node_id(c.medium_risk[k]); }));
   // Item criticality: the blocks with the largest total.
   std::vector<int32_t> blocks;
   for (int32_t b = 0; b < m.num_blocks(); ++b) {
@@ -213,14 +212,14 @@ void DiagnosabilityTable(const CompiledModel& m, const DiagnosabilityResult& d, 
                    Percent(d.detection_expected_weighted));
   for (int k = 0; k < 3; ++k) {
     o += fmt::format("  {:<38} {:>10} {:>16}\n",
-                     fmt::format("isolation to {} failure mode{}", k == 0 ? "1" : fmt::format("<= {}", k + 1),
-                                 k == 0 ? "" : "s"),
+                     fmt::format("isolation to {} failure mode{}",
+                                 k == 0 ? "1" : fmt::format("<= {}", k + 1), k == 0 ? "" : "s"),
                      Percent(d.isolation_mode[k]), Percent(d.isolation_mode_weighted[k]));
   }
   for (int k = 0; k < 3; ++k) {
     o += fmt::format("  {:<38} {:>10} {:>16}\n",
-                     fmt::format("isolation to {} LRU{}", k == 0 ? "1" : fmt::format("<= {}", k + 1),
-                                 k == 0 ? "" : "s"),
+                     fmt::format("isolation to {} LRU{}",
+                                 k == 0 ? "1" : fmt::format("<= {}", k + 1), k == 0 ? "" : "s"),
                      Percent(d.isolation_lru[k]), Percent(d.isolation_lru_weighted[k]));
   }
   std::size_t ambiguous = 0;
@@ -233,11 +232,11 @@ void DiagnosabilityTable(const CompiledModel& m, const DiagnosabilityResult& d, 
     if (++shown > 40) continue;
     o += fmt::format("  G{:<4} {} modes, {} LRU{}: {}\n", &g - d.groups.data(), g.modes.size(),
                      g.lru_count, g.lru_count == 1 ? "" : "s",
-                     ListOf(g.modes.size(), [&](std::size_t k) { return m.node_id(g.modes[k]); },
-                            12));
+                     ListOf(
+                         g.modes.size(), [&](std::size_t k) { return m.node_id(g.modes[k]); }, 12));
     o += fmt::format("         signature: {}\n",
-                     ListOf(g.tests.size(), [&](std::size_t k) { return m.test_id(g.tests[k]); },
-                            12));
+                     ListOf(
+                         g.tests.size(), [&](std::size_t k) { return m.test_id(g.tests[k]); }, 12));
     if (g.split_node >= 0) {
       const char* kind = m.kind(g.split_node) == NodeKind::kSymptom  ? "symptom"
                          : m.kind(g.split_node) == NodeKind::kEffect ? "effect"
@@ -248,16 +247,16 @@ void DiagnosabilityTable(const CompiledModel& m, const DiagnosabilityResult& d, 
     }
   }
   if (shown > 40) o += fmt::format("  ... ({} more groups)\n", shown - 40);
-  o += fmt::format("\nUndetected failure modes ({}): {}\n\n", d.undetected.size(),
-                   ListOf(d.undetected.size(),
-                          [&](std::size_t k) { return m.node_id(d.undetected[k]); }));
+  o += fmt::format(
+      "\nUndetected failure modes ({}): {}\n\n", d.undetected.size(),
+      ListOf(d.undetected.size(), [&](std::size_t k) { return m.node_id(d.undetected[k]); }));
 }
 
 void CoverageTable(const CompiledModel& m, const CoverageResult& c, std::string& o) {
   o += fmt::format("PROGNOSTIC COVERAGE  (rate-weighted mean {:.3f})\n\n", c.mean_weighted);
   static const char* kAreas[] = {"sc", "fc", "-"};
-  static const CoverageCondition kConds[] = {CoverageCondition::kAlarm,
-                                             CoverageCondition::kWarning, CoverageCondition::kOk};
+  static const CoverageCondition kConds[] = {CoverageCondition::kAlarm, CoverageCondition::kWarning,
+                                             CoverageCondition::kOk};
   o += "1. By area and condition (sc = safety critical, fc = flight critical):\n";
   o += fmt::format("  {:<6} {:>8} {:>8} {:>8}\n", "area", "alarm", "warning", "ok");
   for (int a = 0; a < 3; ++a) {
@@ -272,7 +271,8 @@ void CoverageTable(const CompiledModel& m, const CoverageResult& c, std::string&
       }
       if (list.empty()) continue;
       o += fmt::format("  {} / {:<8} {}\n", kAreas[a], ToString(cond),
-                       ListOf(list.size(), [&](std::size_t k) { return m.node_id(list[k]); }, 15));
+                       ListOf(
+                           list.size(), [&](std::size_t k) { return m.node_id(list[k]); }, 15));
     }
   }
   o += "\n2. Sorted by coverage (least covered first):\n";
@@ -281,10 +281,11 @@ void CoverageTable(const CompiledModel& m, const CoverageResult& c, std::string&
   for (std::size_t k = 0; k < std::min(c.by_coverage.size(), std::size_t{60}); ++k) {
     const int32_t i = c.by_coverage[k];
     const ModeCoverage& x = c.modes[i];
-    o += fmt::format("  {:<34} {:>8.3f} {:>5} {:>7} {:<8} {}\n", m.node_id(i), x.coverage, x.area,
-                     ToString(x.region), ToString(x.condition),
-                     ListOf(x.algorithms.size(),
-                            [&](std::size_t q) { return m.test_id(x.algorithms[q]); }, 4));
+    o += fmt::format(
+        "  {:<34} {:>8.3f} {:>5} {:>7} {:<8} {}\n", m.node_id(i), x.coverage, x.area,
+        ToString(x.region), ToString(x.condition),
+        ListOf(
+            x.algorithms.size(), [&](std::size_t q) { return m.test_id(x.algorithms[q]); }, 4));
   }
   if (c.by_coverage.size() > 60) {
     o += fmt::format("  ... ({} more)\n", c.by_coverage.size() - 60);
@@ -299,11 +300,11 @@ void CoverageTable(const CompiledModel& m, const CoverageResult& c, std::string&
 }
 
 std::string PointLine(const CompiledModel& m, const char* name, const TradePoint& p) {
-  return fmt::format("  {:<10} {:>10.1f} {:>9.2f} {:>9} {:>9} {:>9} {:>9.4f}  {}\n", name, p.cost,
-                     p.weight_kg, Percent(p.detection), Percent(p.isolation), Percent(p.coverage),
-                     p.objective,
-                     ListOf(p.selected.size(), [&](std::size_t k) { return m.test_id(p.selected[k]); },
-                            10));
+  return fmt::format(
+      "  {:<10} {:>10.1f} {:>9.2f} {:>9} {:>9} {:>9} {:>9.4f}  {}\n", name, p.cost, p.weight_kg,
+      Percent(p.detection), Percent(p.isolation), Percent(p.coverage), p.objective,
+      ListOf(
+          p.selected.size(), [&](std::size_t k) { return m.test_id(p.selected[k]); }, 10));
 }
 
 void TradeTable(const CompiledModel& m, const TradeResult& t, std::string& o) {
@@ -327,10 +328,11 @@ void TradeTable(const CompiledModel& m, const TradeResult& t, std::string& o) {
 
 std::string RenderTable(const CompiledModel& m, const DesignReport& r) {
   std::string o;
-  o += fmt::format("Model '{}': {} blocks, {} failure modes, {} symptoms, {} effects, {} sensors, "
-                   "{} algorithms, {} maintenance tasks, {} causal links\n\n",
-                   m.model.name, m.num_blocks(), m.num_modes, m.num_symptoms, m.num_effects,
-                   m.num_sensors, m.num_algorithms, m.num_tasks, m.causal_out.cols.size());
+  o += fmt::format(
+      "Model '{}': {} blocks, {} failure modes, {} symptoms, {} effects, {} sensors, "
+      "{} algorithms, {} maintenance tasks, {} causal links\n\n",
+      m.model.name, m.num_blocks(), m.num_modes, m.num_symptoms, m.num_effects, m.num_sensors,
+      m.num_algorithms, m.num_tasks, m.causal_out.cols.size());
   if (r.criticality) CriticalityTable(m, *r.criticality, o);
   if (r.reliability) ReliabilityTable(m, *r.reliability, o);
   if (!r.reachability.empty()) {
@@ -373,11 +375,16 @@ std::string DotLabel(const std::string& text) {
 
 const char* ConnectionColor(ConnectionType t) {
   switch (t) {
-    case ConnectionType::kMechanical: return "black";
-    case ConnectionType::kElectrical: return "blue";
-    case ConnectionType::kFluid: return "cyan4";
-    case ConnectionType::kSignal: return "darkgreen";
-    case ConnectionType::kThermal: return "red";
+    case ConnectionType::kMechanical:
+      return "black";
+    case ConnectionType::kElectrical:
+      return "blue";
+    case ConnectionType::kFluid:
+      return "cyan4";
+    case ConnectionType::kSignal:
+      return "darkgreen";
+    case ConnectionType::kThermal:
+      return "red";
   }
   return "gray";
 }
@@ -435,8 +442,8 @@ std::string ToDot(const CompiledModel& m, GraphView view) {
                        DotLabel(m.test_id(t)),
                        t < m.num_sensors ? "house, color=darkgreen" : "hexagon, color=blue");
       for (const int32_t* p = m.test_nodes.begin(t); p != m.test_nodes.end(t); ++p) {
-        o += fmt::format("  {} -> {} [style=dashed, color=gray40];\n",
-                         DotId("n:", m.node_id(*p)), DotId("t:", m.test_id(t)));
+        o += fmt::format("  {} -> {} [style=dashed, color=gray40];\n", DotId("n:", m.node_id(*p)),
+                         DotId("t:", m.test_id(t)));
       }
     }
   }

@@ -1,8 +1,8 @@
 // Synthetic design models for benchmarks and scale tests (deterministic in the seed).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/random.h"
 #include "emaphm/design/report.h"
@@ -115,8 +115,9 @@ Model SynthesizeModel(const SynthOptions& o) {
     e.description = v < ns ? "synthetic symptom" : "synthetic effect";
     if (v >= ns) {
       const double u = re.Uniform();
-      e.level = u < 0.6 ? EffectLevel::kLocal : u < 0.9 ? EffectLevel::kNextHigher
-                                                        : EffectLevel::kEnd;
+      e.level = u < 0.6   ? EffectLevel::kLocal
+                : u < 0.9 ? EffectLevel::kNextHigher
+                          : EffectLevel::kEnd;
     }
     for (int32_t w : leads[v]) e.leads_to.push_back(R(eid(w)));
     (v < ns ? m.symptoms : m.effects).push_back(std::move(e));
@@ -159,7 +160,8 @@ Model SynthesizeModel(const SynthOptions& o) {
     }
   }
   int64_t mode_links_made = 0;
-  for (const FailureMode& f : m.failure_modes) mode_links_made += static_cast<int64_t>(f.causes.size());
+  for (const FailureMode& f : m.failure_modes)
+    mode_links_made += static_cast<int64_t>(f.causes.size());
   const int64_t target_event_links =
       std::max<int64_t>(nm, o.causal_links - links_used - mode_links_made);
   int64_t made = 0;
@@ -200,8 +202,9 @@ Model SynthesizeModel(const SynthOptions& o) {
     Algorithm alg;
     alg.id = fmt::format("al{:05d}", a);
     const double u = rs.Uniform();
-    alg.type = u < 0.4 ? AlgorithmType::kDiagnostic
-                       : u < 0.7 ? AlgorithmType::kPrognostic : AlgorithmType::kBit;
+    alg.type = u < 0.4   ? AlgorithmType::kDiagnostic
+               : u < 0.7 ? AlgorithmType::kPrognostic
+                         : AlgorithmType::kBit;
     if (o.sensors > 0) {
       const int32_t k = 1 + Pick(rs, 2);
       for (int32_t j = 0; j < k; ++j) {
@@ -226,7 +229,8 @@ Model SynthesizeModel(const SynthOptions& o) {
     }
     alg.detection_probability = std::round(100.0 * (0.7 + 0.29 * rs.Uniform())) / 100.0;
     alg.false_alarm_probability = std::round(1000.0 * 0.02 * rs.Uniform()) / 1000.0;
-    if (alg.type == AlgorithmType::kPrognostic) alg.lead_time_h = std::round(20 + 480 * rs.Uniform());
+    if (alg.type == AlgorithmType::kPrognostic)
+      alg.lead_time_h = std::round(20 + 480 * rs.Uniform());
     alg.cost = std::round(2000.0 * rs.Uniform());
     m.algorithms.push_back(std::move(alg));
   }

@@ -1,8 +1,8 @@
 // The bundled generic EMA model: loads cleanly, is big enough, flags the reference study's four
 // modes as high risk, and its analyses do not depend on the order of the input.
-#include <algorithm>
-
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "emaphm/core/random.h"
 #include "emaphm/design/analyses.h"
@@ -18,7 +18,8 @@ DesignReport RunAll(const CompiledModel& m) {
   DesignReport r;
   r.criticality = AnalyzeCriticality(m, CriticalityOptions::FromModel(s));
   r.reliability = AnalyzeReliability(m, ReliabilityOptions::FromModel(s));
-  for (int32_t i : r.criticality->high_risk) r.reachability.push_back(AnalyzeReachability(m, {m.node_id(i)}));
+  for (int32_t i : r.criticality->high_risk)
+    r.reachability.push_back(AnalyzeReachability(m, {m.node_id(i)}));
   r.reachability.push_back(AnalyzeReachability(m, {"motor"}));
   r.diagnosability = AnalyzeDiagnosability(m, DiagnosabilityOptions{});
   r.coverage = AnalyzeCoverage(m, *r.criticality, CoverageOptions::FromModel(s));
@@ -40,7 +41,8 @@ TEST(BundledModel, LoadsWithoutProblems) {
 
 TEST(BundledModel, ReferenceStudyModesAreHighRiskAndLinkedToTheSimulator) {
   const CompiledModel m = LoadAndCompile(kPath);
-  const CriticalityResult c = AnalyzeCriticality(m, CriticalityOptions::FromModel(m.model.settings));
+  const CriticalityResult c =
+      AnalyzeCriticality(m, CriticalityOptions::FromModel(m.model.settings));
   std::vector<std::string> high;
   for (int32_t i : c.high_risk) high.push_back(m.node_id(i));
   struct Expect {
@@ -49,10 +51,11 @@ TEST(BundledModel, ReferenceStudyModesAreHighRiskAndLinkedToTheSimulator) {
     const char* kind;
   };
   // Winding short, bearing wear/friction, position sensor fault, loss of motor power.
-  for (const Expect& e : {Expect{"motor.winding_short", "test.motor.phase_a.turns_fraction", "gain"},
-                          Expect{"motor.bearing_wear", "test.bearing.friction", "offset"},
-                          Expect{"lvdt.bias", "test.sensor.ram_position", "bias"},
-                          Expect{"power.loss_of_motor_power", "test.drive.voltage_command", "gain"}}) {
+  for (const Expect& e :
+       {Expect{"motor.winding_short", "test.motor.phase_a.turns_fraction", "gain"},
+        Expect{"motor.bearing_wear", "test.bearing.friction", "offset"},
+        Expect{"lvdt.bias", "test.sensor.ram_position", "bias"},
+        Expect{"power.loss_of_motor_power", "test.drive.voltage_command", "gain"}}) {
     EXPECT_NE(std::find(high.begin(), high.end(), e.mode), high.end()) << e.mode;
     std::string kind;
     int32_t index = -1;
@@ -95,7 +98,8 @@ TEST(BundledModel, PermutingTheInputChangesNothing) {
   Problems problems;
   const Model original = LoadModelFile(kPath, &problems);
   ASSERT_TRUE(problems.ok());
-  const std::string reference = ToJson(CompileOrThrow(original), RunAll(CompileOrThrow(original))).dump();
+  const std::string reference =
+      ToJson(CompileOrThrow(original), RunAll(CompileOrThrow(original))).dump();
   for (uint64_t seed = 1; seed <= 3; ++seed) {
     RandomStream rng(seed, "design.test.permute");
     Model p = original;

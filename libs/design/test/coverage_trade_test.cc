@@ -1,7 +1,7 @@
 // Prognostic coverage and the trade study on hand-worked models.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "emaphm/design/analyses.h"
 #include "emaphm/design/report.h"

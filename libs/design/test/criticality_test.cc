@@ -1,7 +1,7 @@
 // Criticality analysis against a MIL-STD-1629A worksheet worked by hand.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "emaphm/design/analyses.h"
 #include "test_util.h"
@@ -69,7 +69,8 @@ TEST(Criticality, Mil1629aWorksheetNumbers) {
 
 TEST(Criticality, RateLimitLevelsAndDefaultRiskMatrix) {
   const CompiledModel m = FromYaml(kWorksheet);
-  const CriticalityResult r = AnalyzeCriticality(m, CriticalityOptions::FromModel(m.model.settings));
+  const CriticalityResult r =
+      AnalyzeCriticality(m, CriticalityOptions::FromModel(m.model.settings));
   // Default limits A >= 100, B >= 10, C >= 1, D >= 0.1: rates 10 -> B, 6 -> C, 4 -> C,
   // 1.8 -> C, 0.2 -> D.
   auto level = [&](const char* id) { return r.levels[r.modes[ModeIndex(m, id)].level].name; };
@@ -134,7 +135,8 @@ failure_modes:
      symptoms: [s]}
 symptoms: [{id: s}]
 )");
-  const CriticalityResult r = AnalyzeCriticality(m, CriticalityOptions::FromModel(m.model.settings));
+  const CriticalityResult r =
+      AnalyzeCriticality(m, CriticalityOptions::FromModel(m.model.settings));
   EXPECT_NEAR(r.modes[0].hazard, 2.5e-5, 1e-18);
   EXPECT_NEAR(r.modes[0].cm, 12.5, 1e-9);
   EXPECT_NEAR(r.modes[0].mode_rate, 1e4, 1e-6);
@@ -154,7 +156,8 @@ failure_modes:
   - {id: y, block: b, severity: 2, rate: 4, symptoms: [s]}
 symptoms: [{id: s}]
 )");
-  const CriticalityResult r = AnalyzeCriticality(m, CriticalityOptions::FromModel(m.model.settings));
+  const CriticalityResult r =
+      AnalyzeCriticality(m, CriticalityOptions::FromModel(m.model.settings));
   // x: rate 6 >= 5 -> "hi" -> (2, hi) high; y: 4 < 5 -> "lo" -> (2, lo) medium.
   EXPECT_EQ(r.levels[r.modes[ModeIndex(m, "x")].level].name, "hi");
   EXPECT_EQ(r.modes[ModeIndex(m, "x")].region, RiskRegion::kHigh);

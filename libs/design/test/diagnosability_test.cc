@@ -1,8 +1,8 @@
 // Diagnosability (signatures, ambiguity groups, isolation fractions, split suggestions) and
 // reachability on hand-worked models, plus property tests on synthetic models.
-#include <algorithm>
-
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "emaphm/core/random.h"
 #include "emaphm/design/analyses.h"

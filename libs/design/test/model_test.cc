@@ -1,10 +1,10 @@
 // Model loading: bad input is reported with file:line:column and key, several problems at once;
 // includes; the YAML writer round-trips.
-#include <filesystem>
-#include <fstream>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "emaphm/design/analyses.h"
 #include "emaphm/design/report.h"
@@ -15,23 +15,23 @@ namespace {
 
 using ::testing::AllOf;
 using ::testing::Contains;
-using ::testing::HasSubstr;
 using testing::ErrorsOf;
 using testing::FromYaml;
+using ::testing::HasSubstr;
 
 // Line numbers below are 1-based lines of these literals (the first line follows R"().
 constexpr const char* kHead =
-    "blocks:\n"                    // 1
-    "  - {id: b}\n"                // 2
-    "symptoms:\n"                  // 3
-    "  - {id: s}\n"                // 4
-    "failure_modes:\n"             // 5
-    "  - id: m\n"                  // 6
-    "    block: b\n";              // 7
+    "blocks:\n"         // 1
+    "  - {id: b}\n"     // 2
+    "symptoms:\n"       // 3
+    "  - {id: s}\n"     // 4
+    "failure_modes:\n"  // 5
+    "  - id: m\n"       // 6
+    "    block: b\n";   // 7
 
 TEST(ModelErrors, UnknownKeyWithSuggestion) {
   const auto errors = ErrorsOf(std::string(kHead) +
-                               "    severty: 2\n"   // 8, key at column 5
+                               "    severty: 2\n"  // 8, key at column 5
                                "    rate: 1\n");
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_EQ(errors[0],
@@ -79,16 +79,17 @@ TEST(ModelErrors, WrongKindOfReference) {
                                "    rate: 1\n"
                                "    symptoms: [b]\n");  // 10; 'b' at column 16
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_EQ(errors[0], "bad.yaml:10:16: 'failure_modes[0].symptoms[0]': 'b' is a block, "
-                       "expected a symptom or effect");
+  EXPECT_EQ(errors[0],
+            "bad.yaml:10:16: 'failure_modes[0].symptoms[0]': 'b' is a block, "
+            "expected a symptom or effect");
 }
 
 TEST(ModelErrors, DuplicateIdsAcrossKinds) {
   const auto errors = ErrorsOf(
       "blocks:\n"
-      "  - {id: x}\n"          // 2
+      "  - {id: x}\n"  // 2
       "symptoms:\n"
-      "  - {id: x}\n");        // 4
+      "  - {id: x}\n");  // 4
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_THAT(errors[0], AllOf(HasSubstr("bad.yaml:4:5:"), HasSubstr("'symptoms[0].id'"),
                                HasSubstr("duplicate id 'x' (already defined as block at "
@@ -100,7 +101,7 @@ TEST(ModelErrors, CycleInModeCauses) {
       "blocks: [{id: b}]\n"
       "symptoms: [{id: s}]\n"
       "failure_modes:\n"
-      "  - {id: a, block: b, severity: 3, rate: 1, symptoms: [s], causes: [c]}\n"   // 4
+      "  - {id: a, block: b, severity: 3, rate: 1, symptoms: [s], causes: [c]}\n"    // 4
       "  - {id: c, block: b, severity: 3, rate: 1, symptoms: [s], causes: [a]}\n");  // 5
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_THAT(errors[0], HasSubstr("cycle in failure-mode causes: "));
@@ -141,16 +142,27 @@ TEST(ModelErrors, SeveralProblemsAreCollected) {
       "blocks: [{id: b}]\n"
       "symptoms: [{id: s}]\n"
       "failure_modes:\n"
-      "  - {id: m1, block: b, severity: 5, rate: 1}\n"          // 4: severity out of range
-      "  - {id: m2, block: nowhere, severity: 2, rate: 1}\n"    // 5: unknown block
-      "  - {id: m3, block: b, severity: 2, rate: -3}\n"         // 6: rate <= 0
+      "  - {id: m1, block: b, severity: 5, rate: 1}\n"        // 4: severity out of range
+      "  - {id: m2, block: nowhere, severity: 2, rate: 1}\n"  // 5: unknown block
+      "  - {id: m3, block: b, severity: 2, rate: -3}\n"       // 6: rate <= 0
       "sensors:\n"
-      "  - {id: t, observes: [s], cost: 10, colour: red}\n");   // 8: unknown key
+      "  - {id: t, observes: [s], cost: 10, colour: red}\n");  // 8: unknown key
   ASSERT_EQ(errors.size(), 4u);
   EXPECT_THAT(errors, Contains(HasSubstr("bad.yaml:4:")));
   EXPECT_THAT(errors, Contains(HasSubstr("bad.yaml:5:")));
   EXPECT_THAT(errors, Contains(HasSubstr("bad.yaml:6:")));
   EXPECT_THAT(errors, Contains(AllOf(HasSubstr("bad.yaml:8:"), HasSubstr("unknown key"))));
+}
+
+TEST(ModelErrors, BadDefinitionIsNotReportedAgainAsDanglingReference) {
+  const auto errors = ErrorsOf(
+      "blocks: [{id: b}]\n"
+      "symptoms: [{id: s}]\n"
+      "failure_modes:\n"
+      "  - {id: m1, block: b, severity: 2, rate: 0, symptoms: [s]}\n"
+      "  - {id: m2, block: b, severity: 2, rate: 1, symptoms: [s], causes: [m1]}\n");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_THAT(errors[0], HasSubstr("bad.yaml:4:"));
 }
 
 TEST(ModelErrors, ThrowingLoadReportsTheFirstProblem) {
@@ -170,11 +182,12 @@ TEST(ModelErrors, ThrowingLoadReportsTheFirstProblem) {
 TEST(ModelIncludes, EntitiesFromIncludedFilesAndErrorsNameThatFile) {
   const std::string dir = ::testing::TempDir() + "/design_include_test";
   std::filesystem::create_directories(dir + "/sub");
-  std::ofstream(dir + "/root.yaml") << "include: [sub/phm.yaml]\n"
-                                       "blocks: [{id: b}]\n"
-                                       "symptoms: [{id: s}]\n"
-                                       "failure_modes:\n"
-                                       "  - {id: m, block: b, severity: 2, rate: 1, symptoms: [s]}\n";
+  std::ofstream(dir + "/root.yaml")
+      << "include: [sub/phm.yaml]\n"
+         "blocks: [{id: b}]\n"
+         "symptoms: [{id: s}]\n"
+         "failure_modes:\n"
+         "  - {id: m, block: b, severity: 2, rate: 1, symptoms: [s]}\n";
   std::ofstream(dir + "/sub/phm.yaml") << "sensors:\n"
                                           "  - {id: t, observes: [s]}\n";
   const CompiledModel m = LoadAndCompile(dir + "/root.yaml");

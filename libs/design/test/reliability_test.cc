@@ -1,7 +1,7 @@
 // Reliability of failure modes and fault paths, worked by hand (exponential and Weibull).
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "emaphm/design/analyses.h"
 #include "test_util.h"
@@ -106,7 +106,8 @@ failure_modes:
   - {id: d, block: k, severity: 3, rate: 1, symptoms: [s]}
 symptoms: [{id: s}]
 )");
-  const ReliabilityResult r = AnalyzeReliability(m, ReliabilityOptions::FromModel(m.model.settings));
+  const ReliabilityResult r =
+      AnalyzeReliability(m, ReliabilityOptions::FromModel(m.model.settings));
   EXPECT_EQ(r.total_paths, 2u);
   ASSERT_EQ(r.paths.size(), 2u);
   // Default grid: 0 .. 50,000 h in 10 steps; each chain holds three modes of 1e-6 /h.

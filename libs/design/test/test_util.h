@@ -1,8 +1,8 @@
 #pragma once
 // Helpers shared by the design tests.
-#include <string>
-
 #include <gtest/gtest.h>
+
+#include <string>
 
 #include "emaphm/design/compiled_model.h"
 

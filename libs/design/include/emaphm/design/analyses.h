@@ -47,7 +47,7 @@ struct CriticalityResult {
   OccurrenceMethod method = OccurrenceMethod::kRateLimits;
   std::vector<OccurrenceLevel> levels;
   std::vector<std::vector<RiskRegion>> risk;
-  std::vector<ModeCriticality> modes;                ///< by mode index
+  std::vector<ModeCriticality> modes;                    ///< by mode index
   std::vector<std::vector<std::vector<int32_t>>> cells;  ///< [severity-1][level] -> modes
   /// Item criticality Cr[block][severity-1] = sum of Cm of the block's modes of that severity.
   std::vector<std::array<double, 4>> item;
@@ -62,8 +62,8 @@ struct CriticalityResult {
 // Reliability
 
 struct ReliabilityOptions {
-  std::vector<double> times_h;     ///< time grid [h], increasing, >= 0
-  std::size_t max_paths = 20000;   ///< fault paths enumerated at most (total is always counted)
+  std::vector<double> times_h;    ///< time grid [h], increasing, >= 0
+  std::size_t max_paths = 20000;  ///< fault paths enumerated at most (total is always counted)
 
   /// Grid 0, H/steps, ..., H from the model's horizon and steps.
   static ReliabilityOptions FromModel(const ModelSettings& s);
@@ -113,9 +113,9 @@ struct ReachSet {
 struct ReachabilityResult {
   std::string target;
   std::string target_kind;
-  ReachSet at_target;  ///< the target's own nodes and what is attached to them directly
-  ReachSet upstream;   ///< causes of the target (and tests/tasks attached to them)
-  ReachSet downstream; ///< consequences of the target (and tests/tasks attached to them)
+  ReachSet at_target;   ///< the target's own nodes and what is attached to them directly
+  ReachSet upstream;    ///< causes of the target (and tests/tasks attached to them)
+  ReachSet downstream;  ///< consequences of the target (and tests/tasks attached to them)
 };
 
 /// Throws InputError if the target is unknown or not a block/mode/symptom/effect.
@@ -132,9 +132,12 @@ struct BitMatrix {
   std::vector<uint64_t> bits;
   BitMatrix() = default;
   BitMatrix(int32_t r, int32_t ncols)
-      : rows(r), words((ncols + 63) / 64),
+      : rows(r),
+        words((ncols + 63) / 64),
         bits(static_cast<std::size_t>(r) * static_cast<std::size_t>((ncols + 63) / 64), 0) {}
-  [[nodiscard]] uint64_t* row(int32_t r) { return bits.data() + static_cast<std::size_t>(r) * words; }
+  [[nodiscard]] uint64_t* row(int32_t r) {
+    return bits.data() + static_cast<std::size_t>(r) * words;
+  }
   [[nodiscard]] const uint64_t* row(int32_t r) const {
     return bits.data() + static_cast<std::size_t>(r) * words;
   }
@@ -184,8 +187,8 @@ struct AmbiguityGroup {
 struct DiagnosabilityResult {
   int32_t tests_used = 0;
   Signatures signatures;
-  std::vector<uint64_t> mask;        ///< effective tests
-  std::vector<int32_t> mode_group;   ///< index into groups, -1 if undetected
+  std::vector<uint64_t> mask;          ///< effective tests
+  std::vector<int32_t> mode_group;     ///< index into groups, -1 if undetected
   std::vector<AmbiguityGroup> groups;  ///< ordered by first member
   std::vector<int32_t> undetected;
   double detection = 0, detection_weighted = 0;
@@ -215,11 +218,11 @@ struct CoverageOptions {
 };
 
 struct ModeCoverage {
-  double coverage = 0.0;              ///< 1 - prod_p (1 - pd_p min(1, L_p / L_req))
-  std::vector<int32_t> algorithms;    ///< covering prognostic tests
+  double coverage = 0.0;            ///< 1 - prod_p (1 - pd_p min(1, L_p / L_req))
+  std::vector<int32_t> algorithms;  ///< covering prognostic tests
   CoverageCondition condition = CoverageCondition::kOk;
   RiskRegion region = RiskRegion::kLow;
-  std::string area;                   ///< "sc", "fc" or "-"
+  std::string area;  ///< "sc", "fc" or "-"
 };
 
 struct CoverageResult {
@@ -262,16 +265,16 @@ struct TradePoint {
   std::vector<int32_t> selected;  ///< candidate tests chosen (test indices), ascending
   double cost = 0, weight_kg = 0;
   double detection = 0, isolation = 0, coverage = 0;  ///< rate-weighted fractions
-  double objective = 0;  ///< (wd D + wi I + wc C) / (wd + wi + wc)
+  double objective = 0;                               ///< (wd D + wi I + wc C) / (wd + wi + wc)
 };
 
 struct TradeResult {
   TradeMethod method = TradeMethod::kGreedy;
   std::vector<int32_t> candidates;  ///< non-baseline tests
   std::vector<int32_t> baseline;
-  TradePoint none;     ///< baseline only
-  TradePoint best;     ///< best set within budget
-  TradePoint all;      ///< every candidate fitted (ignores budget)
+  TradePoint none;                      ///< baseline only
+  TradePoint best;                      ///< best set within budget
+  TradePoint all;                       ///< every candidate fitted (ignores budget)
   std::vector<TradePoint> pareto;       ///< non-dominated (cost up, isolation up)
   std::vector<TradePoint> greedy_path;  ///< greedy only: the set after each addition
   int64_t evaluations = 0;

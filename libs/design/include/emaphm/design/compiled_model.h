@@ -42,8 +42,9 @@ struct CompiledModel {
   [[nodiscard]] int32_t num_blocks() const { return static_cast<int32_t>(model.blocks.size()); }
 
   [[nodiscard]] NodeKind kind(int32_t node) const {
-    return node < num_modes ? NodeKind::kFailureMode
-           : node < num_modes + num_symptoms ? NodeKind::kSymptom : NodeKind::kEffect;
+    return node < num_modes                  ? NodeKind::kFailureMode
+           : node < num_modes + num_symptoms ? NodeKind::kSymptom
+                                             : NodeKind::kEffect;
   }
   [[nodiscard]] const std::string& node_id(int32_t node) const;
   [[nodiscard]] const std::string& test_id(int32_t test) const;
@@ -70,14 +71,14 @@ struct CompiledModel {
 
   // Tests.
   std::vector<uint8_t> test_is_sensor;
-  std::vector<double> test_pd;       ///< detection probability (sensors: 1)
+  std::vector<double> test_pd;  ///< detection probability (sensors: 1)
   std::vector<double> test_cost, test_weight_kg;
   std::vector<uint8_t> test_baseline;
   std::vector<uint8_t> test_prognostic;
   std::vector<double> test_lead_time_h;
-  Csr algorithm_sensors;   ///< algorithm index (0-based among algorithms) -> sensor indices
-  Csr node_tests;          ///< node -> tests firing directly on it
-  Csr test_nodes;          ///< test -> nodes it fires on directly
+  Csr algorithm_sensors;  ///< algorithm index (0-based among algorithms) -> sensor indices
+  Csr node_tests;         ///< node -> tests firing directly on it
+  Csr test_nodes;         ///< test -> nodes it fires on directly
 
   // Maintenance.
   Csr task_modes;  ///< task -> failure modes it addresses (directly or through its LRUs)

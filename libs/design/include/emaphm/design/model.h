@@ -46,9 +46,9 @@ struct Connection {
 /// How a scenario realizes a failure mode in the simulator: a fault on a dotted parameter or
 /// signal name (e.g. test.motor.phase_a.turns_fraction) of a given kind with a severity range.
 struct SimulatorLink {
-  std::string target;           ///< dotted parameter or signal name
-  std::string kind;             ///< gain | bias | offset | stuck | drift | noise
-  double severity_min = 0.0;    ///< severity range realizing this mode (units of the target)
+  std::string target;         ///< dotted parameter or signal name
+  std::string kind;           ///< gain | bias | offset | stuck | drift | noise
+  double severity_min = 0.0;  ///< severity range realizing this mode (units of the target)
   double severity_max = 0.0;
 };
 
@@ -67,7 +67,7 @@ struct FailureMode {
   std::string id;
   Ref block;
   std::string description;
-  int severity = 4;                 ///< 1 catastrophic (I) ... 4 minor (IV)
+  int severity = 4;  ///< 1 catastrophic (I) ... 4 minor (IV)
   Lifetime life;
   double mode_ratio = 1.0;          ///< alpha: fraction of the part's failures in this mode
   double effect_probability = 1.0;  ///< beta: probability the severity effect follows
@@ -103,8 +103,8 @@ struct Sensor {
   std::vector<Ref> observes;  ///< symptoms or effects
   double cost = 0.0;          ///< currency units of the model
   double weight_kg = 0.0;
-  double rate_per_mh = 0.0;   ///< the sensor's own failure rate, per 10^6 h
-  bool baseline = false;      ///< always fitted (not a trade-study choice)
+  double rate_per_mh = 0.0;  ///< the sensor's own failure rate, per 10^6 h
+  bool baseline = false;     ///< always fitted (not a trade-study choice)
   SourceMark mark;
   std::string key;
 };
@@ -160,15 +160,15 @@ struct ModelSettings {
   double operating_time_h = 1.0;      ///< t in Cm = beta * alpha * lambda_p * t
   double reference_time_h = 10000.0;  ///< T for the Weibull equivalent rate 1e6 * H(T) / T
   OccurrenceMethod occurrence_method = OccurrenceMethod::kRateLimits;
-  std::vector<OccurrenceLevel> levels;          ///< empty = defaults of the method
-  std::vector<std::vector<RiskRegion>> risk;    ///< [severity-1][level]; empty = default
+  std::vector<OccurrenceLevel> levels;        ///< empty = defaults of the method
+  std::vector<std::vector<RiskRegion>> risk;  ///< [severity-1][level]; empty = default
   double reliability_horizon_h = 50000.0;
   int reliability_steps = 10;
   double required_lead_time_h = 100.0;
   double critical_ok = 0.9, critical_warning = 0.5;  ///< coverage thresholds, sc/fc modes
   double other_ok = 0.5, other_warning = 0.2;        ///< coverage thresholds, other modes
-  double budget_cost = 0.0;       ///< 0 = unlimited
-  double budget_weight_kg = 0.0;  ///< 0 = unlimited
+  double budget_cost = 0.0;                          ///< 0 = unlimited
+  double budget_weight_kg = 0.0;                     ///< 0 = unlimited
   double weight_detection = 1.0, weight_isolation = 1.0, weight_coverage = 1.0;
 };
 
@@ -185,6 +185,8 @@ struct Model {
   std::vector<Algorithm> algorithms;
   std::vector<MaintenanceTask> maintenance;
   ModelSettings settings;
+  /// Ids of entities that failed to parse: references to them are not reported again.
+  std::vector<std::string> invalid_ids;
 };
 
 /// Problems found while loading or compiling. Errors make the model unusable; warnings do not.

@@ -3,11 +3,10 @@
 // and CSV. Also the Graphviz DOT export and the synthetic model generator.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "emaphm/design/analyses.h"
 
