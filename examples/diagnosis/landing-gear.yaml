@@ -41,6 +41,7 @@ estimator:
   prior_resistance: 0.2      # relative sigma of the R_ref prior (around the calibrated value)
   prior_viscous: 5.0e-5      # N*m*s/rad, sigma of the viscous-friction prior
   power_weight: 0.1          # weight of the bus-power equation (1 = its healthy residual scale)
+  prior_inertia: 0.04        # relative sigma of the per-window inertia estimate around calibration
 recursive:
   enabled: true
   forgetting_time: 2.0       # s

@@ -109,7 +109,7 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
     n->CheckKeys({"loss", "loss_scale", "max_iterations", "estimate_viscous",
                   "estimate_resistance", "min_speed", "min_moving_fraction", "min_valid_fraction",
                   "min_position_range", "max_kappa_sigma", "min_direction_fraction",
-                  "prior_resistance", "prior_viscous", "power_weight"});
+                  "prior_resistance", "prior_viscous", "prior_inertia", "power_weight"});
     WindowEstimatorOptions& e = c.options.estimator;
     if (auto l = n->Optional("loss")) {
       const std::string s = l->As<std::string>();
@@ -139,6 +139,7 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
     NonNegative(*n, "prior_resistance", &e.prior_resistance);
     NonNegative(*n, "prior_viscous", &e.prior_viscous);
     Positive(*n, "power_weight", &e.power_weight);
+    NonNegative(*n, "prior_inertia", &e.prior_inertia);
   }
   if (auto n = root.Optional("recursive")) {
     n->CheckKeys({"enabled", "forgetting_time", "filter_time_constant", "min_speed",

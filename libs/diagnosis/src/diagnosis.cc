@@ -348,8 +348,9 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
   add("diag.window_start", "s", "window start time", [](const WindowRecord& w) {
     return w.estimate.t_start;
   });
-  static const char* const kShort[kNumParams] = {"kappa", "coulomb", "viscous",
-                                                 "resistance_ref", "sensor_gain", "sensor_bias"};
+  static const char* const kShort[kNumParams] = {"kappa",       "coulomb",     "viscous",
+                                                 "resistance_ref", "sensor_gain", "sensor_bias",
+                                                 "inertia"};
   for (int p = 0; p < kNumParams; ++p) {
     add(fmt::format("diag.estimate.{}", kShort[p]), ParamUnit(p),
         fmt::format("window estimate of {}", ParamName(p)),

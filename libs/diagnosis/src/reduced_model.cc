@@ -239,13 +239,14 @@ ModelState NominalState(const ReducedModelParams& p) {
   s.resistance_ref = p.resistance_ref;
   s.gain = 1.0;
   s.bias = 0.0;
+  s.inertia = p.inertia;
   return s;
 }
 
 double TorqueResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b) {
   return s.kappa * p.torque_constant * b.i_eq -
          (s.coulomb * SmoothSign(b.w / p.friction_smoothing_speed) + s.viscous * b.w +
-          p.inertia * b.dw + ReflectedLoadTorque(p, b.force, b.w));
+          s.inertia * b.dw + ReflectedLoadTorque(p, b.force, b.w));
 }
 
 double PowerResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b) {

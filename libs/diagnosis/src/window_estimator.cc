@@ -28,6 +28,7 @@ double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& 
   s.resistance_ref = p[kResistance];
   s.gain = p[kGain];
   s.bias = p[kBias];
+  s.inertia = p[kInertia];
   if (grad != nullptr) std::fill(grad, grad + kNumParams, 0.0);
   switch (eq) {
     case Equation::kTorque: {
@@ -36,6 +37,7 @@ double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& 
         grad[kKappa] = m.torque_constant * b.i_eq * inv;
         grad[kCoulomb] = -SmoothSign(b.w / m.friction_smoothing_speed) * inv;
         grad[kViscous] = -b.w * inv;
+        grad[kInertia] = -b.dw * inv;
       }
       return TorqueResidual(m, s, b) * inv;
     }
@@ -130,12 +132,14 @@ double LossValue(const WindowEstimatorOptions& o, double s) {
 const char* ParamName(int index) {
   static const char* const kNames[kNumParams] = {
       "test.motor.torque_constant_ratio", "test.bearing.coulomb", "test.bearing.viscous",
-      "test.motor.resistance", "test.sensor.ram_position.gain", "test.sensor.ram_position.bias"};
+      "test.motor.resistance", "test.sensor.ram_position.gain", "test.sensor.ram_position.bias",
+      "test.motor.inertia"};
   return kNames[index];
 }
 
 const char* ParamUnit(int index) {
-  static const char* const kUnits[kNumParams] = {"1", "N*m", "N*m*s/rad", "ohm", "1", "m"};
+  static const char* const kUnits[kNumParams] = {"1", "N*m", "N*m*s/rad", "ohm", "1", "m",
+                                                 "kg*m^2"};
   return kUnits[index];
 }
 
@@ -157,6 +161,7 @@ bool WindowEstimatorOptions::IsValid(std::string* error) const {
     return fail("min_direction_fraction must be in [0, 0.5]");
   if (!(prior_resistance >= 0.0)) return fail("prior_resistance must be >= 0");
   if (!(prior_viscous >= 0.0)) return fail("prior_viscous must be >= 0");
+  if (!(prior_inertia >= 0.0)) return fail("prior_inertia must be >= 0");
   if (!(power_weight > 0.0)) return fail("power_weight must be > 0");
   return true;
 }
@@ -169,6 +174,7 @@ ModelState WindowEstimate::State() const {
   s.resistance_ref = value[kResistance];
   s.gain = value[kGain];
   s.bias = value[kBias];
+  s.inertia = value[kInertia];
   return s;
 }
 
@@ -220,14 +226,15 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
   if (!position) est.flags |= kFlagPositionLowExcitation;
 
   const ModelState nominal = NominalState(model);
-  double p[kNumParams] = {nominal.kappa,          nominal.coulomb, nominal.viscous,
-                          nominal.resistance_ref, nominal.gain,    nominal.bias};
+  double p[kNumParams] = {nominal.kappa, nominal.coulomb, nominal.viscous, nominal.resistance_ref,
+                          nominal.gain,  nominal.bias,    nominal.inertia};
   std::vector<int> constant;
   if (!electrical || !options.estimate_viscous) constant.push_back(kViscous);
   if (!electrical) {
     constant.push_back(kKappa);
     constant.push_back(kCoulomb);
   }
+  if (!electrical || !(options.prior_inertia > 0.0)) constant.push_back(kInertia);
   if (!electrical || !options.estimate_resistance) constant.push_back(kResistance);
   if (!position) {
     constant.push_back(kGain);
@@ -275,6 +282,10 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
     PriorCost prior_r(kResistance, model.resistance_ref,
                       options.prior_resistance * model.resistance_ref);
     PriorCost prior_b(kViscous, model.viscous, options.prior_viscous);
+    const bool fixed_j = std::binary_search(constant.begin(), constant.end(), kInertia);
+    PriorCost prior_j(kInertia, model.inertia,
+                      std::max(options.prior_inertia * model.inertia, 1e-12));
+    if (!fixed_j) problem.AddResidualBlock(&prior_j, nullptr, p);
     if (!fixed_r && options.prior_resistance > 0.0) problem.AddResidualBlock(&prior_r, nullptr, p);
     if (!fixed_b && options.prior_viscous > 0.0) problem.AddResidualBlock(&prior_b, nullptr, p);
     std::unique_ptr<ceres::SubsetManifold> manifold;
@@ -291,6 +302,7 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
     problem.SetParameterUpperBound(p, kResistance, 5.0 * model.resistance_ref);
     problem.SetParameterLowerBound(p, kGain, 0.5);
     problem.SetParameterUpperBound(p, kGain, 1.5);
+    problem.SetParameterLowerBound(p, kInertia, 0.0);
     problem.SetParameterLowerBound(p, kBias, -0.5);
     problem.SetParameterUpperBound(p, kBias, 0.5);
 
@@ -345,6 +357,7 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
       sig = options.prior_resistance * model.resistance_ref;
     }
     if (k == kViscous && options.prior_viscous > 0.0) sig = options.prior_viscous;
+    if (k == kInertia) sig = std::max(options.prior_inertia * model.inertia, 1e-12);
     if (sig > 0.0) jtj(a, a) += 1.0 / (sig * sig);
   }
   const int m = static_cast<int>(eqs.size());

@@ -154,6 +154,7 @@ struct ModelState {
   double resistance_ref = 0.0; ///< [ohm]
   double gain = 1.0;           ///< [1] position-sensor gain
   double bias = 0.0;           ///< [m] position-sensor bias
+  double inertia = 0.0;        ///< [kg m^2] J (units differ by a few %; estimated with a prior)
 };
 [[nodiscard]] double TorqueResidual(const ReducedModelParams& p, const ModelState& s,
                                     const Bin& b);
@@ -161,7 +162,7 @@ struct ModelState {
                                    const Bin& b);
 [[nodiscard]] double PositionResidual(const ReducedModelParams& p, const ModelState& s,
                                       const Bin& b);
-/// The nominal state (kappa 1, calibrated friction and resistance, gain 1, bias 0).
+/// The nominal state (kappa 1, calibrated friction, resistance and inertia, gain 1, bias 0).
 [[nodiscard]] ModelState NominalState(const ReducedModelParams& p);
 
 }  // namespace emaphm::diagnosis

@@ -2,7 +2,7 @@
 // Sliding-window parameter estimation: robust, bounded nonlinear least squares (Ceres) of the
 // reduced model's three equations over the bins of one window, with the parameter covariance.
 //
-// Unknowns p = (kappa, tau_c, b, R_ref, g, bias). Residuals per bin j (reduced_model.h):
+// Unknowns p = (kappa, tau_c, b, R_ref, g, bias, J). Residuals per bin j (reduced_model.h):
 //   r_tau,j / sigma_tau,  r_P,j / sigma_P,  r_x,j / sigma_x
 // minimised as sum rho(r^2) with a Huber (or Cauchy) loss rho, p inside box bounds, plus
 // Gaussian prior terms ((R_ref - R_0) / (p_R R_0))^2 and ((b - b_0) / p_b)^2 that keep the weakly
@@ -46,6 +46,9 @@ struct WindowEstimatorOptions {
   /// calibrated values: R_ref with relative sigma, b with absolute sigma [N m s/rad].
   double prior_resistance = 0.2;
   double prior_viscous = 5e-5;
+  /// Relative sigma of the inertia prior: J is estimated per window because a few % of
+  /// unit-to-unit inertia difference, times the acceleration torque, otherwise biases kappa.
+  double prior_inertia = 0.04;
   /// Weight of the power equation relative to its healthy residual scale (its model error
   /// grows with the fault: the bus power also carries inverter and ripple effects that the
   /// averaged model omits, so by default it informs R_ref more than kappa).
@@ -63,7 +66,8 @@ enum WindowFlag : uint32_t {
 };
 
 /// Index of each unknown in the estimate vectors.
-enum ParamIndex : int { kKappa = 0, kCoulomb, kViscous, kResistance, kGain, kBias, kNumParams };
+enum ParamIndex : int { kKappa = 0, kCoulomb, kViscous, kResistance, kGain, kBias, kInertia,
+                        kNumParams };
 /// Parameter names (dotted names of the simulator where one exists).
 [[nodiscard]] const char* ParamName(int index);
 [[nodiscard]] const char* ParamUnit(int index);
