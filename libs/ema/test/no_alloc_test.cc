@@ -15,6 +15,11 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// The replacements pair malloc with free consistently; GCC's -Wmismatched-new-delete cannot see
+// that through the replaced operator new once inlined.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -25,6 +30,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace emaphm::ema {
 namespace {
@@ -47,9 +53,9 @@ TEST(NoAllocation, SimulatorStepLoopAndDerivatives) {
   EXPECT_EQ(summary.steps, 5000);
   EXPECT_EQ(during, 0);
   // The counter works: allocating is seen.
-  auto* probe = new std::vector<double>(10);
+  std::vector<double> probe(10);
   EXPECT_GT(g_allocations.load() - before, during);
-  delete probe;
+  EXPECT_EQ(probe.size(), 10u);
 }
 
 }  // namespace
