@@ -9,7 +9,7 @@
 namespace emaphm::cli {
 namespace {
 
-int Run(std::vector<std::string> args) {
+int RunArgs(std::vector<std::string> args) {
   args.insert(args.begin(), "emaphm");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
@@ -18,22 +18,22 @@ int Run(std::vector<std::string> args) {
 
 TEST(CliTest, HelpAndVersionExitZero) {
   testing::internal::CaptureStdout();
-  EXPECT_EQ(Run({"--help"}), 0);
+  EXPECT_EQ(RunArgs({"--help"}), 0);
   const std::string help = testing::internal::GetCapturedStdout();
   for (const char* cmd : {"simulate", "targets", "design", "diagnose", "validate"}) {
     EXPECT_NE(help.find(cmd), std::string::npos) << cmd << " missing from --help";
   }
   testing::internal::CaptureStdout();
-  EXPECT_EQ(Run({"--version"}), 0);
+  EXPECT_EQ(RunArgs({"--version"}), 0);
   EXPECT_NE(testing::internal::GetCapturedStdout().find("emaphm "), std::string::npos);
 }
 
 TEST(CliTest, UsageErrorsExitTwo) {
   testing::internal::CaptureStderr();
-  EXPECT_EQ(Run({}), 2);                          // no subcommand
-  EXPECT_EQ(Run({"frobnicate"}), 2);              // unknown subcommand
-  EXPECT_EQ(Run({"simulate", "--no-such-flag"}), 2);
-  EXPECT_EQ(Run({"simulate", "/nonexistent/scenario.yaml"}), 2);
+  EXPECT_EQ(RunArgs({}), 2);                          // no subcommand
+  EXPECT_EQ(RunArgs({"frobnicate"}), 2);              // unknown subcommand
+  EXPECT_EQ(RunArgs({"simulate", "--no-such-flag"}), 2);
+  EXPECT_EQ(RunArgs({"simulate", "/nonexistent/scenario.yaml"}), 2);
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find("/nonexistent/scenario.yaml"), std::string::npos) << err;
 }
