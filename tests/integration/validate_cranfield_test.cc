@@ -1,5 +1,7 @@
 // `emaphm validate cranfield` end to end on a small subset of the shipped data (runs 1-3 of four
 // files), determinism, and bad input (exit code 2, message naming file and row, no output).
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -47,13 +49,16 @@ int RunEmaphm(std::vector<std::string> args) {
 class ValidateCranfield : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "emaphm_validate_cranfield_test";
+    // One directory per test process: ctest runs the tests of this file in parallel.
+    dir_ = fs::temp_directory_path() /
+           ("emaphm_validate_cranfield_test_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "subset");
     for (const char* f : {"normal.csv", "lackLubrication1.csv", "backlash2.csv", "spalling8.csv"}) {
       CopySubset(f, dir_ / "subset", 3);
     }
   }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path dir_;
 };
 fs::path ValidateCranfield::dir_;
