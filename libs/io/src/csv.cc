@@ -260,17 +260,27 @@ std::string FormatTimeSeriesCsv(const TimeSeries& ts, const CsvWriteOptions& opt
     out += fmt::format("{} [{}]", c->name, c->unit);
   }
   out += '\n';
+  // std::to_chars: shortest text that round-trips exactly (or fixed significant digits),
+  // locale-independent, and far faster than printf-style formatting.
   const int d = options.significant_digits;
-  fmt::memory_buffer buf;
+  const bool shortest = d >= 17;
+  std::string body;
+  body.reserve(ts.size() * (chans.size() + 1) * 12);
+  char tmp[64];
+  auto put = [&](double v) {
+    const auto res = shortest ? std::to_chars(tmp, tmp + sizeof tmp, v)
+                              : std::to_chars(tmp, tmp + sizeof tmp, v, std::chars_format::general, d);
+    body.append(tmp, res.ptr);
+  };
   for (std::size_t i = 0; i < ts.size(); ++i) {
-    fmt::format_to(std::back_inserter(buf), "{:.{}g}", ts.time()[i], d);
+    put(ts.time()[i]);
     for (const Channel* c : chans) {
-      buf.push_back(options.delimiter);
-      fmt::format_to(std::back_inserter(buf), "{:.{}g}", c->values[i], d);
+      body.push_back(options.delimiter);
+      put(c->values[i]);
     }
-    buf.push_back('\n');
+    body.push_back('\n');
   }
-  out.append(buf.data(), buf.size());
+  out += body;
   return out;
 }
 

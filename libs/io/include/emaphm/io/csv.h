@@ -10,7 +10,7 @@
 //   # <metadata key>: <value>          (one comment line per metadata entry)
 //   time [s],test.sensor.ram_position [m],...
 //   0,0.0123,...
-// Numbers are written with 17 significant digits so files round-trip exactly.
+// Numbers are written in the shortest form that round-trips exactly (std::to_chars).
 
 #include <cstddef>
 #include <string>
@@ -74,7 +74,7 @@ struct CsvWriteOptions {
   char delimiter = ',';
   /// Names of the channels to write (empty = all), in this order.
   std::vector<std::string> channels;
-  int significant_digits = 17;
+  int significant_digits = 17;  ///< 17 = shortest exact round trip; fewer = rounded
 };
 
 /// Splits a header field "name [unit]" into name and unit ("" if no brackets).
