@@ -1,5 +1,6 @@
 // `emaphm simulate SCENARIO -o run.h5|run.csv` and `emaphm targets [SCENARIO]`.
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "emaphm/ema/scenario.h"
 #include "emaphm/io/csv.h"
 #include "emaphm/io/hdf5.h"
+#include "stream_output.h"
 
 namespace emaphm::cli {
 
@@ -48,20 +50,29 @@ int RunSimulate(const SimulateOptions& o) {
   ema::Scenario scenario = ema::LoadScenarioFile(o.scenario, o.sets);
   if (!o.channels.empty()) scenario.channel_patterns = o.channels;
   Progress progress("simulate " + scenario.name);
-  ema::RunResult result = ema::RunScenario(scenario, [&](double f) { progress.Update(f); });
+  // Stream the rows to the output file as they are produced (memory independent of the
+  // duration); the file appears only if the run finishes.
+  std::unique_ptr<StreamingOutput> stream;
+  ema::RunOptions run_options;
+  if (!o.output.empty()) {
+    const auto expected =
+        static_cast<std::size_t>(scenario.sim.duration / scenario.sim.log_period + 1.5);
+    stream = std::make_unique<StreamingOutput>(o.output, format, scenario.channel_patterns,
+                                               ema::ScenarioMetadata(scenario), expected);
+    run_options.keep_series = false;
+    run_options.observer = stream.get();
+  } else {
+    run_options.keep_series = false;  // summary only
+  }
+  ema::RunResult result =
+      ema::RunScenario(scenario, [&](double f) { progress.Update(f); }, run_options);
   progress.Finish();
-  const TimeSeries out =
-      ema::SelectScenarioChannels(std::move(result.series), scenario.channel_patterns);
   const bool ok = result.summary.sim.ok();
   if (!ok) {
     std::fprintf(stderr, "emaphm: error: simulation stopped: %s\n",
                  result.summary.sim.message.c_str());
-  } else if (!o.output.empty()) {
-    if (format == "hdf5") {
-      io::WriteTimeSeriesHdf5(o.output, out);
-    } else {
-      io::WriteTimeSeriesCsv(o.output, out);
-    }
+  } else if (stream) {
+    stream->Commit();
   }
   if (!o.summary_json.empty()) WriteFileAtomically(o.summary_json, result.summary.ToJson());
   if (!o.quiet) {
@@ -70,7 +81,7 @@ int RunSimulate(const SimulateOptions& o) {
                 scenario.sim.duration);
     std::printf("%s", result.summary.Report().c_str());
     if (ok && !o.output.empty()) {
-      std::printf("wrote %zu channels x %zu samples to %s\n", out.channel_count(), out.size(),
+      std::printf("wrote %zu channels x %zu samples to %s\n", stream->channels(), stream->rows(),
                   o.output.c_str());
     }
   }

@@ -1,7 +1,10 @@
 #include "emaphm/ema/run.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <span>
 
 #include <fmt/format.h>
 
@@ -45,10 +48,94 @@ std::string JsonNumber(double v) {
   return fmt::format("{:.17g}", v);
 }
 
-const std::vector<double>* Values(const TimeSeries& ts, const char* name) {
-  const Channel* c = ts.Find(name);
-  return c ? &c->values : nullptr;
-}
+// The run summary, accumulated over the logged rows (all outputs).
+class SummaryAccumulator final : public sim::LogObserver {
+ public:
+  SummaryAccumulator(bool test_bed, double log_period)
+      : test_bed_(test_bed), dt_(log_period) {}
+
+  void OnStart(const sim::System& system) override {
+    cmd_ = system.FindOutput("cmd.position");
+    pos_ = system.FindOutput("test.ram.position");
+    phase_[0] = system.FindOutput("test.motor.phase_a_current");
+    phase_[1] = system.FindOutput("test.motor.phase_b_current");
+    phase_[2] = system.FindOutput("test.motor.phase_c_current");
+    tw_ = system.FindOutput("test.motor.winding_temperature");
+    ts_ = system.FindOutput("test.motor.surface_temperature");
+    lim_ = system.FindOutput("test.drive.current_limited");
+    lc_ = system.FindOutput("bed.load_cell.force");
+    lcmd_ = system.FindOutput("cmd.load");
+    elec_ = system.FindOutput("test.energy.electrical");
+    copper_ = system.FindOutput("test.energy.copper");
+  }
+
+  void OnRow(double /*t*/, std::span<const double> y) override {
+    auto at = [&](int i) { return y[static_cast<std::size_t>(i)]; };
+    ++rows_;
+    if (cmd_ >= 0 && pos_ >= 0) {
+      const double e = at(cmd_) - at(pos_);
+      track_max_ = std::max(track_max_, std::fabs(e));
+      track_sq_ += e * e;
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (phase_[k] < 0) continue;
+      const double x = at(phase_[k]);
+      current_max_ = std::max(current_max_, std::fabs(x));
+      current_sq_ += x * x;
+      ++current_count_;
+    }
+    if (tw_ >= 0) tw_max_ = std::max(tw_max_, at(tw_));
+    if (ts_ >= 0) ts_max_ = std::max(ts_max_, at(ts_));
+    if (lim_ >= 0 && at(lim_) > 0.5) limited_ += 1.0;
+    if (lc_ >= 0 && lcmd_ >= 0) {
+      load_err_ = std::max(load_err_, std::fabs(at(lcmd_) - at(lc_)));
+      load_peak_ = std::max(load_peak_, std::fabs(at(lc_)));
+    }
+    if (elec_ >= 0) last_elec_ = at(elec_);
+    if (copper_ >= 0) last_copper_ = at(copper_);
+    if (pos_ >= 0) last_pos_ = at(pos_);
+  }
+
+  void Fill(RunSummary* s) const {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const bool any = rows_ > 0;
+    const auto n = static_cast<double>(rows_);
+    s->max_tracking_error = s->rms_tracking_error = nan;
+    if (cmd_ >= 0 && pos_ >= 0 && any) {
+      s->max_tracking_error = track_max_;
+      s->rms_tracking_error = std::sqrt(track_sq_ / n);
+    }
+    s->peak_phase_current = current_max_;
+    s->rms_phase_current =
+        current_count_ ? std::sqrt(current_sq_ / static_cast<double>(current_count_)) : nan;
+    s->peak_winding_temperature = tw_ >= 0 && any ? tw_max_ : nan;
+    s->peak_surface_temperature = ts_ >= 0 && any ? ts_max_ : nan;
+    s->time_at_current_limit = lim_ >= 0 ? limited_ * dt_ : nan;
+    s->max_load_error = s->peak_load_force = nan;
+    if (lc_ >= 0 && lcmd_ >= 0 && test_bed_) {
+      s->max_load_error = load_err_;
+      s->peak_load_force = load_peak_;
+    }
+    s->electrical_energy = elec_ >= 0 && any ? last_elec_ : nan;
+    s->copper_energy = copper_ >= 0 && any ? last_copper_ : nan;
+    s->final_ram_position = pos_ >= 0 && any ? last_pos_ : nan;
+  }
+
+ private:
+  bool test_bed_;
+  double dt_;
+  int cmd_ = -1, pos_ = -1, phase_[3] = {-1, -1, -1}, tw_ = -1, ts_ = -1, lim_ = -1, lc_ = -1,
+      lcmd_ = -1, elec_ = -1, copper_ = -1;
+  int64_t rows_ = 0;
+  double track_max_ = 0.0, track_sq_ = 0.0;
+  double current_max_ = 0.0, current_sq_ = 0.0;
+  int64_t current_count_ = 0;
+  double tw_max_ = -std::numeric_limits<double>::infinity();
+  double ts_max_ = -std::numeric_limits<double>::infinity();
+  double limited_ = 0.0;
+  double load_err_ = 0.0, load_peak_ = 0.0;
+  double last_elec_ = 0.0, last_copper_ = 0.0, last_pos_ = 0.0;
+};
 
 }  // namespace
 
@@ -105,7 +192,11 @@ std::string RunSummary::ToJson() const {
 }
 
 void AddScenarioMetadata(const Scenario& sc, TimeSeries* ts) {
-  auto& m = ts->metadata();
+  for (auto& [k, v] : ScenarioMetadata(sc)) ts->metadata()[k] = std::move(v);
+}
+
+std::map<std::string, std::string> ScenarioMetadata(const Scenario& sc) {
+  std::map<std::string, std::string> m;
   m["emaphm.version"] = EMAPHM_VERSION;
   m["scenario.name"] = sc.name;
   m["scenario.description"] = sc.description;
@@ -145,6 +236,7 @@ void AddScenarioMetadata(const Scenario& sc, TimeSeries* ts) {
                              JsonString(sc.overrides[i].second));
   }
   m["overrides"] = overrides + "}";
+  return m;
 }
 
 TimeSeries SelectScenarioChannels(TimeSeries ts, const std::vector<std::string>& patterns) {
@@ -162,81 +254,24 @@ TimeSeries SelectScenarioChannels(TimeSeries ts, const std::vector<std::string>&
   return out;
 }
 
-RunResult RunScenario(const Scenario& scenario, const std::function<void(double)>& progress) {
+RunResult RunScenario(const Scenario& scenario, const std::function<void(double)>& progress,
+                      const RunOptions& options) {
   TestBed bed(scenario.bed, scenario.params);
   auto context = bed.CreateDefaultContext();
-  sim::Simulator simulator(bed, *context, scenario.sim);
+  sim::SimulatorOptions sim_options = scenario.sim;
+  sim_options.keep_log = options.keep_series;
+  sim::Simulator simulator(bed, *context, sim_options);
+  SummaryAccumulator accumulator(scenario.bed.configuration == BedConfiguration::kTestBed,
+                                 scenario.sim.log_period);
+  simulator.AddObserver(&accumulator);
+  if (options.observer) simulator.AddObserver(options.observer);
   RunResult result;
   result.summary.sim = simulator.Run(progress);
-  result.series = std::move(simulator.log());
+  if (options.keep_series) result.series = std::move(simulator.log());
   AddScenarioMetadata(scenario, &result.series);
   RunSummary& s = result.summary;
   s.real_time_factor = s.sim.wall_seconds > 0 ? s.sim.end_time / s.sim.wall_seconds : 0.0;
-  const TimeSeries& ts = result.series;
-  const std::size_t n = ts.size();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double dt = scenario.sim.log_period;
-  const auto* cmd = Values(ts, "cmd.position");
-  const auto* pos = Values(ts, "test.ram.position");
-  s.max_tracking_error = s.rms_tracking_error = nan;
-  if (cmd && pos && n > 0) {
-    double mx = 0.0, sq = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double e = (*cmd)[i] - (*pos)[i];
-      mx = std::max(mx, std::fabs(e));
-      sq += e * e;
-    }
-    s.max_tracking_error = mx;
-    s.rms_tracking_error = std::sqrt(sq / static_cast<double>(n));
-  }
-  {
-    double mx = 0.0, sq = 0.0;
-    std::size_t count = 0;
-    for (const char* name : {"test.motor.phase_a_current", "test.motor.phase_b_current",
-                             "test.motor.phase_c_current"}) {
-      if (const auto* v = Values(ts, name)) {
-        for (double x : *v) {
-          mx = std::max(mx, std::fabs(x));
-          sq += x * x;
-          ++count;
-        }
-      }
-    }
-    s.peak_phase_current = mx;
-    s.rms_phase_current = count ? std::sqrt(sq / static_cast<double>(count)) : nan;
-  }
-  auto peak = [&](const char* name) {
-    const auto* v = Values(ts, name);
-    if (!v || v->empty()) return nan;
-    return *std::max_element(v->begin(), v->end());
-  };
-  s.peak_winding_temperature = peak("test.motor.winding_temperature");
-  s.peak_surface_temperature = peak("test.motor.surface_temperature");
-  s.time_at_current_limit = nan;
-  if (const auto* lim = Values(ts, "test.drive.current_limited")) {
-    double count = 0.0;
-    for (double v : *lim) count += v > 0.5 ? 1.0 : 0.0;
-    s.time_at_current_limit = count * dt;
-  }
-  s.max_load_error = s.peak_load_force = nan;
-  const auto* lc = Values(ts, "bed.load_cell.force");
-  const auto* lcmd = Values(ts, "cmd.load");
-  if (lc && lcmd && scenario.bed.configuration == BedConfiguration::kTestBed) {
-    double mx = 0.0, pk = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      mx = std::max(mx, std::fabs((*lcmd)[i] - (*lc)[i]));
-      pk = std::max(pk, std::fabs((*lc)[i]));
-    }
-    s.max_load_error = mx;
-    s.peak_load_force = pk;
-  }
-  auto last = [&](const char* name) {
-    const auto* v = Values(ts, name);
-    return v && !v->empty() ? v->back() : nan;
-  };
-  s.electrical_energy = last("test.energy.electrical");
-  s.copper_energy = last("test.energy.copper");
-  s.final_ram_position = last("test.ram.position");
+  accumulator.Fill(&s);
   return result;
 }
 

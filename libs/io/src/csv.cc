@@ -1,16 +1,20 @@
 #include "emaphm/io/csv.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "emaphm/core/atomic_file.h"
 #include "emaphm/core/error.h"
 #include "emaphm/core/units.h"
+#include "emaphm/io/time_series_writer.h"
 
 namespace emaphm::io {
 
@@ -238,15 +242,12 @@ void SplitNameUnit(std::string_view field, std::string* name, std::string* unit)
   }
 }
 
-std::string FormatTimeSeriesCsv(const TimeSeries& ts, const CsvWriteOptions& options) {
-  std::vector<const Channel*> chans;
-  if (options.channels.empty()) {
-    for (const auto& c : ts.channels()) chans.push_back(&c);
-  } else {
-    for (const auto& n : options.channels) chans.push_back(&ts.Get(n));
-  }
+namespace {
+
+std::string CsvHeader(const std::vector<ChannelSpec>& channels,
+                      const std::map<std::string, std::string>& metadata, char delimiter) {
   std::string out = "# emaphm time series\n";
-  for (const auto& [k, v] : ts.metadata()) {
+  for (const auto& [k, v] : metadata) {
     // Keep metadata on one line each: newlines become spaces.
     std::string vv = v;
     for (char& ch : vv) {
@@ -255,38 +256,153 @@ std::string FormatTimeSeriesCsv(const TimeSeries& ts, const CsvWriteOptions& opt
     out += fmt::format("# {}: {}\n", k, vv);
   }
   out += "time [s]";
-  for (const Channel* c : chans) {
-    out += options.delimiter;
-    out += fmt::format("{} [{}]", c->name, c->unit);
+  for (const auto& c : channels) {
+    out += delimiter;
+    out += fmt::format("{} [{}]", c.name, c.unit);
   }
   out += '\n';
-  // std::to_chars: shortest text that round-trips exactly (or fixed significant digits),
-  // locale-independent, and far faster than printf-style formatting.
-  const int d = options.significant_digits;
-  const bool shortest = d >= 17;
-  std::string body;
-  body.reserve(ts.size() * (chans.size() + 1) * 12);
-  char tmp[64];
-  auto put = [&](double v) {
-    const auto res = shortest ? std::to_chars(tmp, tmp + sizeof tmp, v)
-                              : std::to_chars(tmp, tmp + sizeof tmp, v, std::chars_format::general, d);
-    body.append(tmp, res.ptr);
-  };
-  for (std::size_t i = 0; i < ts.size(); ++i) {
-    put(ts.time()[i]);
-    for (const Channel* c : chans) {
-      body.push_back(options.delimiter);
-      put(c->values[i]);
-    }
-    body.push_back('\n');
+  return out;
+}
+
+// std::to_chars: shortest text that round-trips exactly (or fixed significant digits),
+// locale-independent, and far faster than printf-style formatting.
+class CsvRowFormatter {
+ public:
+  explicit CsvRowFormatter(const CsvWriteOptions& o)
+      : delimiter_(o.delimiter), digits_(o.significant_digits), shortest_(o.significant_digits >= 17) {}
+  void Put(std::string* out, double v) const {
+    char tmp[64];
+    const auto res = shortest_ ? std::to_chars(tmp, tmp + sizeof tmp, v)
+                               : std::to_chars(tmp, tmp + sizeof tmp, v,
+                                               std::chars_format::general, digits_);
+    out->append(tmp, res.ptr);
   }
-  out += body;
+  char delimiter() const { return delimiter_; }
+
+ private:
+  char delimiter_;
+  int digits_;
+  bool shortest_;
+};
+
+class CsvWriter final : public TimeSeriesWriter {
+ public:
+  CsvWriter(const std::string& path, std::vector<ChannelSpec> channels,
+            const std::map<std::string, std::string>& metadata, const WriterOptions& options)
+      : out_(path), channels_(std::move(channels)), format_(options.csv) {
+    file_ = std::fopen(out_.temp_path().c_str(), "wb");
+    if (!file_) throw std::runtime_error("cannot write " + out_.temp_path());
+    block_ = std::max<std::size_t>(1, options.block_rows);
+    text_ = CsvHeader(channels_, metadata, format_.delimiter());
+    text_.reserve(block_ * (channels_.size() + 1) * 24);
+  }
+  ~CsvWriter() override {
+    if (file_) std::fclose(file_);
+  }
+
+  void AppendRow(double time, const double* values) override {
+    format_.Put(&text_, time);
+    for (std::size_t c = 0; c < channels_.size(); ++c) {
+      text_.push_back(format_.delimiter());
+      format_.Put(&text_, values[c]);
+    }
+    text_.push_back('\n');
+    ++rows_;
+    if (++pending_ >= block_) Flush();
+  }
+
+  void AppendColumns(std::size_t n, const double* time,
+                     const std::vector<const double*>& columns) override {
+    EMAPHM_CHECK(columns.size() == channels_.size(), "AppendColumns: wrong number of columns");
+    std::vector<double> row(columns.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t c = 0; c < columns.size(); ++c) row[c] = columns[c][i];
+      AppendRow(time[i], row.data());
+    }
+  }
+
+  void Commit() override {
+    Flush();
+    const bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (!ok || !closed) throw std::runtime_error("cannot write " + out_.temp_path());
+    out_.Commit();
+  }
+
+  [[nodiscard]] std::size_t rows() const override { return rows_; }
+  [[nodiscard]] const std::vector<ChannelSpec>& channels() const override { return channels_; }
+
+ private:
+  void Flush() {
+    if (!text_.empty() && std::fwrite(text_.data(), 1, text_.size(), file_) != text_.size()) {
+      throw std::runtime_error("cannot write " + out_.temp_path());
+    }
+    text_.clear();
+    pending_ = 0;
+  }
+
+  AtomicOutputFile out_;
+  std::vector<ChannelSpec> channels_;
+  CsvRowFormatter format_;
+  std::FILE* file_ = nullptr;
+  std::size_t block_ = 1;
+  std::string text_;
+  std::size_t pending_ = 0;
+  std::size_t rows_ = 0;
+};
+
+std::vector<ChannelSpec> SpecsOf(const std::vector<const Channel*>& chans) {
+  std::vector<ChannelSpec> specs;
+  for (const Channel* c : chans) specs.push_back({c->name, c->unit, c->description});
+  return specs;
+}
+
+std::vector<const Channel*> ChannelsToWrite(const TimeSeries& ts, const CsvWriteOptions& options) {
+  std::vector<const Channel*> chans;
+  if (options.channels.empty()) {
+    for (const auto& c : ts.channels()) chans.push_back(&c);
+  } else {
+    for (const auto& n : options.channels) chans.push_back(&ts.Get(n));
+  }
+  return chans;
+}
+
+}  // namespace
+
+std::unique_ptr<TimeSeriesWriter> OpenCsvWriter(const std::string& path,
+                                                std::vector<ChannelSpec> channels,
+                                                const std::map<std::string, std::string>& metadata,
+                                                const WriterOptions& options) {
+  return std::make_unique<CsvWriter>(path, std::move(channels), metadata, options);
+}
+
+std::string FormatTimeSeriesCsv(const TimeSeries& ts, const CsvWriteOptions& options) {
+  const auto chans = ChannelsToWrite(ts, options);
+  std::string out = CsvHeader(SpecsOf(chans), ts.metadata(), options.delimiter);
+  const CsvRowFormatter format(options);
+  out.reserve(out.size() + ts.size() * (chans.size() + 1) * 12);
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    format.Put(&out, ts.time()[i]);
+    for (const Channel* c : chans) {
+      out.push_back(options.delimiter);
+      format.Put(&out, c->values[i]);
+    }
+    out.push_back('\n');
+  }
   return out;
 }
 
 void WriteTimeSeriesCsv(const std::string& path, const TimeSeries& ts,
                         const CsvWriteOptions& options) {
-  WriteFileAtomically(path, FormatTimeSeriesCsv(ts, options));
+  const auto chans = ChannelsToWrite(ts, options);
+  WriterOptions wo;
+  wo.csv = options;
+  auto writer = OpenCsvWriter(path, SpecsOf(chans), ts.metadata(), wo);
+  std::vector<const double*> columns;
+  for (const Channel* c : chans) columns.push_back(c->values.data());
+  writer->AppendColumns(ts.size(), ts.time().data(), columns);
+  writer->Commit();
 }
 
 TimeSeries ReadTimeSeriesCsv(const std::string& path) {

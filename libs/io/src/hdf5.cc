@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 
 #include "emaphm/core/atomic_file.h"
 #include "emaphm/core/error.h"
+#include "emaphm/io/time_series_writer.h"
 
 namespace emaphm::io {
 
@@ -88,23 +90,6 @@ hid_t DatasetCreateProps() {
   return dcpl;
 }
 
-void WriteDoubles(hid_t parent, const std::string& name, const std::vector<double>& v,
-                  const std::string& unit, const std::string& description) {
-  const hsize_t dims[1] = {static_cast<hsize_t>(v.size())};
-  Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
-  Handle dcpl(DatasetCreateProps(), H5Pclose);
-  Handle ds(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(),
-                       H5P_DEFAULT),
-            H5Dclose);
-  Require(ds.ok(), "create dataset " + name);
-  if (!v.empty()) {
-    Require(H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0,
-            "write dataset " + name);
-  }
-  WriteStringAttribute(ds.get(), "unit", unit);
-  if (!description.empty()) WriteStringAttribute(ds.get(), "description", description);
-}
-
 void WriteStringDataset(hid_t parent, const std::string& name, const std::string& value) {
   Handle type(StringType(value.size()), H5Tclose);
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
@@ -159,33 +144,162 @@ bool IsHdf5File(const std::string& path) {
   return in.gcount() == 8 && std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0;
 }
 
-void WriteTimeSeriesHdf5(const std::string& path, const TimeSeries& ts) {
-  const std::string problem = ts.Validate();
-  EMAPHM_CHECK(problem.empty(), problem);
-  AtomicOutputFile out(path);
-  {
+namespace {
+
+// Chunked, extendible float64 dataset of length 0.
+hid_t CreateExtendible(hid_t parent, const std::string& name, hsize_t chunk) {
+  const hsize_t dims[1] = {0};
+  const hsize_t maxdims[1] = {H5S_UNLIMITED};
+  Handle space(H5Screate_simple(1, dims, maxdims), H5Sclose);
+  Handle dcpl(DatasetCreateProps(), H5Pclose);
+  const hsize_t chunk_dims[1] = {chunk};
+  H5Pset_chunk(dcpl.get(), 1, chunk_dims);
+  H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
+  // No chunk cache: rows arrive in whole chunks (the writer's block is the chunk), which HDF5
+  // then writes straight to the file instead of staging them in zero-filled cache buffers.
+  Handle dapl(H5Pcreate(H5P_DATASET_ACCESS), H5Pclose);
+  H5Pset_chunk_cache(dapl.get(), 0, 0, H5D_CHUNK_CACHE_W0_DEFAULT);
+  return H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(),
+                    dapl.get());
+}
+
+class Hdf5Writer final : public TimeSeriesWriter {
+ public:
+  Hdf5Writer(const std::string& path, std::vector<ChannelSpec> channels,
+             std::map<std::string, std::string> metadata, const WriterOptions& options)
+      : out_(path), channels_(std::move(channels)), metadata_(std::move(metadata)) {
+    block_ = std::max<std::size_t>(1, options.block_rows);
+    const std::size_t chunk =
+        options.expected_rows > 0 ? std::min(block_, options.expected_rows) : block_;
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-    Handle file(H5Fcreate(out.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
-                H5Fclose);
-    Require(file.ok(), "create file " + out.temp_path());
-    WriteStringAttribute(file.get(), "format", kFormat);
-    WriteStringAttribute(file.get(), "format_version", "1");
-    WriteDoubles(file.get(), "time", ts.time(), "s", "time since start of run");
-    Handle chans(CreateGroup(file.get(), "channels"), H5Gclose);
-    Require(chans.ok(), "create group channels");
+    file_ = H5Fcreate(out_.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+    Require(file_ >= 0, "create file " + out_.temp_path());
+    WriteStringAttribute(file_, "format", kFormat);
+    WriteStringAttribute(file_, "format_version", "1");
+    datasets_.reserve(channels_.size() + 1);
+    datasets_.push_back(CreateExtendible(file_, "time", chunk));
+    Require(datasets_.back() >= 0, "create dataset time");
+    WriteStringAttribute(datasets_.back(), "unit", "s");
+    WriteStringAttribute(datasets_.back(), "description", "time since start of run");
+    channels_group_ = CreateGroup(file_, "channels");
+    Require(channels_group_ >= 0, "create group channels");
+    for (const auto& c : channels_) {
+      datasets_.push_back(CreateExtendible(channels_group_, c.name, chunk));
+      Require(datasets_.back() >= 0, "create dataset " + c.name);
+      WriteStringAttribute(datasets_.back(), "unit", c.unit);
+      if (!c.description.empty()) WriteStringAttribute(datasets_.back(), "description", c.description);
+    }
+    buffer_.assign(datasets_.size() * block_, 0.0);
+  }
+
+  ~Hdf5Writer() override { Close(); }
+
+  void AppendRow(double time, const double* values) override {
+    const std::size_t n = channels_.size();
+    buffer_[buffered_] = time;
+    for (std::size_t c = 0; c < n; ++c) buffer_[(c + 1) * block_ + buffered_] = values[c];
+    if (++buffered_ == block_) FlushBuffer();
+  }
+
+  void AppendColumns(std::size_t n, const double* time,
+                     const std::vector<const double*>& columns) override {
+    EMAPHM_CHECK(columns.size() == channels_.size(), "AppendColumns: wrong number of columns");
+    FlushBuffer();
+    if (n == 0) return;
+    WriteSlab(0, time, n);
+    for (std::size_t c = 0; c < columns.size(); ++c) WriteSlab(c + 1, columns[c], n);
+    rows_ += n;
+  }
+
+  void Commit() override {
+    FlushBuffer();
     std::string order;
-    for (const auto& c : ts.channels()) {
-      WriteDoubles(chans.get(), c.name, c.values, c.unit, c.description);
+    for (const auto& c : channels_) {
       order += c.name;
       order += '\n';
     }
-    WriteStringDataset(file.get(), "channel_order", order);
-    Handle meta(CreateGroup(file.get(), "metadata"), H5Gclose);
-    Require(meta.ok(), "create group metadata");
-    for (const auto& [k, v] : ts.metadata()) WriteStringDataset(meta.get(), k, v);
-    Require(H5Fflush(file.get(), H5F_SCOPE_GLOBAL) >= 0, "flush");
+    WriteStringDataset(file_, "channel_order", order);
+    {
+      Handle meta(CreateGroup(file_, "metadata"), H5Gclose);
+      Require(meta.ok(), "create group metadata");
+      for (const auto& [k, v] : metadata_) WriteStringDataset(meta.get(), k, v);
+    }
+    Require(H5Fflush(file_, H5F_SCOPE_GLOBAL) >= 0, "flush");
+    Close();
+    out_.Commit();
   }
-  out.Commit();
+
+  [[nodiscard]] std::size_t rows() const override { return rows_ + buffered_; }
+  [[nodiscard]] const std::vector<ChannelSpec>& channels() const override { return channels_; }
+
+ private:
+  void WriteSlab(std::size_t d, const double* data, std::size_t n) {
+    const hid_t ds = datasets_[d];
+    const hsize_t start[1] = {static_cast<hsize_t>(rows_)};
+    const hsize_t count[1] = {static_cast<hsize_t>(n)};
+    const hsize_t extent[1] = {static_cast<hsize_t>(rows_ + n)};
+    Require(H5Dset_extent(ds, extent) >= 0, "extend dataset");
+    Handle file_space(H5Dget_space(ds), H5Sclose);
+    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+    Handle mem_space(H5Screate_simple(1, count, nullptr), H5Sclose);
+    Require(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT,
+                     data) >= 0,
+            "write dataset");
+  }
+
+  void FlushBuffer() {
+    if (buffered_ == 0) return;
+    for (std::size_t d = 0; d < datasets_.size(); ++d) {
+      WriteSlab(d, buffer_.data() + d * block_, buffered_);
+    }
+    rows_ += buffered_;
+    buffered_ = 0;
+  }
+
+  void Close() {
+    for (hid_t ds : datasets_) H5Dclose(ds);
+    datasets_.clear();
+    if (channels_group_ >= 0) H5Gclose(channels_group_);
+    channels_group_ = -1;
+    if (file_ >= 0) H5Fclose(file_);
+    file_ = -1;
+  }
+
+  AtomicOutputFile out_;
+  std::vector<ChannelSpec> channels_;
+  std::map<std::string, std::string> metadata_;
+  hid_t file_ = -1;
+  hid_t channels_group_ = -1;
+  std::vector<hid_t> datasets_;  // time, then one per channel
+  std::size_t block_ = 1;
+  std::vector<double> buffer_;  // column-major: dataset d at [d * block_, (d + 1) * block_)
+  std::size_t buffered_ = 0;
+  std::size_t rows_ = 0;  // rows written to the file
+};
+
+}  // namespace
+
+std::unique_ptr<TimeSeriesWriter> OpenHdf5Writer(const std::string& path,
+                                                 std::vector<ChannelSpec> channels,
+                                                 std::map<std::string, std::string> metadata,
+                                                 const WriterOptions& options) {
+  return std::make_unique<Hdf5Writer>(path, std::move(channels), std::move(metadata), options);
+}
+
+void WriteTimeSeriesHdf5(const std::string& path, const TimeSeries& ts) {
+  const std::string problem = ts.Validate();
+  EMAPHM_CHECK(problem.empty(), problem);
+  std::vector<ChannelSpec> specs;
+  std::vector<const double*> columns;
+  for (const auto& c : ts.channels()) {
+    specs.push_back({c.name, c.unit, c.description});
+    columns.push_back(c.values.data());
+  }
+  WriterOptions options;
+  options.expected_rows = ts.size();
+  auto writer = OpenHdf5Writer(path, std::move(specs), ts.metadata(), options);
+  writer->AppendColumns(ts.size(), ts.time().data(), columns);
+  writer->Commit();
 }
 
 TimeSeries ReadTimeSeriesHdf5(const std::string& path) {

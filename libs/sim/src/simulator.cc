@@ -71,6 +71,7 @@ Simulator::Simulator(const System& system, Context& context, SimulatorOptions op
     }
   }
   y_.assign(outs.size(), 0.0);
+  if (!options_.keep_log) return;
   const auto n_log = static_cast<std::size_t>(total_ticks_ / log_ticks_ + 1);
   log_.time().assign(n_log, 0.0);
   for (int idx : logged_) {
@@ -99,6 +100,11 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
   const std::size_t nx = x.size();
   auto& channels = log_.channels();
   std::size_t log_row = 0;
+  const std::size_t log_capacity = log_.time().size();
+  for (LogObserver* o : observers_) o->OnStart(system_);
+  const bool observe = !observers_.empty();
+  const std::span<const double> y(y_);
+  int64_t rows = 0;
   const int64_t progress_every = std::max<int64_t>(1, total_ticks_ / 100);
   for (int64_t n = start_tick;; ++n) {
     const double t = static_cast<double>(n) * h;
@@ -109,13 +115,17 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
         next_event_[e] += event_ticks_[e];
       }
     }
-    if (n % log_ticks_ == 0 && log_row < log_.time().size()) {
+    if (n % log_ticks_ == 0 && (log_row < log_capacity || observe)) {
       system_.CalcOutputs(context_, y_);
-      log_.time()[log_row] = t;
-      for (std::size_t c = 0; c < logged_.size(); ++c) {
-        channels[c].values[log_row] = y_[static_cast<std::size_t>(logged_[c])];
+      if (log_row < log_capacity) {
+        log_.time()[log_row] = t;
+        for (std::size_t c = 0; c < logged_.size(); ++c) {
+          channels[c].values[log_row] = y_[static_cast<std::size_t>(logged_[c])];
+        }
+        ++log_row;
       }
-      ++log_row;
+      for (LogObserver* o : observers_) o->OnRow(t, y);
+      ++rows;
     }
     if (n >= total_ticks_) {
       summary.end_time = t;
@@ -143,11 +153,11 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
     if (progress && (n % progress_every) == 0) progress(static_cast<double>(n) / total_ticks_);
   }
   context_.set_time(summary.end_time);
-  if (log_row < log_.time().size()) {
+  if (log_row < log_capacity) {
     log_.time().resize(log_row);
     for (auto& c : channels) c.values.resize(log_row);
   }
-  summary.log_samples = static_cast<int64_t>(log_row);
+  summary.log_samples = rows;
   summary.derivative_evaluations = integrator_->derivative_evaluations();
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

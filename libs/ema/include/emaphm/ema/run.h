@@ -2,6 +2,7 @@
 // Runs a scenario: builds the test bed, simulates it and summarises the run.
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -38,10 +39,23 @@ struct RunResult {
   RunSummary summary;
 };
 
+struct RunOptions {
+  /// Keep every output in result.series. False: result.series holds the metadata only, and the
+  /// rows reach `observer` as they are produced (memory independent of the duration).
+  bool keep_series = true;
+  /// Also sees every logged row (for example a streaming file writer). Not owned.
+  sim::LogObserver* observer = nullptr;
+};
+
 /// Simulates the scenario. Never throws on numerical failure: a non-finite state or solver
 /// failure is reported in summary.sim (termination and message) with the log truncated there.
+/// The summary is accumulated row by row, so it is the same whether or not the series is kept.
 [[nodiscard]] RunResult RunScenario(const Scenario& scenario,
-                                    const std::function<void(double)>& progress = {});
+                                    const std::function<void(double)>& progress = {},
+                                    const RunOptions& options = {});
+
+/// Metadata entries of a run of `scenario` (see AddScenarioMetadata).
+[[nodiscard]] std::map<std::string, std::string> ScenarioMetadata(const Scenario& scenario);
 
 /// Metadata entries written beside the data: version, seed, configuration, solver, resolved
 /// parameters (JSON) and faults (JSON).

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,17 @@
 
 namespace emaphm::sim {
 
+/// Sees every logged instant while the simulation runs: all of the system's outputs, in
+/// declaration order. Used to stream rows to a file or accumulate figures without holding the
+/// log in memory. Observers must not allocate per row if the run is to stay allocation-free.
+class LogObserver {
+ public:
+  virtual ~LogObserver() = default;
+  /// Called once at the start of Run(), before the first row.
+  virtual void OnStart(const System& system) { (void)system; }
+  virtual void OnRow(double t, std::span<const double> outputs) = 0;
+};
+
 struct SimulatorOptions {
   double duration = 1.0;      ///< s
   double step = 1e-4;         ///< base step h, s (RK4 step; CVODE's output/event grid)
@@ -25,6 +37,9 @@ struct SimulatorOptions {
   IntegratorOptions integrator;
   /// Output names to log (empty: all outputs).
   std::vector<std::string> channels;
+  /// Keep the log in memory (log()). False: rows go to the observers only, so memory does not
+  /// grow with the duration.
+  bool keep_log = true;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -56,6 +71,9 @@ class Simulator {
   /// called with the completed fraction about 100 times.
   [[nodiscard]] SimulationSummary Run(const std::function<void(double)>& progress = {});
 
+  /// Adds an observer of the logged rows (not owned; must outlive Run()).
+  void AddObserver(LogObserver* observer) { observers_.push_back(observer); }
+
   /// The logged channels (time in s). Valid after Run(); truncated at a non-finite stop.
   [[nodiscard]] TimeSeries& log() { return log_; }
 
@@ -72,6 +90,7 @@ class Simulator {
   std::vector<int> logged_;  // output indices
   std::vector<double> y_;
   TimeSeries log_;
+  std::vector<LogObserver*> observers_;
 };
 
 /// Rounds `value / step` to an integer; returns -1 if it is not an integer multiple within
