@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "emaphm/ema/scenario.h"
 #include "emaphm/ema/test_bed.h"
 #include "emaphm/io/hdf5.h"
+#include "stream_output.h"
 
 namespace {
 
@@ -27,15 +29,30 @@ ema::Scenario Landing(const std::vector<std::string>& sets) {
                                sets);
 }
 
-void RunAndReport(benchmark::State& state, const ema::Scenario& s, bool write) {
+enum class Output { kNone, kInMemoryThenHdf5, kStreamedHdf5 };
+
+// kStreamedHdf5 is what `emaphm simulate -o run.h5` does: rows go to the file while the
+// simulation runs (cli::StreamingOutput); kInMemoryThenHdf5 keeps the whole log in memory and
+// writes it at the end (io::WriteTimeSeriesHdf5), for comparison.
+void RunAndReport(benchmark::State& state, const ema::Scenario& s, Output output) {
   const std::string out = "/tmp/emaphm_sim_bench.h5";
   double simulated = 0.0;
   for (auto _ : state) {
-    auto result = ema::RunScenario(s);
+    std::unique_ptr<cli::StreamingOutput> stream;
+    ema::RunOptions options;
+    options.keep_series = output == Output::kInMemoryThenHdf5;
+    if (output == Output::kStreamedHdf5) {
+      stream = std::make_unique<cli::StreamingOutput>(
+          out, "hdf5", s.channel_patterns, ema::ScenarioMetadata(s),
+          static_cast<std::size_t>(s.sim.duration / s.sim.log_period + 1.5));
+      options.observer = stream.get();
+    }
+    auto result = ema::RunScenario(s, {}, options);
     if (!result.summary.sim.ok()) state.SkipWithError(result.summary.sim.message.c_str());
-    if (write) io::WriteTimeSeriesHdf5(out, result.series);
+    if (output == Output::kInMemoryThenHdf5) io::WriteTimeSeriesHdf5(out, result.series);
+    if (stream) stream->Commit();
     simulated += result.summary.sim.end_time;
-    benchmark::DoNotOptimize(result.series.size());
+    benchmark::DoNotOptimize(result.summary.max_tracking_error);
   }
   std::remove(out.c_str());
   state.counters["simulated_s"] = benchmark::Counter(simulated);
@@ -43,29 +60,33 @@ void RunAndReport(benchmark::State& state, const ema::Scenario& s, bool write) {
       benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 
-void BM_FullBed60sWithHdf5(benchmark::State& state) {
-  RunAndReport(state, Landing({"duration=60"}), true);
+void BM_FullBed60sStreamedHdf5(benchmark::State& state) {
+  RunAndReport(state, Landing({"duration=60"}), Output::kStreamedHdf5);
 }
-BENCHMARK(BM_FullBed60sWithHdf5)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+BENCHMARK(BM_FullBed60sStreamedHdf5)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+
+void BM_FullBed60sInMemoryThenHdf5(benchmark::State& state) {
+  RunAndReport(state, Landing({"duration=60"}), Output::kInMemoryThenHdf5);
+}
+BENCHMARK(BM_FullBed60sInMemoryThenHdf5)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 void BM_FullBed60sNoOutput(benchmark::State& state) {
-  RunAndReport(state, Landing({"duration=60"}), false);
+  RunAndReport(state, Landing({"duration=60"}), Output::kNone);
 }
 BENCHMARK(BM_FullBed60sNoOutput)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
+const std::vector<std::string> kReduced = {"duration=60", "fidelity=reduced", "solver.step=2e-3",
+                                           "logging.rate=100"};
+
 void BM_ReducedBed60s(benchmark::State& state) {
-  RunAndReport(state, Landing({"duration=60", "fidelity=reduced", "solver.step=2e-3",
-                               "logging.rate=100"}),
-               false);
+  RunAndReport(state, Landing(kReduced), Output::kNone);
 }
 BENCHMARK(BM_ReducedBed60s)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
-void BM_ReducedBed60sWithHdf5At100Hz(benchmark::State& state) {
-  RunAndReport(state, Landing({"duration=60", "fidelity=reduced", "solver.step=2e-3",
-                               "logging.rate=100"}),
-               true);
+void BM_ReducedBed60sStreamedHdf5At100Hz(benchmark::State& state) {
+  RunAndReport(state, Landing(kReduced), Output::kStreamedHdf5);
 }
-BENCHMARK(BM_ReducedBed60sWithHdf5At100Hz)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+BENCHMARK(BM_ReducedBed60sStreamedHdf5At100Hz)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
 void BM_FullBedDerivative(benchmark::State& state) {
   const auto s = Landing({"duration=1"});

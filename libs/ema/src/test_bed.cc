@@ -322,6 +322,10 @@ std::unique_ptr<sim::Context> TestBed::DoCreateContext() const {
 }
 
 void TestBed::UpdateDerived(BedContext& c) const {
+  c.sensors.resize(static_cast<std::size_t>(kStreamLoadCell + 1));
+  for (int st = 0; st <= kStreamLoadCell; ++st) {
+    c.sensors[static_cast<std::size_t>(st)] = MakeSensorCoefficients(SensorOf(c.params, st));
+  }
   for (int e = 0; e < 2; ++e) {
     const EmaParams& p = e == 0 ? c.params.test : c.params.load;
     const EmaConfig& cfg = e == 0 ? config_.test : config_.load;
@@ -331,6 +335,11 @@ void TestBed::UpdateDerived(BedContext& c) const {
     d.tau_capacity = d.kt * p.drive.current_limit;
     d.pole_pairs = p.motor.pole_pairs;
     ComputePhaseConstants(p.motor, p.motor.reference_temperature, &d.phase);
+    d.bearing = MakeBearingCoefficients(p.bearing, d.tau_capacity);
+    d.thermal = MakeThermalCoefficients(p.thermal);
+    d.inv_inertia = 1.0 / p.motor.inertia;
+    d.inv_mass = 1.0 / p.ram.mass;
+    d.inv_smoothing_velocity = 1.0 / p.ram.smoothing_velocity;
   }
 }
 
@@ -440,10 +449,11 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
     p_input = p_copper + torque * omega;
     xd[kIa] = xd[kIb] = xd[kIc] = 0.0;
   }
-  const double tau_bearing = BearingTorque(p.bearing, d.tau_capacity, omega);
+  const double tau_bearing = BearingTorque(d.bearing, omega);
   const double tau_rotor = p.motor.damping * omega;
   const double f_stop = EndStopForce(p.ram, xe[kX], v);
-  const double f_jam = p.screw.jam_force * SmoothSign(v / p.ram.smoothing_velocity);
+  const double f_jam =
+      p.screw.jam_force != 0.0 ? p.screw.jam_force * SmoothSign(v * d.inv_smoothing_velocity) : 0.0;
   const double pen = xe[kX] > p.ram.stroke_max ? xe[kX] - p.ram.stroke_max
                      : xe[kX] < p.ram.stroke_min ? xe[kX] - p.ram.stroke_min
                                                  : 0.0;
@@ -454,18 +464,18 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
     const double delta = r * xe[kTheta] - (xe[kX] - p.ram.initial_position);
     const double delta_rate = r * omega - v;
     const double f_screw = DrivetrainForce(p.screw, delta, delta_rate);
-    tau_trans = TransmissionMotorTorque(d.tr, p.screw.mode_smoothing_power, f_screw, omega);
+    tau_trans = TransmissionMotorTorque(d.tr, f_screw, omega);
     const double half = 0.5 * p.screw.backlash;
     const double de = delta > half ? delta - half : (delta < -half ? delta + half : 0.0);
     p_trans_loss = (tau_trans - r * f_screw) * omega + (f_screw - p.screw.stiffness * de) * delta_rate;
-    xd[kOmega] = (torque - tau_bearing - tau_rotor - tau_trans) / p.motor.inertia;
-    xd[kV] = (f_screw - f_ext - f_stop - f_jam) / p.ram.mass;
+    xd[kOmega] = (torque - tau_bearing - tau_rotor - tau_trans) * d.inv_inertia;
+    xd[kV] = (f_screw - f_ext - f_stop - f_jam) * d.inv_mass;
     xd[kX] = v;
   } else {
     // Rigid drivetrain: x = x0 + r theta, v = r omega. The nut force is the quasi-static load
     // plus the ram's inertia: J w' = tau - tau_f - r k (F_q + m r w'), k the efficiency factor.
     const double f_q = f_ext + f_stop + f_jam;
-    const double k = TransmissionMotorTorque(d.tr, p.screw.mode_smoothing_power, f_q, omega) /
+    const double k = TransmissionMotorTorque(d.tr, f_q, omega) /
                      (f_q != 0.0 ? r * f_q : 1.0);
     const double kk = f_q != 0.0 ? k : 0.5 * (1.0 / d.tr.eta_f + d.tr.eta_b);
     const double acc = (torque - tau_bearing - tau_rotor - r * kk * f_q) /
@@ -478,7 +488,7 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
     xd[kX] = r * omega;
   }
   xd[kTheta] = omega;
-  ThermalDerivatives(p.thermal, p_copper, xe[kTw], xe[kTs], c.params.ambient_temperature,
+  ThermalDerivatives(d.thermal, p_copper, xe[kTw], xe[kTs], c.params.ambient_temperature,
                      xd + kTw, xd + kTs);
   xd[kEElec] = p_input;
   xd[kECopper] = p_copper;
@@ -562,11 +572,34 @@ void TestBed::DoCalcDerivatives(const sim::Context& context, double t, const dou
 
 // ---- Discrete events ----------------------------------------------------------------------
 
-double TestBed::SampleSensor(BedContext& c, int stream, int slot, double truth,
-                             const SensorParams& s) const {
+const SensorParams& TestBed::SensorOf(const BedParams& p, int stream) {
+  if (stream == kStreamLoadCell) return p.load_cell.sensor;
+  const SensorSet& s = stream < kStreamsPerEma ? p.test.sensor : p.load.sensor;
+  switch (stream % kStreamsPerEma) {
+    case kStreamRamPosition:
+      return s.ram_position;
+    case kStreamMotorAngle:
+      return s.motor_angle;
+    case kStreamPhaseA:
+    case kStreamPhaseB:
+    case kStreamPhaseC:
+      return s.phase_current;
+    case kStreamBusVoltage:
+      return s.bus_voltage;
+    case kStreamBusCurrent:
+      return s.bus_current;
+    case kStreamWinding:
+      return s.winding_temperature;
+    default:
+      return s.surface_temperature;
+  }
+}
+
+double TestBed::SampleSensor(BedContext& c, int stream, int slot, double truth) const {
+  const SensorCoefficients& s = c.sensors[static_cast<std::size_t>(stream)];
   double y = truth;
   if (s.noise > 0.0) y += s.noise * c.sensor_noise[static_cast<std::size_t>(stream)].Normal();
-  y = Quantize(y, s.resolution);
+  y = Quantize(y, s.resolution, s.inv_resolution);
   return Fault(c, slot, c.time(), y);
 }
 
@@ -580,10 +613,9 @@ void TestBed::CurrentLoop(int e, BedContext& c) const {
   double e_k[3];
   // Back-EMF feed-forward from the drive's nominal motor model, measured speed and angle.
   double f_hat[3];
-  BackEmfShapes(cfg.back_emf, theta_e, f_hat);
-  const double emf_scale = p.drive.emf_feedforward * c.nominal_ke[e] * d.omega_meas;
   double g[3];
-  CommutationValues(cfg.back_emf, theta_e, g);
+  ShapesAndCommutation(cfg.back_emf, theta_e, f_hat, g);
+  const double emf_scale = p.drive.emf_feedforward * c.nominal_ke[e] * d.omega_meas;
   for (int k = 0; k < 3; ++k) {
     const double ref = d.i_cmd * g[k];
     e_k[k] = ref - d.phase_current[k];
@@ -758,7 +790,7 @@ void TestBed::DoApplyEvent(int event_index, sim::Context& context) const {
       break;
     case EventType::kSampleAngle:
       d.motor_angle = SampleSensor(c, sbase + kStreamMotorAngle, base + kSigMotorAngle,
-                                   xe[kTheta], p.sensor.motor_angle);
+                                   xe[kTheta]);
       break;
     case EventType::kSampleCurrents: {
       double i[3] = {xe[kIa], xe[kIb], xe[kIc]};
@@ -768,7 +800,7 @@ void TestBed::DoApplyEvent(int event_index, sim::Context& context) const {
       }
       for (int k = 0; k < 3; ++k) {
         d.phase_current[k] = SampleSensor(c, sbase + kStreamPhaseA + k, base + kSigPhaseACurrent + k,
-                                          i[k], p.sensor.phase_current);
+                                          i[k]);
       }
       break;
     }
@@ -792,24 +824,23 @@ void TestBed::DoApplyEvent(int event_index, sim::Context& context) const {
         for (int k = 0; k < 3; ++k) power += d.v[k] * i[k];
       }
       d.bus_voltage = SampleSensor(c, sbase + kStreamBusVoltage, base + kSigBusVoltage,
-                                   p.drive.bus_voltage, p.sensor.bus_voltage);
+                                   p.drive.bus_voltage);
       d.bus_current = SampleSensor(c, sbase + kStreamBusCurrent, base + kSigBusCurrent,
-                                   power / p.drive.bus_voltage, p.sensor.bus_current);
+                                   power / p.drive.bus_voltage);
       break;
     }
     case EventType::kSampleRamPosition:
-      d.ram_position = SampleSensor(c, sbase + kStreamRamPosition, base + kSigRamPosition, xe[kX],
-                                    p.sensor.ram_position);
+      d.ram_position = SampleSensor(c, sbase + kStreamRamPosition, base + kSigRamPosition, xe[kX]);
       break;
     case EventType::kSampleTemperatures:
       d.winding_temperature = SampleSensor(c, sbase + kStreamWinding, base + kSigWindingTemperature,
-                                           xe[kTw], p.sensor.winding_temperature);
+                                           xe[kTw]);
       d.surface_temperature = SampleSensor(c, sbase + kStreamSurface, base + kSigSurfaceTemperature,
-                                           xe[kTs], p.sensor.surface_temperature);
+                                           xe[kTs]);
       break;
     case EventType::kSampleLoadCell:
       c.master.load_cell = SampleSensor(c, kStreamLoadCell, kSigLoadCell,
-                                        LoadCellForce(c.params, x), c.params.load_cell.sensor);
+                                        LoadCellForce(c.params, x));
       break;
     case EventType::kMaster:
       Master(c);

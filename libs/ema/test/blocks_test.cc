@@ -116,15 +116,15 @@ TEST(Transmission, ForwardAndBackDrivingForceTorque) {
   const double force = 5000.0;
   // Driving: motor extends against the load (F > 0, omega > 0): tau = r F / eta_f. At 132 W
   // the smooth switch (P_s = 1 W) is within 1 / (2 (P/P_s)^2) ~ 3e-5 of its limit.
-  EXPECT_NEAR(TransmissionMotorTorque(t, s.mode_smoothing_power, force, 100.0),
+  EXPECT_NEAR(TransmissionMotorTorque(t, force, 100.0),
               t.r * force / t.eta_f, 1e-4 * t.r * force);
   // Back-driving: the load pushes the ram in (omega < 0): tau = r F eta_b.
-  EXPECT_NEAR(TransmissionMotorTorque(t, s.mode_smoothing_power, force, -100.0),
+  EXPECT_NEAR(TransmissionMotorTorque(t, force, -100.0),
               t.r * force * t.eta_b, 1e-4 * t.r * force);
   // The loss r F omega (k - 1) is never negative away from zero power.
   for (double w : {-50.0, 50.0}) {
     for (double f : {-3000.0, 3000.0}) {
-      const double tau = TransmissionMotorTorque(t, s.mode_smoothing_power, f, w);
+      const double tau = TransmissionMotorTorque(t, f, w);
       EXPECT_GE(tau * w - t.r * f * w, 0.0);
     }
   }

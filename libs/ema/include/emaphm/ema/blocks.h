@@ -31,15 +31,17 @@ inline double WrapAngle(double theta) {
   return w;
 }
 
-/// Trapezoidal shape for an angle already wrapped into [0, 2 pi).
+/// Trapezoidal shape for an angle already wrapped into [0, 2 pi): the triangle wave
+/// pi/2 - |w - pi/2| on w in [-pi/2, 3pi/2), scaled by 1/a (a = pi/6) and clipped to [-1, 1].
+/// Written without branches (selects and min/max), because the derivative evaluates it for
+/// every phase at every RK stage and the segment changes unpredictably between stages.
 inline double TrapezoidWrapped(double w) {
   constexpr double a = units::kPi / 6.0;
   constexpr double slope = 1.0 / a;  // rises 2 over pi / 3
-  if (w < a) return w * slope;
-  if (w <= 5.0 * a) return 1.0;
-  if (w < 7.0 * a) return 1.0 - (w - 5.0 * a) * slope;
-  if (w <= 11.0 * a) return -1.0;
-  return -1.0 + (w - 11.0 * a) * slope;
+  constexpr double half_pi = 0.5 * units::kPi;
+  const double shifted = w >= 3.0 * half_pi ? w - kTwoPi : w;
+  const double tri = half_pi - std::fabs(shifted - half_pi);
+  return std::min(1.0, std::max(-1.0, tri * slope));
 }
 
 /// Normalised back-EMF shape f(theta_e), peak 1.
@@ -106,6 +108,26 @@ inline void CommutationValues(BackEmfShape shape, double theta_e, double g[3]) {
   g[2] = SixStepWrapped(w2);
 }
 
+/// f_k and g_k together, sharing one angle reduction (the current loop needs both).
+inline void ShapesAndCommutation(BackEmfShape shape, double theta_e, double f[3], double g[3]) {
+  if (shape == BackEmfShape::kSinusoidal) {
+    BackEmfShapes(shape, theta_e, f);
+    for (int k = 0; k < 3; ++k) g[k] = f[k];
+    return;
+  }
+  const double w0 = WrapAngle(theta_e);
+  double w1 = w0 - kPhaseShift;
+  if (w1 < 0.0) w1 += kTwoPi;
+  double w2 = w0 - 2.0 * kPhaseShift;
+  if (w2 < 0.0) w2 += kTwoPi;
+  f[0] = TrapezoidWrapped(w0);
+  f[1] = TrapezoidWrapped(w1);
+  f[2] = TrapezoidWrapped(w2);
+  g[0] = SixStepWrapped(w0);
+  g[1] = SixStepWrapped(w1);
+  g[2] = SixStepWrapped(w2);
+}
+
 /// Torque per DC-equivalent amp with the commutation above: 2 ke (six-step), 1.5 ke (sine).
 inline double TorqueConstant(BackEmfShape shape, double ke) {
   return shape == BackEmfShape::kSinusoidal ? 1.5 * ke : 2.0 * ke;
@@ -119,6 +141,7 @@ struct PhaseConstants {
   double l[3];
   double inv_l[3];
   double ke[3];
+  double inv_sum_inv_l;  ///< 1 / sum_k (1 / L_k)
 };
 
 inline void ComputePhaseConstants(const MotorParams& m, double winding_temperature,
@@ -133,6 +156,7 @@ inline void ComputePhaseConstants(const MotorParams& m, double winding_temperatu
     out->inv_l[k] = 1.0 / out->l[k];
     out->ke[k] = m.ke * n[k] * m.flux_fraction;
   }
+  out->inv_sum_inv_l = 1.0 / (out->inv_l[0] + out->inv_l[1] + out->inv_l[2]);
 }
 
 struct MotorElectricalOutput {
@@ -152,15 +176,14 @@ struct MotorElectricalOutput {
 inline void MotorElectrical(const PhaseConstants& c, const double v[3], const double i[3],
                             double omega, const double shape_values[3],
                             MotorElectricalOutput* out) {
-  double num = 0.0, den = 0.0;
+  double num = 0.0;
   double drive[3];
   for (int k = 0; k < 3; ++k) {
     out->emf[k] = c.ke[k] * omega * shape_values[k];
     drive[k] = v[k] - c.r[k] * i[k] - out->emf[k];
     num += drive[k] * c.inv_l[k];
-    den += c.inv_l[k];
   }
-  out->v_neutral = num / den;
+  out->v_neutral = num * c.inv_sum_inv_l;
   out->torque = 0.0;
   out->p_copper = 0.0;
   out->p_input = 0.0;
@@ -174,9 +197,20 @@ inline void MotorElectrical(const PhaseConstants& c, const double v[3], const do
 
 /// Bearing friction torque opposing rotation:
 ///   tau = (coulomb + friction * tau_capacity) s(omega / omega_s) + viscous * omega.
+/// The coefficients are precomputed once per parameter change (the derivative's hot path).
+struct BearingCoefficients {
+  double coulomb_total;        ///< coulomb + friction * tau_capacity [N*m]
+  double inv_smoothing_speed;  ///< 1 / omega_s [s/rad]
+  double viscous;              ///< [N*m*s/rad]
+};
+inline BearingCoefficients MakeBearingCoefficients(const BearingParams& b, double tau_capacity) {
+  return {b.coulomb + b.friction * tau_capacity, 1.0 / b.smoothing_speed, b.viscous};
+}
+inline double BearingTorque(const BearingCoefficients& c, double omega) {
+  return c.coulomb_total * SmoothSign(omega * c.inv_smoothing_speed) + c.viscous * omega;
+}
 inline double BearingTorque(const BearingParams& b, double tau_capacity, double omega) {
-  return (b.coulomb + b.friction * tau_capacity) * SmoothSign(omega / b.smoothing_speed) +
-         b.viscous * omega;
+  return BearingTorque(MakeBearingCoefficients(b, tau_capacity), omega);
 }
 
 /// Gearbox + screw transmission. r = lead / (2 pi N) [m/rad] maps motor angle to nut travel.
@@ -185,13 +219,16 @@ struct Transmission {
   double r;      ///< [m/rad]
   double eta_f;  ///< [1]
   double eta_b;  ///< [1]
+  double inv_eta_f;            ///< 1 / eta_f
+  double inv_smoothing_power;  ///< 1 / P_s [1/W], mode blending (ScrewParams::mode_smoothing_power)
 };
 
 inline Transmission MakeTransmission(const GearboxParams& g, const ScrewParams& s, bool gearbox) {
   const double ratio = gearbox ? g.ratio : 1.0;
   const double eta_g = gearbox ? g.efficiency : 1.0;
-  return Transmission{s.lead / (kTwoPi * ratio), eta_g * s.efficiency_forward,
-                      eta_g * s.efficiency_backward};
+  const double eta_f = eta_g * s.efficiency_forward;
+  return Transmission{s.lead / (kTwoPi * ratio), eta_f, eta_g * s.efficiency_backward,
+                      1.0 / eta_f, 1.0 / s.mode_smoothing_power};
 }
 
 /// Motor-side torque that transmits the axial force F at the nut (F > 0 pushes the ram out):
@@ -199,11 +236,10 @@ inline Transmission MakeTransmission(const GearboxParams& g, const ScrewParams& 
 ///   tau = r F eta_b     when the load back-drives it     (P < 0),
 /// blended smoothly by w = (1 + s(P / P_s)) / 2 so the loss r F omega (w/eta_f + (1-w) eta_b - 1)
 /// stays continuous through zero power.
-inline double TransmissionMotorTorque(const Transmission& t, double smoothing_power, double force,
-                                      double omega) {
+inline double TransmissionMotorTorque(const Transmission& t, double force, double omega) {
   const double power = t.r * force * omega;
-  const double w = 0.5 * (1.0 + SmoothSign(power / smoothing_power));
-  return t.r * force * (w / t.eta_f + (1.0 - w) * t.eta_b);
+  const double w = 0.5 * (1.0 + SmoothSign(power * t.inv_smoothing_power));
+  return t.r * force * (w * t.inv_eta_f + (1.0 - w) * t.eta_b);
 }
 
 /// Axial drivetrain force (screw on ram) with free play b (total) as a dead zone:
@@ -247,22 +283,51 @@ inline double EndStopEnergy(const RamParams& r, double x) {
 /// Two-node thermal network:
 ///   C_w dT_w/dt = P - (T_w - T_s) / R_ws
 ///   C_s dT_s/dt = (T_w - T_s) / R_ws - h A (T_s - T_a) - eps sigma A (T_s^4 - T_a^4)
+/// The network's coefficients, precomputed once per parameter change.
+struct ThermalCoefficients {
+  double inv_r_ws;   ///< 1 / R_ws [W/K]
+  double h_a;        ///< h A [W/K]
+  double eps_sigma_a;  ///< eps sigma A [W/K^4]
+  double inv_c_w;    ///< 1 / C_w [K/J]
+  double inv_c_s;    ///< 1 / C_s [K/J]
+};
+inline ThermalCoefficients MakeThermalCoefficients(const ThermalParams& p) {
+  return {1.0 / p.winding_to_surface, p.convection * p.area,
+          p.emissivity * units::kStefanBoltzmann * p.area, 1.0 / p.winding_capacitance,
+          1.0 / p.surface_capacitance};
+}
+inline void ThermalDerivatives(const ThermalCoefficients& c, double heat, double t_w, double t_s,
+                               double t_ambient, double* dt_w, double* dt_s) {
+  const double q_ws = (t_w - t_s) * c.inv_r_ws;
+  const double t_s2 = t_s * t_s, t_a2 = t_ambient * t_ambient;
+  const double q_out = c.h_a * (t_s - t_ambient) + c.eps_sigma_a * (t_s2 * t_s2 - t_a2 * t_a2);
+  *dt_w = (heat - q_ws) * c.inv_c_w;
+  *dt_s = (q_ws - q_out) * c.inv_c_s;
+}
 inline void ThermalDerivatives(const ThermalParams& p, double heat, double t_w, double t_s,
                                double t_ambient, double* dt_w, double* dt_s) {
-  const double q_ws = (t_w - t_s) / p.winding_to_surface;
-  const double t_s2 = t_s * t_s, t_a2 = t_ambient * t_ambient;
-  const double q_out = p.convection * p.area * (t_s - t_ambient) +
-                       p.emissivity * units::kStefanBoltzmann * p.area * (t_s2 * t_s2 - t_a2 * t_a2);
-  *dt_w = (heat - q_ws) / p.winding_capacitance;
-  *dt_s = (q_ws - q_out) / p.surface_capacitance;
+  ThermalDerivatives(MakeThermalCoefficients(p), heat, t_w, t_s, t_ambient, dt_w, dt_s);
 }
 
 /// Sensor reading: y = q(x + sigma n) with q(u) = resolution * round(u / resolution), rounding
 /// half away from zero (counts beyond +-9.2e18 are not representable and not expected).
-inline double Quantize(double u, double resolution) {
+/// `inv_resolution` = 1 / resolution, precomputed (SensorCoefficients) so sampling does not divide.
+inline double Quantize(double u, double resolution, double inv_resolution) {
   if (!(resolution > 0.0)) return u;
-  const double c = u / resolution;
+  const double c = u * inv_resolution;
   return resolution * static_cast<double>(static_cast<long long>(c + (c >= 0.0 ? 0.5 : -0.5)));
+}
+inline double Quantize(double u, double resolution) {
+  return Quantize(u, resolution, resolution > 0.0 ? 1.0 / resolution : 0.0);
+}
+
+struct SensorCoefficients {
+  double noise;           ///< standard deviation [unit]
+  double resolution;      ///< [unit], 0 = none
+  double inv_resolution;  ///< 1 / resolution (0 if none)
+};
+inline SensorCoefficients MakeSensorCoefficients(const SensorParams& s) {
+  return {s.noise, s.resolution, s.resolution > 0.0 ? 1.0 / s.resolution : 0.0};
 }
 
 }  // namespace emaphm::ema

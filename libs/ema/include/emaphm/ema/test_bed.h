@@ -134,6 +134,12 @@ struct EmaDerived {
   double kt = 0.0;            ///< nominal torque per DC-equivalent amp [N*m/A]
   double tau_capacity = 0.0;  ///< kt * current_limit [N*m]
   double pole_pairs = 4.0;
+  // Precomputed for the derivative (no division in the hot path).
+  BearingCoefficients bearing{};
+  ThermalCoefficients thermal{};
+  double inv_inertia = 0.0;             ///< 1 / J_rotor [1/(kg*m^2)]
+  double inv_mass = 0.0;                ///< 1 / m_ram [1/kg]
+  double inv_smoothing_velocity = 0.0;  ///< 1 / v_s [s/m] (jam and end-stop smoothing)
 };
 
 /// Held (discrete) state of one EMA's drive and sensors.
@@ -175,6 +181,7 @@ class BedContext final : public sim::Context {
   MasterDiscrete master;
   sim::SignalFaults::State fault_state;
   std::vector<RandomStream> sensor_noise;  ///< one named stream per sensor channel
+  std::vector<SensorCoefficients> sensors;  ///< per stream, from the effective parameters
 };
 
 class TestBed final : public sim::System {
@@ -229,7 +236,9 @@ class TestBed final : public sim::System {
   /// Reduced fidelity: the algebraic phase currents for a DC-equivalent command.
   void ReducedCurrents(int e, const BedContext& c, const double* x, double i[3],
                        double* g_out = nullptr) const;
-  double SampleSensor(BedContext& c, int stream, int slot, double truth, const SensorParams& s) const;
+  double SampleSensor(BedContext& c, int stream, int slot, double truth) const;
+  /// The sensor parameters behind a noise stream index.
+  static const SensorParams& SensorOf(const BedParams& p, int stream);
   double Fault(BedContext& c, int slot, double t, double y) const {
     return signal_faults_.Any(slot) ? signal_faults_.Apply(slot, t, y, c.fault_state) : y;
   }
