@@ -109,6 +109,8 @@ int RunCalibrate(const DiagnoseArgs& a) {
               m.torque_constant, m.resistance_ref, m.bus_power_offset, m.coulomb, m.viscous);
   std::printf("  J %.4g kg*m^2  eta_d %.4f  eta_b %.4f  s %.6g m/rad  x_0 %.5g m\n", m.inertia,
               m.efficiency_drive, m.efficiency_back, m.Scale(), m.position_offset);
+  std::printf("  eta_d tracker reference %.4f (0 = not identified on the healthy runs)\n",
+              m.efficiency_drive_tracked_ref);
   std::printf("  fit R^2: torque %.5f  power %.5f  position %.7f\n", cal.fit.r2_torque,
               cal.fit.r2_power, cal.fit.r2_position);
   std::printf("  fit RMS: torque %.4g N*m  power %.4g W  position %.4g m\n", cal.fit.rms_torque,

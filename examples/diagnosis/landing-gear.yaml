@@ -42,6 +42,18 @@ estimator:
   prior_viscous: 5.0e-5      # N*m*s/rad, sigma of the viscous-friction prior
   power_weight: 0.1          # weight of the bus-power equation (1 = its healthy residual scale)
   prior_inertia: 0.04        # relative sigma of the per-window inertia estimate around calibration
+  prior_efficiency_drive: 0.0  # relative sigma of eta_d around calibration while not tracked (0 = fixed)
+  min_sigma_efficiency_drive: 0.002 # relative floor of the tracked eta_d prior's sigma
+  covariance_lag: 10         # bins, Bartlett bandwidth of the autocorrelation-consistent covariance
+efficiency_tracking:         # eta_d from the ratio of back-driven to driving load slopes (kappa-free)
+  time_constant: 60.0        # s, exponential weighting of the past bins (0 = off: eta_d fixed)
+  min_speed: 5.0             # rad/s
+  min_load_spread: 0.2       # N*m, weighted sd of the reflected load s*F within a quadrant cell
+  min_bins: 200              # effective bins per cell before the tracked value is used
+  correlation_bins: 1        # variance inflation 1 + 2 L for correlated bin residuals
+  max_relative_sigma: 0.006  # the tracked value is used once its relative sigma is below this
+  max_kappa_deviation: 0.015 # hold (learn nothing) while the latest |kappa - 1| exceeds this
+  max_friction_deviation: 0.005 # ... or the Coulomb excess exceeds this fraction of capacity
 recursive:
   enabled: true
   forgetting_time: 2.0       # s

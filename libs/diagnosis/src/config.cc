@@ -56,6 +56,7 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
   DiagnosisConfig c;
   c.source = root.file();
   root.CheckKeys({"calibration", "model", "channel_map", "input", "window", "estimator",
+                  "efficiency_tracking",
                   "recursive", "detection", "evaluation", "description"});
   if (auto n = root.Optional("calibration")) {
     const std::string p = n->As<std::string>();
@@ -109,7 +110,8 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
     n->CheckKeys({"loss", "loss_scale", "max_iterations", "estimate_viscous",
                   "estimate_resistance", "min_speed", "min_moving_fraction", "min_valid_fraction",
                   "min_position_range", "max_kappa_sigma", "min_direction_fraction",
-                  "prior_resistance", "prior_viscous", "prior_inertia", "power_weight"});
+                  "prior_resistance", "prior_viscous", "prior_inertia", "power_weight",
+                  "prior_efficiency_drive", "min_sigma_efficiency_drive", "covariance_lag"});
     WindowEstimatorOptions& e = c.options.estimator;
     if (auto l = n->Optional("loss")) {
       const std::string s = l->As<std::string>();
@@ -140,6 +142,32 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
     NonNegative(*n, "prior_viscous", &e.prior_viscous);
     Positive(*n, "power_weight", &e.power_weight);
     NonNegative(*n, "prior_inertia", &e.prior_inertia);
+    NonNegative(*n, "prior_efficiency_drive", &e.prior_efficiency_drive);
+    Positive(*n, "min_sigma_efficiency_drive", &e.min_sigma_efficiency_drive);
+    if (n->Has("covariance_lag")) {
+      e.covariance_lag = n->Require<int>("covariance_lag");
+      if (e.covariance_lag < 0) throw n->Child("covariance_lag").Error("must be >= 0");
+    }
+  }
+  if (auto n = root.Optional("efficiency_tracking")) {
+    n->CheckKeys({"time_constant", "min_speed", "min_load_spread", "min_bins",
+                  "correlation_bins", "max_kappa_deviation", "max_friction_deviation",
+                  "max_relative_sigma"});
+    EfficiencyTrackerOptions& t = c.options.efficiency_tracking;
+    NonNegative(*n, "time_constant", &t.time_constant);
+    NonNegative(*n, "min_speed", &t.min_speed);
+    Positive(*n, "min_load_spread", &t.min_load_spread);
+    Positive(*n, "max_kappa_deviation", &t.max_kappa_deviation);
+    Positive(*n, "max_relative_sigma", &t.max_relative_sigma);
+    Positive(*n, "max_friction_deviation", &t.max_friction_deviation);
+    if (n->Has("min_bins")) {
+      t.min_bins = n->Require<double>("min_bins");
+      if (!(t.min_bins >= 3.0)) throw n->Child("min_bins").Error("must be >= 3");
+    }
+    if (n->Has("correlation_bins")) {
+      t.correlation_bins = n->Require<int>("correlation_bins");
+      if (t.correlation_bins < 0) throw n->Child("correlation_bins").Error("must be >= 0");
+    }
   }
   if (auto n = root.Optional("recursive")) {
     n->CheckKeys({"enabled", "forgetting_time", "filter_time_constant", "min_speed",

@@ -90,8 +90,8 @@ bool WindowOptions::IsValid(std::string* error) const {
 }
 
 bool DiagnosisOptions::IsValid(std::string* error) const {
-  return window.IsValid(error) && estimator.IsValid(error) && recursive.IsValid(error) &&
-         detection.IsValid(error);
+  return window.IsValid(error) && estimator.IsValid(error) &&
+         efficiency_tracking.IsValid(error) && recursive.IsValid(error) && detection.IsValid(error);
 }
 
 std::vector<WindowEstimate> EstimateWindows(const SampleData& data,
@@ -102,6 +102,10 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data,
   const std::vector<Bin> bins = MakeBins(data, 0, data.size(), l.bin_samples, l.guard_samples);
   std::vector<std::size_t> lim_prefix(data.size() + 1, 0);
   for (std::size_t k = 0; k < data.size(); ++k) lim_prefix[k + 1] = lim_prefix[k] + data.limited[k];
+  const double bin_s = static_cast<double>(l.bin_samples) * l.dt;
+  EfficiencyTracker tracker(model, options.efficiency_tracking);
+  std::size_t tracked_bins = 0;
+  double last_kappa = 1.0, last_coulomb = model.coulomb;
   std::vector<WindowEstimate> out;
   std::vector<Bin> wbins;
   for (std::size_t j0 = 0; j0 + l.window_bins <= bins.size(); j0 += l.step_bins) {
@@ -110,7 +114,18 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data,
     const std::size_t s0 = j0 * l.bin_samples, s1 = (j0 + l.window_bins) * l.bin_samples;
     const double lf = static_cast<double>(lim_prefix[s1] - lim_prefix[s0]) /
                       static_cast<double>(s1 - s0);
-    WindowEstimate e = EstimateWindow(model, scales, options.estimator, wbins, lf);
+    // eta_d from the tracker state at the window end (causal), its bins corrected with the
+    // latest kappa and Coulomb estimates.
+    for (; tracked_bins < j0 + l.window_bins; ++tracked_bins) {
+      tracker.Add(bins[tracked_bins], bin_s, last_kappa, last_coulomb);
+    }
+    const EfficiencyEstimate eta_end = tracker.Estimate();
+    WindowEstimate e = EstimateWindow(model, scales, options.estimator, wbins, lf, &eta_end);
+    if (e.electrical_identifiable && std::isfinite(e.value[kKappa]) &&
+        std::isfinite(e.value[kCoulomb])) {
+      last_kappa = e.value[kKappa];
+      last_coulomb = e.value[kCoulomb];
+    }
     e.t_start = data.t[s0];
     e.t_end = data.t[s1 - 1];
     out.push_back(e);
@@ -231,6 +246,24 @@ Calibration Calibrate(const std::vector<SampleData>& runs, const ReducedModelPar
     cal.fit.rms_power = std::sqrt(ss_p / static_cast<double>(valid.size()));
     cal.fit.rms_position = std::sqrt(ss_x / static_cast<double>(all.size()));
   }
+  // Reference of the efficiency tracker: its final identified value on each healthy run,
+  // information-weighted.
+  {
+    double info = 0.0, sum = 0.0;
+    for (const SampleData& d : runs) {
+      const Layout l = MakeLayout(d, options.window);
+      EfficiencyTracker tr(m, options.efficiency_tracking);
+      for (const Bin& b : MakeBins(d, 0, d.size(), l.bin_samples, l.guard_samples)) {
+        tr.Add(b, static_cast<double>(l.bin_samples) * l.dt, 1.0, m.coulomb);
+      }
+      const EfficiencyEstimate e = tr.Estimate();
+      if (e.identified && e.sigma > 0.0) {
+        info += 1.0 / (e.sigma * e.sigma);
+        sum += e.value / (e.sigma * e.sigma);
+      }
+    }
+    m.efficiency_drive_tracked_ref = info > 0.0 ? sum / info : 0.0;
+  }
   cal.model = m;
   cal.scales.torque = std::max(cal.fit.rms_torque, 1e-9);
   cal.scales.power = std::max(cal.fit.rms_power, 1e-9);
@@ -350,7 +383,7 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
   });
   static const char* const kShort[kNumParams] = {"kappa",       "coulomb",     "viscous",
                                                  "resistance_ref", "sensor_gain", "sensor_bias",
-                                                 "inertia"};
+                                                 "inertia", "efficiency_drive"};
   for (int p = 0; p < kNumParams; ++p) {
     add(fmt::format("diag.estimate.{}", kShort[p]), ParamUnit(p),
         fmt::format("window estimate of {}", ParamName(p)),
@@ -358,6 +391,11 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
     add(fmt::format("diag.estimate.{}.sigma", kShort[p]), ParamUnit(p), "one standard deviation",
         [p](const WindowRecord& w) { return w.estimate.sigma[p]; });
   }
+  add("diag.prior.efficiency_drive", "1",
+      "prior mean of eta_d (quadrant-tracked, or calibrated while not identified)",
+      [](const WindowRecord& w) { return w.estimate.efficiency_prior; });
+  add("diag.prior.efficiency_drive.sigma", "1", "prior sigma of eta_d (0 = held fixed)",
+      [](const WindowRecord& w) { return w.estimate.efficiency_prior_sigma; });
   for (int i = 0; i < kNumIndicators; ++i) {
     add(fmt::format("diag.indicator.{}", IndicatorName(i)), IndicatorUnit(i), "deviation indicator",
         [i](const WindowRecord& w) { return w.diagnosis.indicators.value[i]; });
@@ -490,6 +528,7 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
                 {"inertia", m.inertia},
                 {"efficiency_drive", m.efficiency_drive},
                 {"efficiency_back", m.efficiency_back},
+                {"efficiency_drive_tracked_ref", m.efficiency_drive_tracked_ref},
                 {"position_scale", m.position_scale},
                 {"position_offset", m.position_offset}};
   j["residual_scales"] = {{"torque", c.scales.torque},
@@ -548,6 +587,10 @@ Calibration CalibrationFromJson(const nlohmann::json& j, const std::string& sour
   m.inertia = get(mj, "model.", "inertia");
   m.efficiency_drive = get(mj, "model.", "efficiency_drive");
   m.efficiency_back = get(mj, "model.", "efficiency_back");
+  // Optional (calibrations before the efficiency tracker have none: 0 = tracked values as-is).
+  if (mj.is_object() && mj.contains("efficiency_drive_tracked_ref")) {
+    m.efficiency_drive_tracked_ref = get(mj, "model.", "efficiency_drive_tracked_ref");
+  }
   m.position_scale = get(mj, "model.", "position_scale");
   m.position_offset = get(mj, "model.", "position_offset");
   std::string err;

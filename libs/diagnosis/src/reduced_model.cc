@@ -227,8 +227,13 @@ std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t
 }
 
 double ReflectedLoadTorque(const ReducedModelParams& p, double force, double w) {
+  return ReflectedLoadTorque(p, force, w, p.efficiency_drive);
+}
+
+double ReflectedLoadTorque(const ReducedModelParams& p, double force, double w,
+                           double efficiency_drive) {
   const double tau = p.Scale() * force;  // virtual work: tau d(theta) = F dx
-  return tau * w > 0.0 ? tau / p.efficiency_drive : tau * p.efficiency_back;
+  return tau * w > 0.0 ? tau / efficiency_drive : tau * p.efficiency_back;
 }
 
 ModelState NominalState(const ReducedModelParams& p) {
@@ -240,13 +245,14 @@ ModelState NominalState(const ReducedModelParams& p) {
   s.gain = 1.0;
   s.bias = 0.0;
   s.inertia = p.inertia;
+  s.efficiency_drive = p.efficiency_drive;
   return s;
 }
 
 double TorqueResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b) {
   return s.kappa * p.torque_constant * b.i_eq -
          (s.coulomb * SmoothSign(b.w / p.friction_smoothing_speed) + s.viscous * b.w +
-          s.inertia * b.dw + ReflectedLoadTorque(p, b.force, b.w));
+          s.inertia * b.dw + ReflectedLoadTorque(p, b.force, b.w, s.efficiency_drive));
 }
 
 double PowerResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b) {

@@ -17,7 +17,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 enum class Equation { kTorque, kPower, kPosition };
 
-// Normalised residual of one equation for one bin and its gradient with respect to the six
+// Normalised residual of one equation for one bin and its gradient with respect to the
 // unknowns (analytic; used by the Ceres cost functions and by the covariance).
 double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& sc, const Bin& b,
                 const double* p, double* grad) {
@@ -29,6 +29,7 @@ double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& 
   s.gain = p[kGain];
   s.bias = p[kBias];
   s.inertia = p[kInertia];
+  s.efficiency_drive = p[kEfficiencyDrive];
   if (grad != nullptr) std::fill(grad, grad + kNumParams, 0.0);
   switch (eq) {
     case Equation::kTorque: {
@@ -38,6 +39,10 @@ double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& 
         grad[kCoulomb] = -SmoothSign(b.w / m.friction_smoothing_speed) * inv;
         grad[kViscous] = -b.w * inv;
         grad[kInertia] = -b.dw * inv;
+        if (DrivingQuadrant(m, b.force, b.w)) {
+          grad[kEfficiencyDrive] =
+              m.Scale() * b.force / (s.efficiency_drive * s.efficiency_drive) * inv;
+        }
       }
       return TorqueResidual(m, s, b) * inv;
     }
@@ -101,6 +106,22 @@ class BinCost final : public ceres::SizedCostFunction<1, kNumParams> {
 };
 
 // rho'(s) of the loss, s = r^2 (IRLS weight of a residual).
+// psi'(r) = d(rho'(r^2) r)/dr of the loss, as a function of s = r^2.
+double LossCurvature(const WindowEstimatorOptions& o, double s) {
+  const double a2 = o.loss_scale * o.loss_scale;
+  switch (o.loss) {
+    case LossKind::kNone:
+      return 1.0;
+    case LossKind::kHuber:
+      return s <= a2 ? 1.0 : 0.0;
+    case LossKind::kCauchy: {
+      const double q = 1.0 + s / a2;
+      return (1.0 - s / a2) / (q * q);
+    }
+  }
+  return 1.0;
+}
+
 double LossWeight(const WindowEstimatorOptions& o, double s) {
   const double a2 = o.loss_scale * o.loss_scale;
   switch (o.loss) {
@@ -114,32 +135,19 @@ double LossWeight(const WindowEstimatorOptions& o, double s) {
   return 1.0;
 }
 
-double LossValue(const WindowEstimatorOptions& o, double s) {
-  const double a = o.loss_scale, a2 = a * a;
-  switch (o.loss) {
-    case LossKind::kNone:
-      return s;
-    case LossKind::kHuber:
-      return s <= a2 ? s : 2.0 * a * std::sqrt(s) - a2;
-    case LossKind::kCauchy:
-      return a2 * std::log1p(s / a2);
-  }
-  return s;
-}
-
 }  // namespace
 
 const char* ParamName(int index) {
   static const char* const kNames[kNumParams] = {
       "test.motor.torque_constant_ratio", "test.bearing.coulomb", "test.bearing.viscous",
       "test.motor.resistance", "test.sensor.ram_position.gain", "test.sensor.ram_position.bias",
-      "test.motor.inertia"};
+      "test.motor.inertia", "test.transmission.efficiency_drive"};
   return kNames[index];
 }
 
 const char* ParamUnit(int index) {
   static const char* const kUnits[kNumParams] = {"1", "N*m", "N*m*s/rad", "ohm", "1", "m",
-                                                 "kg*m^2"};
+                                                 "kg*m^2", "1"};
   return kUnits[index];
 }
 
@@ -162,6 +170,9 @@ bool WindowEstimatorOptions::IsValid(std::string* error) const {
   if (!(prior_resistance >= 0.0)) return fail("prior_resistance must be >= 0");
   if (!(prior_viscous >= 0.0)) return fail("prior_viscous must be >= 0");
   if (!(prior_inertia >= 0.0)) return fail("prior_inertia must be >= 0");
+  if (!(prior_efficiency_drive >= 0.0)) return fail("prior_efficiency_drive must be >= 0");
+  if (!(min_sigma_efficiency_drive > 0.0)) return fail("min_sigma_efficiency_drive must be > 0");
+  if (covariance_lag < 0) return fail("covariance_lag must be >= 0");
   if (!(power_weight > 0.0)) return fail("power_weight must be > 0");
   return true;
 }
@@ -175,12 +186,13 @@ ModelState WindowEstimate::State() const {
   s.gain = value[kGain];
   s.bias = value[kBias];
   s.inertia = value[kInertia];
+  s.efficiency_drive = value[kEfficiencyDrive];
   return s;
 }
 
 WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualScales& scales_in,
                               const WindowEstimatorOptions& options, const std::vector<Bin>& bins,
-                              double limited_fraction) {
+                              double limited_fraction, const EfficiencyEstimate* efficiency) {
   ResidualScales scales = scales_in;
   scales.power = scales_in.power / options.power_weight;
   WindowEstimate est;
@@ -226,8 +238,27 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
   if (!position) est.flags |= kFlagPositionLowExcitation;
 
   const ModelState nominal = NominalState(model);
-  double p[kNumParams] = {nominal.kappa, nominal.coulomb, nominal.viscous, nominal.resistance_ref,
-                          nominal.gain,  nominal.bias,    nominal.inertia};
+  // Prior of eta_d: the tracked value where the tracker has identified it, else the calibrated
+  // value with the configured relative sigma (0: held fixed at the calibrated value).
+  double eta_mean = model.efficiency_drive;
+  double eta_sigma = options.prior_efficiency_drive * model.efficiency_drive;
+  // A tracked value is held fixed in the window (the window cannot identify eta_d at constant
+  // load); its uncertainty is propagated into the covariance below.
+  double eta_held_sigma = 0.0;
+  if (efficiency != nullptr && efficiency->identified) {
+    const double to_model = model.efficiency_drive_tracked_ref > 0.0
+                                ? model.efficiency_drive / model.efficiency_drive_tracked_ref
+                                : 1.0;
+    eta_mean = std::min(efficiency->value * to_model, 1.0);
+    eta_sigma = 0.0;
+    eta_held_sigma =
+        std::max(efficiency->sigma * to_model, options.min_sigma_efficiency_drive * eta_mean);
+  }
+  est.efficiency_prior = eta_mean;
+  est.efficiency_prior_sigma = eta_sigma > 0.0 ? eta_sigma : eta_held_sigma;
+  double p[kNumParams] = {nominal.kappa, nominal.coulomb, nominal.viscous,
+                          nominal.resistance_ref, nominal.gain, nominal.bias,
+                          nominal.inertia, eta_mean};
   std::vector<int> constant;
   if (!electrical || !options.estimate_viscous) constant.push_back(kViscous);
   if (!electrical) {
@@ -235,6 +266,7 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
     constant.push_back(kCoulomb);
   }
   if (!electrical || !(options.prior_inertia > 0.0)) constant.push_back(kInertia);
+  if (!electrical || !(eta_sigma > 0.0)) constant.push_back(kEfficiencyDrive);
   if (!electrical || !options.estimate_resistance) constant.push_back(kResistance);
   if (!position) {
     constant.push_back(kGain);
@@ -286,6 +318,9 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
     PriorCost prior_j(kInertia, model.inertia,
                       std::max(options.prior_inertia * model.inertia, 1e-12));
     if (!fixed_j) problem.AddResidualBlock(&prior_j, nullptr, p);
+    const bool fixed_eta = std::binary_search(constant.begin(), constant.end(), kEfficiencyDrive);
+    PriorCost prior_eta(kEfficiencyDrive, eta_mean, std::max(eta_sigma, 1e-12));
+    if (!fixed_eta) problem.AddResidualBlock(&prior_eta, nullptr, p);
     if (!fixed_r && options.prior_resistance > 0.0) problem.AddResidualBlock(&prior_r, nullptr, p);
     if (!fixed_b && options.prior_viscous > 0.0) problem.AddResidualBlock(&prior_b, nullptr, p);
     std::unique_ptr<ceres::SubsetManifold> manifold;
@@ -303,6 +338,8 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
     problem.SetParameterLowerBound(p, kGain, 0.5);
     problem.SetParameterUpperBound(p, kGain, 1.5);
     problem.SetParameterLowerBound(p, kInertia, 0.0);
+    problem.SetParameterLowerBound(p, kEfficiencyDrive, 0.3);
+    problem.SetParameterUpperBound(p, kEfficiencyDrive, 1.0);
     problem.SetParameterLowerBound(p, kBias, -0.5);
     problem.SetParameterUpperBound(p, kBias, 0.5);
 
@@ -323,53 +360,93 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
     }
   }
 
-  // Covariance of the free parameters from the robustified Jacobian.
+  // Covariance of the free parameters: autocorrelation-consistent sandwich (header comment).
   std::vector<int> free_idx;
   for (int k = 0; k < kNumParams; ++k) {
     if (!std::binary_search(constant.begin(), constant.end(), k)) free_idx.push_back(k);
   }
   const int nf = static_cast<int>(free_idx.size());
-  Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(nf, nf);
-  double cost2 = 0.0;
+  Eigen::MatrixXd hess = Eigen::MatrixXd::Zero(nf, nf);
+  // Score of each bin (in window order; bins without residuals keep a zero score).
+  Eigen::MatrixXd score = Eigen::MatrixXd::Zero(nf, static_cast<Eigen::Index>(bins.size()));
   double ss[3] = {0.0, 0.0, 0.0};
   int cnt[3] = {0, 0, 0};
   double g[kNumParams];
+  // Curvature of each equation: the mean of psi'(r) over its residuals (Huber's asymptotic
+  // covariance of an M-estimator; the IRLS weight rho' would overstate the curvature of the
+  // residuals in the loss's linear zone), floored so that a window of outliers stays finite.
+  double curv_sum[3] = {0.0, 0.0, 0.0};
+  int curv_n[3] = {0, 0, 0};
+  for (std::size_t k = 0; k < eqs.size(); ++k) {
+    const double r = Residual(eqs[k], model, scales, *eq_bins[k], p, nullptr);
+    const int e = static_cast<int>(eqs[k]);
+    curv_sum[e] += LossCurvature(options, r * r);
+    ++curv_n[e];
+  }
+  double curv[3];
+  for (int e = 0; e < 3; ++e) {
+    curv[e] = curv_n[e] > 0 ? std::max(curv_sum[e] / curv_n[e], 0.1) : 1.0;
+  }
+  // Cross-curvature with a held eta_d: the estimate moves by -H^-1 c per unit of eta_d.
+  Eigen::VectorXd cross_eta = Eigen::VectorXd::Zero(nf);
   for (std::size_t k = 0; k < eqs.size(); ++k) {
     const double r = Residual(eqs[k], model, scales, *eq_bins[k], p, g);
     const double s = r * r;
     const int e = static_cast<int>(eqs[k]);
     ss[e] += s;
     ++cnt[e];
-    cost2 += LossValue(options, s);
-    const double wgt = LossWeight(options, s);
+    const double psi = LossWeight(options, s) * r;  // psi(r) = rho'(r^2) r
+    const double c_e = curv[e];
+    const auto j = static_cast<Eigen::Index>(eq_bins[k] - bins.data());
     for (int a = 0; a < nf; ++a) {
-      for (int c = 0; c < nf; ++c) jtj(a, c) += wgt * g[free_idx[a]] * g[free_idx[c]];
+      cross_eta(a) += c_e * g[free_idx[a]] * g[kEfficiencyDrive];
+      score(a, j) += psi * g[free_idx[a]];
+      for (int c = 0; c < nf; ++c) hess(a, c) += c_e * g[free_idx[a]] * g[free_idx[c]];
     }
   }
   est.rms_torque = cnt[0] > 0 ? std::sqrt(ss[0] / cnt[0]) : kNaN;
   est.rms_power = cnt[1] > 0 ? std::sqrt(ss[1] / cnt[1]) / options.power_weight : kNaN;
   est.rms_position = cnt[2] > 0 ? std::sqrt(ss[2] / cnt[2]) : kNaN;
-  // Prior rows.
-  for (int a = 0; a < nf; ++a) {
-    const int k = free_idx[a];
-    double sig = 0.0;
-    if (k == kResistance && options.prior_resistance > 0.0) {
-      sig = options.prior_resistance * model.resistance_ref;
-    }
-    if (k == kViscous && options.prior_viscous > 0.0) sig = options.prior_viscous;
-    if (k == kInertia) sig = std::max(options.prior_inertia * model.inertia, 1e-12);
-    if (sig > 0.0) jtj(a, a) += 1.0 / (sig * sig);
-  }
   const int m = static_cast<int>(eqs.size());
   if (nf > 0 && m > nf) {
-    const double s2 = std::max(cost2 / (m - nf), 1e-12);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(jtj);
+    const Eigen::Index nb = score.cols();
+    Eigen::MatrixXd meat = score * score.transpose();
+    const Eigen::Index lag = std::min<Eigen::Index>(options.covariance_lag, nb - 1);
+    for (Eigen::Index l = 1; l <= lag; ++l) {
+      const double kernel = 1.0 - static_cast<double>(l) / static_cast<double>(lag + 1);
+      const Eigen::MatrixXd cross =
+          score.leftCols(nb - l) * score.rightCols(nb - l).transpose();
+      meat += kernel * (cross + cross.transpose());
+    }
+    meat *= static_cast<double>(m) / static_cast<double>(m - nf);
+    // Prior information enters both the curvature and (as independent pseudo-observations)
+    // the score variance.
+    for (int a = 0; a < nf; ++a) {
+      const int k = free_idx[a];
+      double sig = 0.0;
+      if (k == kResistance && options.prior_resistance > 0.0) {
+        sig = options.prior_resistance * model.resistance_ref;
+      }
+      if (k == kViscous && options.prior_viscous > 0.0) sig = options.prior_viscous;
+      if (k == kInertia) sig = std::max(options.prior_inertia * model.inertia, 1e-12);
+      if (k == kEfficiencyDrive) sig = std::max(eta_sigma, 1e-12);
+      if (sig > 0.0) {
+        hess(a, a) += 1.0 / (sig * sig);
+        meat(a, a) += 1.0 / (sig * sig);
+      }
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(hess);
     const Eigen::VectorXd ev = eig.eigenvalues();
     const double floor = std::max(ev.maxCoeff(), 1e-300) * 1e-12;
     Eigen::VectorXd inv_ev(nf);
     for (int a = 0; a < nf; ++a) inv_ev(a) = ev(a) > floor ? 1.0 / ev(a) : 1.0 / floor;
-    const Eigen::MatrixXd cov =
-        s2 * eig.eigenvectors() * inv_ev.asDiagonal() * eig.eigenvectors().transpose();
+    const Eigen::MatrixXd hinv =
+        eig.eigenvectors() * inv_ev.asDiagonal() * eig.eigenvectors().transpose();
+    Eigen::MatrixXd cov = hinv * meat * hinv;
+    if (eta_held_sigma > 0.0) {
+      const Eigen::VectorXd sens = hinv * cross_eta;
+      cov += eta_held_sigma * eta_held_sigma * sens * sens.transpose();
+    }
     for (int a = 0; a < nf; ++a) {
       for (int c = 0; c < nf; ++c) {
         est.covariance[free_idx[a] * kNumParams + free_idx[c]] = cov(a, c);

@@ -4,6 +4,7 @@
 #include "emaphm/diagnosis/window_estimator.h"
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -96,11 +97,12 @@ TEST(WindowEstimator, CovarianceMatchesScatterOverNoiseSeeds) {
   const double sd = std::sqrt((sum2 - runs * mean * mean) / (runs - 1));
   sig /= runs;
   EXPECT_GT(sd, 0.0);
-  // Measured ratio ~2.2: the covariance assumes white bin residuals, but the bin-averaging model
-  // error is correlated with the motion, so the reported sigma is optimistic by about 2x
-  // (documented shortfall, docs/diagnosis.md section 10). Guard against anything worse.
-  EXPECT_LT(sd / sig, 3.0);
-  EXPECT_GT(sd / sig, 0.3);  // sigma may be conservative (robust loss), but not by 3x
+  // The autocorrelation-consistent (Newey-West) covariance accounts for the bin residuals being
+  // correlated over several bins (bin-averaging error follows the motion); the white-noise
+  // s^2 (J^T J)^-1 it replaced gave a ratio of ~2.2 here.
+  ::testing::Test::RecordProperty("sd_over_sigma", std::to_string(sd / sig));
+  EXPECT_LT(sd / sig, 1.6) << sd << " vs " << sig;
+  EXPECT_GT(sd / sig, 0.6) << sd << " vs " << sig;
 }
 
 TEST(WindowEstimator, CurrentLimitedSamplesAreExcludedAndFlagged) {

@@ -29,6 +29,7 @@ struct DiagnosisOptions {
   ExtractOptions extract;
   WindowOptions window;
   WindowEstimatorOptions estimator;
+  EfficiencyTrackerOptions efficiency_tracking;
   RecursiveEstimatorOptions recursive;
   bool run_recursive = true;
   DetectionOptions detection;

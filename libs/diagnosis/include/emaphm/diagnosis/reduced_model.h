@@ -7,6 +7,9 @@
 //   torque balance at the motor shaft [N m]
 //     kappa * k_t * i_eq = tau_c * sgn(w / w_s) + b * w + J * dw/dt + tau_L(F, w)
 //     tau_L = s * F * (1/eta_d if s*F*w > 0 (motor drives the load) else eta_b)
+//   (the simulator's transmission law: eta_d = eta_gear * eta_screw,forward applies only in the
+//   driving power quadrant, eta_b = eta_gear * eta_screw,backward in the back-driven one; the
+//   simulator blends the two over |P| < P_s = 1 W, which a 10 ms bin does not resolve)
 //     sgn(u) = u / sqrt(1 + u^2)   (the simulator's smooth Coulomb friction)
 //   electrical power balance at the DC bus [W]  (V = R(T) i + k_e w multiplied by i, summed over
 //   the phases; L di/dt averages out over a bin)
@@ -74,6 +77,10 @@ struct ReducedModelParams {
   double inertia = 2.5e-4;             ///< [kg m^2] J, rotor + reflected gearbox, screw, ram
   double efficiency_drive = 0.855;     ///< [1] eta_d, motor drives the load
   double efficiency_back = 0.76;       ///< [1] eta_b, load back-drives the motor
+  /// [1] the efficiency tracker's eta_d on the calibration data (efficiency_tracker.h); tracked
+  /// values enter the window as eta_d * tracked / this, so that the tracker measures the change
+  /// from the calibrated unit (0 = none: tracked values are used as they are).
+  double efficiency_drive_tracked_ref = 0.0;
   double position_scale = 0.0;         ///< [m/rad] s; 0 = derive from lead and gear_ratio
   double position_offset = 0.0;        ///< [m] x_0
 
@@ -142,8 +149,16 @@ struct Bin {
                                         std::size_t end, std::size_t bin_samples,
                                         std::size_t guard_samples);
 
-/// Load torque reflected to the motor shaft [N m], with the efficiency of the power direction.
+/// Load torque reflected to the motor shaft [N m], with the efficiency of the power direction:
+/// s F / eta_d if s F w > 0 (driving quadrant), s F eta_b otherwise; eta_d = p.efficiency_drive.
 [[nodiscard]] double ReflectedLoadTorque(const ReducedModelParams& p, double force, double w);
+/// The same with a given driving efficiency eta_d (the window estimator's nuisance parameter).
+[[nodiscard]] double ReflectedLoadTorque(const ReducedModelParams& p, double force, double w,
+                                         double efficiency_drive);
+/// True if the load absorbs motor power in this bin (s F w > 0): only then does eta_d enter.
+[[nodiscard]] inline bool DrivingQuadrant(const ReducedModelParams& p, double force, double w) {
+  return p.Scale() * force * w > 0.0;
+}
 
 /// Residuals of the three equations for one bin (measured minus modelled), for the given
 /// fault-sensitive parameters.
@@ -155,6 +170,9 @@ struct ModelState {
   double gain = 1.0;           ///< [1] position-sensor gain
   double bias = 0.0;           ///< [m] position-sensor bias
   double inertia = 0.0;        ///< [kg m^2] J (units differ by a few %; estimated with a prior)
+  /// [1] eta_d, driving-quadrant transmission efficiency (units differ; a nuisance parameter
+  /// estimated with a prior so that a low-efficiency unit is not taken for a winding short)
+  double efficiency_drive = 1.0;
 };
 [[nodiscard]] double TorqueResidual(const ReducedModelParams& p, const ModelState& s,
                                     const Bin& b);
@@ -162,7 +180,8 @@ struct ModelState {
                                    const Bin& b);
 [[nodiscard]] double PositionResidual(const ReducedModelParams& p, const ModelState& s,
                                       const Bin& b);
-/// The nominal state (kappa 1, calibrated friction, resistance and inertia, gain 1, bias 0).
+/// The nominal state (kappa 1, calibrated friction, resistance, inertia and eta_d, gain 1,
+/// bias 0).
 [[nodiscard]] ModelState NominalState(const ReducedModelParams& p);
 
 }  // namespace emaphm::diagnosis

@@ -2,19 +2,30 @@
 // Sliding-window parameter estimation: robust, bounded nonlinear least squares (Ceres) of the
 // reduced model's three equations over the bins of one window, with the parameter covariance.
 //
-// Unknowns p = (kappa, tau_c, b, R_ref, g, bias, J). Residuals per bin j (reduced_model.h):
+// Unknowns p = (kappa, tau_c, b, R_ref, g, bias, J, eta_d). Residuals per bin j
+// (reduced_model.h):
 //   r_tau,j / sigma_tau,  r_P,j / sigma_P,  r_x,j / sigma_x
 // minimised as sum rho(r^2) with a Huber (or Cauchy) loss rho, p inside box bounds, plus
-// Gaussian prior terms ((R_ref - R_0) / (p_R R_0))^2 and ((b - b_0) / p_b)^2 that keep the weakly
-// observable resistance and viscous friction from trading off against kappa.
-// Covariance: C = s^2 (J^T J)^-1 at the solution (robustified Jacobian of the free parameters),
-// s^2 = 2 cost / (m - n).
+// Gaussian prior terms ((R_ref - R_0) / (p_R R_0))^2, ((b - b_0) / p_b)^2, ((J - J_0) / (p_J J_0))^2
+// and ((eta_d - eta_d0) / (p_eta eta_d0))^2 (MAP). eta_d enters only the driving-quadrant bins
+// (s F w > 0) while kappa scales every bin, so a unit with a low driving efficiency is told
+// apart from a winding short by the back-driven half of the motion.
+// Covariance: heteroskedasticity- and autocorrelation-consistent (Newey-West) sandwich
+//   C = H^-1 S H^-1,  H = sum_k c_e(k) g_k g_k^T + P,
+//   S = m/(m-n) [sum_j u_j u_j^T + sum_{l=1..L} (1 - l/(L+1)) sum_j (u_j u_{j+l}^T + u_{j+l} u_j^T)]
+//       + P
+// with g_k the gradient of residual k, c_e the mean of psi'(r) over the residuals of its
+// equation (Huber's M-estimator curvature, floored at 0.1), psi(r) = rho'(r^2) r,
+// u_j = sum_{k in bin j} psi(r_k) g_k the score of bin j, P the prior information and L = `covariance_lag` bins: the bin residuals
+// are correlated over tens of ms (model error follows the motion), which the white-noise
+// s^2 (J^T J)^-1 ignored (it was optimistic by ~2x).
 
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "emaphm/diagnosis/efficiency_tracker.h"
 #include "emaphm/diagnosis/reduced_model.h"
 
 namespace emaphm::diagnosis {
@@ -49,6 +60,16 @@ struct WindowEstimatorOptions {
   /// Relative sigma of the inertia prior: J is estimated per window because a few % of
   /// unit-to-unit inertia difference, times the acceleration torque, otherwise biases kappa.
   double prior_inertia = 0.04;
+  /// Relative sigma of the prior of the driving-quadrant efficiency eta_d around its calibrated
+  /// value when no tracked value is given (0 = held at the calibrated value). Within one window
+  /// at constant load eta_d, kappa and tau_c are not separable (two quadrant equations, three
+  /// unknowns), so by default eta_d comes from the slow quadrant tracker (efficiency_tracker.h)
+  /// and enters as a prior of its tracked value and sigma.
+  double prior_efficiency_drive = 0.0;
+  /// [1] relative floor of the tracked eta_d prior's sigma.
+  double min_sigma_efficiency_drive = 0.002;
+  /// Bartlett bandwidth L [bins] of the autocorrelation-consistent covariance (0 = white).
+  int covariance_lag = 10;
   /// Weight of the power equation relative to its healthy residual scale (its model error
   /// grows with the fault: the bus power also carries inverter and ripple effects that the
   /// averaged model omits, so by default it informs R_ref more than kappa).
@@ -67,7 +88,7 @@ enum WindowFlag : uint32_t {
 
 /// Index of each unknown in the estimate vectors.
 enum ParamIndex : int { kKappa = 0, kCoulomb, kViscous, kResistance, kGain, kBias, kInertia,
-                        kNumParams };
+                        kEfficiencyDrive, kNumParams };
 /// Parameter names (dotted names of the simulator where one exists).
 [[nodiscard]] const char* ParamName(int index);
 [[nodiscard]] const char* ParamUnit(int index);
@@ -83,15 +104,20 @@ struct WindowEstimate {
   std::array<double, kNumParams> sigma{};  ///< [same units] one standard deviation
   std::array<double, kNumParams * kNumParams> covariance{};
   double rms_torque = 0.0, rms_power = 0.0, rms_position = 0.0;  ///< [1] normalised
+  /// Prior of eta_d used by this window (the tracked value, or the calibrated one) [1];
+  /// sigma 0 = held fixed.
+  double efficiency_prior = 0.0, efficiency_prior_sigma = 0.0;
   int iterations = 0;
   [[nodiscard]] ModelState State() const;
 };
 
 /// Estimates one window of bins. Fully deterministic; allocates only the Ceres problem.
+/// `efficiency` (optional): the tracked driving efficiency, used as the prior of eta_d.
 [[nodiscard]] WindowEstimate EstimateWindow(const ReducedModelParams& model,
                                             const ResidualScales& scales,
                                             const WindowEstimatorOptions& options,
                                             const std::vector<Bin>& bins,
-                                            double limited_fraction);
+                                            double limited_fraction,
+                                            const EfficiencyEstimate* efficiency = nullptr);
 
 }  // namespace emaphm::diagnosis
