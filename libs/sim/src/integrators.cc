@@ -53,11 +53,13 @@ bool Rk4Integrator::Advance(const Context& context, double t0, double t1, double
   const std::size_t n = k1_.size();
   const double h = t1 - t0;
   const double h2 = 0.5 * h;
-  double* k1 = k1_.data();
-  double* k2 = k2_.data();
-  double* k3 = k3_.data();
-  double* k4 = k4_.data();
-  double* tmp = tmp_.data();
+  // Distinct buffers (the state, four stages, the stage argument): tell the compiler so the
+  // stage loops vectorise without run-time overlap checks.
+  double* __restrict__ k1 = k1_.data();
+  double* __restrict__ k2 = k2_.data();
+  double* __restrict__ k3 = k3_.data();
+  double* __restrict__ k4 = k4_.data();
+  double* __restrict__ tmp = tmp_.data();
   system_.CalcDerivativesUnchecked(context, t0, x, k1);
   for (std::size_t i = 0; i < n; ++i) tmp[i] = x[i] + h2 * k1[i];
   system_.CalcDerivativesUnchecked(context, t0 + h2, tmp, k2);

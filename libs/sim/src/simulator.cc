@@ -1,7 +1,9 @@
 #include "emaphm/sim/simulator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 
 #include <fmt/format.h>
 
@@ -58,6 +60,7 @@ Simulator::Simulator(const System& system, Context& context, SimulatorOptions op
     event_offsets_.push_back(offset);
   }
   next_event_.assign(event_ticks_.size(), 0);
+  BuildEventSchedule();
   log_ticks_ = TicksOf(options_.log_period, options_.step);
   total_ticks_ = TicksOf(options_.duration, options_.step);
   const auto& outs = system_.outputs();
@@ -78,6 +81,33 @@ Simulator::Simulator(const System& system, Context& context, SimulatorOptions op
     const auto& o = outs[static_cast<std::size_t>(idx)];
     log_.Add(o.name, o.unit, o.description, std::vector<double>(n_log, 0.0));
   }
+}
+
+void Simulator::BuildEventSchedule() {
+  // Past the largest offset, the events due at tick n depend only on n mod L, L = lcm of the
+  // periods: tabulate them once (in declaration order) instead of testing every event at every
+  // tick. Skipped if L would be too large; Run() then tests the events one by one.
+  schedule_period_ = 0;
+  schedule_start_.clear();
+  schedule_events_.clear();
+  max_offset_ = 0;
+  int64_t l = 1;
+  for (std::size_t e = 0; e < event_ticks_.size(); ++e) {
+    l = std::lcm(l, event_ticks_[e]);
+    max_offset_ = std::max(max_offset_, event_offsets_[e]);
+    if (l > kMaxSchedulePeriod) return;
+  }
+  schedule_period_ = l;
+  schedule_start_.reserve(static_cast<std::size_t>(l) + 1);
+  for (int64_t phase = 0; phase < l; ++phase) {
+    schedule_start_.push_back(static_cast<int>(schedule_events_.size()));
+    for (std::size_t e = 0; e < event_ticks_.size(); ++e) {
+      const int64_t k = ((phase - event_offsets_[e]) % event_ticks_[e] + event_ticks_[e]) %
+                        event_ticks_[e];
+      if (k == 0) schedule_events_.push_back(static_cast<int>(e));
+    }
+  }
+  schedule_start_.push_back(static_cast<int>(schedule_events_.size()));
 }
 
 SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
@@ -109,10 +139,18 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
   for (int64_t n = start_tick;; ++n) {
     const double t = static_cast<double>(n) * h;
     context_.set_time(t);
-    for (std::size_t e = 0; e < n_events; ++e) {
-      if (n == next_event_[e]) {
-        system_.ApplyEvent(static_cast<int>(e), context_);
-        next_event_[e] += event_ticks_[e];
+    if (schedule_period_ > 0 && n >= max_offset_) {
+      const auto phase = static_cast<std::size_t>(n % schedule_period_);
+      const int end = schedule_start_[phase + 1];
+      for (int k = schedule_start_[phase]; k < end; ++k) {
+        system_.ApplyEvent(schedule_events_[static_cast<std::size_t>(k)], context_);
+      }
+    } else {
+      for (std::size_t e = 0; e < n_events; ++e) {
+        if (n == next_event_[e]) {
+          system_.ApplyEvent(static_cast<int>(e), context_);
+          next_event_[e] += event_ticks_[e];
+        }
       }
     }
     if (n % log_ticks_ == 0 && (log_row < log_capacity || observe)) {
@@ -138,8 +176,12 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
       break;
     }
     ++summary.steps;
+    // NaN and Inf propagate through a sum, so one test per step finds any non-finite state;
+    // only then is the first one looked for.
+    double sum = 0.0;
+    for (std::size_t i = 0; i < nx; ++i) sum += x[i] * 0.0;
     bool finite = true;
-    for (std::size_t i = 0; i < nx; ++i) {
+    for (std::size_t i = 0; std::isnan(sum) && i < nx; ++i) {
       if (!std::isfinite(x[i])) [[unlikely]] {
         summary.termination = Termination::kNonFinite;
         summary.end_time = static_cast<double>(n + 1) * h;

@@ -2,7 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <memory>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "emaphm/core/yaml.h"
 #include "emaphm/sim/fault.h"
@@ -101,6 +106,130 @@ TEST(Simulator, EventsFireOnTheirGridAndLogIsSampled) {
   EXPECT_DOUBLE_EQ(sim.log().time()[10], 1.0);
   EXPECT_EQ(sim.log().Get("count").values[5], 51.0);  // after the firing at t = 0.5
   EXPECT_NEAR(sim.log().Get("x").values[5], std::cos(0.5), 1e-9);
+}
+
+// Events with different periods and offsets record (tick, event) as they fire.
+class Recorder final : public System {
+ public:
+  Recorder(const std::vector<std::pair<double, double>>& period_offset, double step,
+           std::vector<std::pair<int64_t, int>>* trace)
+      : step_(step), trace_(trace) {
+    DeclareContinuousState("x");
+    for (std::size_t e = 0; e < period_offset.size(); ++e) {
+      DeclarePeriodicEvent("e" + std::to_string(e), period_offset[e].first,
+                           period_offset[e].second);
+    }
+    DeclareOutput("x", "1", "");
+  }
+
+ private:
+  std::unique_ptr<Context> DoCreateContext() const override {
+    auto c = std::make_unique<Context>();
+    c->continuous_state() = {0.0};
+    return c;
+  }
+  void DoCalcDerivatives(const Context&, double, const double*, double* xd) const override {
+    xd[0] = 1.0;
+  }
+  void DoApplyEvent(int e, Context& c) const override {
+    trace_->emplace_back(std::llround(c.time() / step_), e);
+  }
+  void DoCalcOutputs(const Context& c, double* y) const override { y[0] = c.continuous_state()[0]; }
+  double step_;
+  std::vector<std::pair<int64_t, int>>* trace_;
+};
+
+// Brute force: at each tick, every event with n >= offset and (n - offset) % period == 0, in
+// declaration order.
+std::vector<std::pair<int64_t, int>> ExpectedFirings(const std::vector<std::pair<int64_t, int64_t>>& po,
+                                                     int64_t ticks) {
+  std::vector<std::pair<int64_t, int>> out;
+  for (int64_t n = 0; n <= ticks; ++n) {
+    for (std::size_t e = 0; e < po.size(); ++e) {
+      if (n >= po[e].second && (n - po[e].second) % po[e].first == 0) {
+        out.emplace_back(n, static_cast<int>(e));
+      }
+    }
+  }
+  return out;
+}
+
+TEST(Simulator, EventsFireInDeclarationOrderWithOffsets) {
+  // Small periods: the tabulated schedule (lcm 42 ticks, offsets up to 4).
+  const double h = 1e-3;
+  const std::vector<std::pair<int64_t, int64_t>> ticks = {{2, 0}, {3, 1}, {7, 4}, {1, 0}};
+  std::vector<std::pair<double, double>> po;
+  for (auto [p, o] : ticks) po.emplace_back(p * h, o * h);
+  std::vector<std::pair<int64_t, int>> trace;
+  Recorder r(po, h, &trace);
+  auto c = r.CreateDefaultContext();
+  SimulatorOptions opt;
+  opt.duration = 0.2;
+  opt.step = h;
+  opt.log_period = h;
+  Simulator sim(r, *c, opt);
+  ASSERT_TRUE(sim.Run().ok());
+  EXPECT_EQ(trace, ExpectedFirings(ticks, 200));
+}
+
+TEST(Simulator, EventsFireCorrectlyWhenTheScheduleIsTooLongToTabulate) {
+  // lcm(1021, 1031) = 1,052,651 ticks > the table limit: events are tested one by one.
+  const double h = 1.0;
+  const std::vector<std::pair<int64_t, int64_t>> ticks = {{1021, 3}, {1031, 0}, {1, 0}};
+  std::vector<std::pair<double, double>> po;
+  for (auto [p, o] : ticks) po.emplace_back(p * h, o * h);
+  std::vector<std::pair<int64_t, int>> trace;
+  Recorder r(po, h, &trace);
+  auto c = r.CreateDefaultContext();
+  SimulatorOptions opt;
+  opt.duration = 3000.0;
+  opt.step = h;
+  opt.log_period = 100.0;
+  Simulator sim(r, *c, opt);
+  ASSERT_TRUE(sim.Run().ok());
+  EXPECT_EQ(trace, ExpectedFirings(ticks, 3000));
+}
+
+// Collects the rows it observes.
+class RowCollector final : public LogObserver {
+ public:
+  void OnStart(const System& system) override { outputs = system.outputs().size(); }
+  void OnRow(double t, std::span<const double> y) override {
+    time.push_back(t);
+    rows.emplace_back(y.begin(), y.end());
+  }
+  std::size_t outputs = 0;
+  std::vector<double> time;
+  std::vector<std::vector<double>> rows;
+};
+
+TEST(Simulator, ObserversSeeEveryLoggedRowWithOrWithoutTheInMemoryLog) {
+  for (bool keep : {true, false}) {
+    Oscillator osc(1.0, 0.01);
+    auto c = osc.CreateDefaultContext();
+    SimulatorOptions o;
+    o.duration = 1.0;
+    o.step = 1e-3;
+    o.log_period = 0.1;
+    o.keep_log = keep;
+    Simulator sim(osc, *c, o);
+    RowCollector rows;
+    sim.AddObserver(&rows);
+    const auto s = sim.Run();
+    ASSERT_TRUE(s.ok());
+    EXPECT_EQ(s.log_samples, 11);
+    EXPECT_EQ(rows.outputs, 2u);
+    ASSERT_EQ(rows.rows.size(), 11u);
+    EXPECT_DOUBLE_EQ(rows.time[5], 0.5);
+    EXPECT_NEAR(rows.rows[5][0], std::cos(0.5), 1e-9);
+    EXPECT_EQ(rows.rows[5][1], 51.0);
+    if (keep) {
+      ASSERT_EQ(sim.log().size(), 11u);
+      for (std::size_t i = 0; i < 11; ++i) EXPECT_EQ(sim.log().Get("x").values[i], rows.rows[i][0]);
+    } else {
+      EXPECT_EQ(sim.log().size(), 0u);
+    }
+  }
 }
 
 class Blowup final : public System {

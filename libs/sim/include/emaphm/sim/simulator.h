@@ -84,7 +84,13 @@ class Simulator {
   std::unique_ptr<Integrator> integrator_;
   std::vector<int64_t> event_ticks_;    // period in base steps
   std::vector<int64_t> event_offsets_;  // offset in base steps
-  std::vector<int64_t> next_event_;     // next firing tick
+  std::vector<int64_t> next_event_;     // next firing tick (ticks before max_offset_, or no table)
+  void BuildEventSchedule();
+  static constexpr int64_t kMaxSchedulePeriod = 1 << 20;
+  int64_t schedule_period_ = 0;          // L = lcm of the event periods [ticks]; 0 = no table
+  int64_t max_offset_ = 0;
+  std::vector<int> schedule_start_;      // events due at phase p: [start[p], start[p + 1])
+  std::vector<int> schedule_events_;
   int64_t log_ticks_ = 1;
   int64_t total_ticks_ = 0;
   std::vector<int> logged_;  // output indices
