@@ -146,6 +146,11 @@ TestBed::TestBed(BedConfig config, BedParams params)
   // Events, in application order.
   const bool full = config_.fidelity == Fidelity::kFull;
   const auto& r = config_.rates;
+  for (const auto& pf : parameter_faults_) {
+    if (BedParameterTable().info(pf.parameter).name.find("sensor") != std::string::npos) {
+      sensor_parameter_faulted_ = true;
+    }
+  }
   if (!parameter_faults_.empty()) {
     AddEvent("faults.parameters", full ? r.current_loop : r.velocity_loop,
              EventType::kParameterFaults, 0);
@@ -322,10 +327,14 @@ std::unique_ptr<sim::Context> TestBed::DoCreateContext() const {
 }
 
 void TestBed::UpdateDerived(BedContext& c) const {
+  UpdateEmaDerived(c);
   c.sensors.resize(static_cast<std::size_t>(kStreamLoadCell + 1));
   for (int st = 0; st <= kStreamLoadCell; ++st) {
     c.sensors[static_cast<std::size_t>(st)] = MakeSensorCoefficients(SensorOf(c.params, st));
   }
+}
+
+void TestBed::UpdateEmaDerived(BedContext& c) const {
   for (int e = 0; e < 2; ++e) {
     const EmaParams& p = e == 0 ? c.params.test : c.params.load;
     const EmaConfig& cfg = e == 0 ? config_.test : config_.load;
@@ -361,7 +370,13 @@ void TestBed::ApplyParameterFaults(BedContext& c) const {
     }
     table.Set(c.params, pf.parameter, v + add);
   }
-  UpdateDerived(c);
+  // Runs at the current-loop rate: recompute the sensor coefficients only if a sensor
+  // parameter is faulted.
+  if (sensor_parameter_faulted_) {
+    UpdateDerived(c);
+  } else {
+    UpdateEmaDerived(c);
+  }
 }
 
 double TestBed::LoadCellForce(const BedParams& p, const double* x) const {
@@ -421,12 +436,10 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
       1.0 + p.motor.temperature_coefficient * (xe[kTw] - p.motor.reference_temperature);
   double torque, p_copper, p_input;
   if (config_.fidelity == Fidelity::kFull) {
-    PhaseConstants pc = d.phase;
-    for (int k = 0; k < 3; ++k) pc.r[k] *= thermal;
     double f[3];
     BackEmfShapes(cfg.back_emf, d.pole_pairs * xe[kTheta], f);
     MotorElectricalOutput me;
-    MotorElectrical(pc, dd.v, xe + kIa, omega, f, &me);
+    MotorElectrical(d.phase, thermal, dd.v, xe + kIa, omega, f, &me);
     xd[kIa] = me.di[0];
     xd[kIb] = me.di[1];
     xd[kIc] = me.di[2];

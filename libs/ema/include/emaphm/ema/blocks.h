@@ -173,14 +173,18 @@ struct MotorElectricalOutput {
 ///   sum_k di_k/dt = 0  =>  v_n = sum_k (v_k - R_k i_k - e_k) / L_k / sum_k 1 / L_k,
 ///   torque = sum_k ke_k f_k i_k.
 /// `shape_values` are f_k. `v` are terminal voltages w.r.t. the inverter mid-point.
-inline void MotorElectrical(const PhaseConstants& c, const double v[3], const double i[3],
-                            double omega, const double shape_values[3],
+/// `r_scale` multiplies every R_k (the winding-temperature factor), so the hot path does not copy
+/// the constants to scale them.
+inline void MotorElectrical(const PhaseConstants& c, double r_scale, const double v[3],
+                            const double i[3], double omega, const double shape_values[3],
                             MotorElectricalOutput* out) {
   double num = 0.0;
   double drive[3];
+  double r[3];
   for (int k = 0; k < 3; ++k) {
+    r[k] = c.r[k] * r_scale;
     out->emf[k] = c.ke[k] * omega * shape_values[k];
-    drive[k] = v[k] - c.r[k] * i[k] - out->emf[k];
+    drive[k] = v[k] - r[k] * i[k] - out->emf[k];
     num += drive[k] * c.inv_l[k];
   }
   out->v_neutral = num * c.inv_sum_inv_l;
@@ -190,9 +194,14 @@ inline void MotorElectrical(const PhaseConstants& c, const double v[3], const do
   for (int k = 0; k < 3; ++k) {
     out->di[k] = (drive[k] - out->v_neutral) * c.inv_l[k];
     out->torque += c.ke[k] * shape_values[k] * i[k];
-    out->p_copper += c.r[k] * i[k] * i[k];
+    out->p_copper += r[k] * i[k] * i[k];
     out->p_input += v[k] * i[k];
   }
+}
+inline void MotorElectrical(const PhaseConstants& c, const double v[3], const double i[3],
+                            double omega, const double shape_values[3],
+                            MotorElectricalOutput* out) {
+  MotorElectrical(c, 1.0, v, i, omega, shape_values, out);
 }
 
 /// Bearing friction torque opposing rotation:

@@ -243,6 +243,8 @@ class TestBed final : public sim::System {
     return signal_faults_.Any(slot) ? signal_faults_.Apply(slot, t, y, c.fault_state) : y;
   }
   void ApplyParameterFaults(BedContext& c) const;
+  /// The per-EMA part of UpdateDerived (not the sensor coefficients).
+  void UpdateEmaDerived(BedContext& c) const;
   void CurrentLoop(int e, BedContext& c) const;
   void VelocityLoop(int e, BedContext& c) const;
   void Master(BedContext& c) const;
@@ -252,6 +254,7 @@ class TestBed final : public sim::System {
   BedParams params_;
   sim::SignalFaults signal_faults_;
   std::vector<ParameterFault> parameter_faults_;
+  bool sensor_parameter_faulted_ = false;  // a parameter fault targets a sensor parameter
   std::vector<EventEntry> event_entries_;
   std::vector<int> fault_truth_;  // fault index per truth output, in output order
   int first_fault_output_ = 0;
