@@ -698,11 +698,12 @@ void TestBed::Master(BedContext& c) const {
   m.load_cmd = Fault(c, kSigCmdLoad, t, config_.load_profile.Value(t));
   EmaDiscrete& dt_ema = c.ema[0];
   const double r_t = c.derived[0].tr.r;
+  const bool position_mode = config_.test_mode == ControlMode::kPosition;
+  const double cmd_rate = position_mode ? config_.command.Rate(t) : 0.0;
   double v_cmd = 0.0;
   switch (config_.test_mode) {
     case ControlMode::kPosition:
-      v_cmd = p.master.position_kp * (m.position_cmd - dt_ema.ram_position) +
-              config_.command.Rate(t);
+      v_cmd = p.master.position_kp * (m.position_cmd - dt_ema.ram_position) + cmd_rate;
       break;
     case ControlMode::kVelocity:
       v_cmd = m.position_cmd;
@@ -723,12 +724,9 @@ void TestBed::Master(BedContext& c) const {
     const EmaDerived& ld = c.derived[1];
     EmaDiscrete& le = c.ema[1];
     const double r_l = ld.tr.r;
-    const bool follows = config_.test_mode == ControlMode::kPosition;
-    const double v_ff = follows ? -config_.command.Rate(t) : 0.0;
-    const double h = 1e-4;
-    const double a_ff = follows ? -(config_.command.Rate(t + h) - config_.command.Rate(t - h)) /
-                                      (2.0 * h)
-                                : 0.0;
+    const bool follows = position_mode;
+    const double v_ff = follows ? -cmd_rate : 0.0;
+    const double a_ff = follows ? -config_.command.Acceleration(t) : 0.0;
     const double w_ff = v_ff / r_l;
     // Pushing while extending = driving (1/eta_f); pushing while retracting = back-driven.
     const double eff = w_ff >= 0.0 ? 1.0 / ld.tr.eta_f : ld.tr.eta_b;

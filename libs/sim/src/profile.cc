@@ -100,6 +100,31 @@ double Profile::Rate(double t) const {
   return 0.0;
 }
 
+double Profile::Acceleration(double t) const {
+  switch (type) {
+    case Type::kSine: {
+      if (t < start) return 0.0;
+      const double w = kTwoPi * frequency;
+      return -amplitude * w * w * std::sin(w * (t - start) + phase);
+    }
+    case Type::kChirp: {
+      if (t < start) return 0.0;
+      const double tau = t - start;
+      double w = 0.0;
+      const double ph = ChirpPhase(*this, tau, &w);
+      const double w_rate = tau <= sweep_time ? kTwoPi * (f1 - f0) / sweep_time : 0.0;
+      return amplitude * (w_rate * std::cos(ph) - w * w * std::sin(ph));
+    }
+    case Type::kConstant:
+    case Type::kStep:
+    case Type::kRectangular:
+    case Type::kRamp:
+    case Type::kTable:
+      return 0.0;
+  }
+  return 0.0;
+}
+
 void Profile::Bounds(double duration, double* lo, double* hi) const {
   double a = 0.0, b = 0.0;
   switch (type) {

@@ -306,6 +306,18 @@ TEST(Profile, ShapesMatchTheirDefinitions) {
   EXPECT_DOUBLE_EQ(table.Value(2.0), 1.0);
   EXPECT_DOUBLE_EQ(table.Rate(2.0), -1.0);
   EXPECT_DOUBLE_EQ(table.Value(10.0), 0.0);
+  // Acceleration: analytic for sine and chirp (checked against a central difference of the
+  // rate), zero between the corners of piecewise-linear shapes.
+  // sine: -A w^2 sin(w (t - start) + phase), w = pi
+  EXPECT_NEAR(sine.Acceleration(2.0), -2.0 * pi * pi * std::sin(pi + 0.3), 1e-12);
+  EXPECT_EQ(sine.Acceleration(0.5), 0.0);  // before start
+  for (double t : {0.3, 1.0, 1.7, 2.5}) {  // inside and after the sweep
+    const double h = 1e-6;
+    const double fd = (chirp.Rate(t + h) - chirp.Rate(t - h)) / (2.0 * h);
+    EXPECT_NEAR(chirp.Acceleration(t), fd, 1e-5 * (1.0 + std::fabs(fd))) << t;
+  }
+  EXPECT_EQ(ramp.Acceleration(2.0), 0.0);
+  EXPECT_EQ(table.Acceleration(2.0), 0.0);
   double lo = 0, hi = 0;
   sine.Bounds(10.0, &lo, &hi);
   EXPECT_EQ(lo, -1.0);

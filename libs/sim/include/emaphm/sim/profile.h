@@ -33,6 +33,9 @@ struct Profile {
   [[nodiscard]] double Value(double t) const;
   /// dr/dt (0 at the discontinuities of step and rectangular profiles).
   [[nodiscard]] double Rate(double t) const;
+  /// d2r/dt2: analytic for sine and chirp; 0 for the piecewise-constant and piecewise-linear
+  /// shapes (between their corners).
+  [[nodiscard]] double Acceleration(double t) const;
   /// Smallest and largest value over [0, duration] (exact for these shapes).
   void Bounds(double duration, double* lo, double* hi) const;
   [[nodiscard]] std::string Describe() const;
