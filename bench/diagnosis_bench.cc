@@ -31,15 +31,21 @@ dx::ResidualScales Scales() {
   return s;
 }
 
-// One 1 s window (1000 samples -> 100 bins of 10 ms): binning + Ceres solve + covariance.
+// One 1 s window (1000 samples -> 100 bins of 10 ms): binning + Ceres solve + covariance
+// (autocorrelation-consistent, with the tracked driving efficiency's variance propagated, as
+// in the pipeline once the tracker has identified eta_d).
 void BM_WindowEstimate1s1kHz(benchmark::State& state) {
   const auto o = Plant(2.0);
   const auto ts = dx::GenerateSyntheticRun(o);
   const auto d = dx::ExtractSamples(ts, dx::SignalNames{}, dx::ExtractOptions{});
   const dx::WindowEstimatorOptions opt;
+  dx::EfficiencyEstimate eta;
+  eta.identified = true;
+  eta.value = o.model.efficiency_drive;
+  eta.sigma = 0.003;
   for (auto _ : state) {
     const auto bins = dx::MakeBins(d, 500, 1500, 10, 5);
-    const auto e = dx::EstimateWindow(o.model, Scales(), opt, bins, 0.0);
+    const auto e = dx::EstimateWindow(o.model, Scales(), opt, bins, 0.0, &eta);
     benchmark::DoNotOptimize(e.value);
   }
   state.SetItemsProcessed(state.iterations() * 1000);
@@ -47,6 +53,21 @@ void BM_WindowEstimate1s1kHz(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_WindowEstimate1s1kHz)->Unit(benchmark::kMicrosecond);
+
+// The driving-efficiency tracker, one 10 ms bin per item.
+void BM_EfficiencyTracker(benchmark::State& state) {
+  const auto o = Plant(10.0);
+  const auto ts = dx::GenerateSyntheticRun(o);
+  const auto d = dx::ExtractSamples(ts, dx::SignalNames{}, dx::ExtractOptions{});
+  const auto bins = dx::MakeBins(d, 0, d.size(), 10, 5);
+  for (auto _ : state) {
+    dx::EfficiencyTracker tr(o.model, dx::EfficiencyTrackerOptions{});
+    for (const auto& b : bins) tr.Add(b, 0.01, 1.0, o.model.coulomb);
+    benchmark::DoNotOptimize(tr.Estimate());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(bins.size()));
+}
+BENCHMARK(BM_EfficiencyTracker)->Unit(benchmark::kMicrosecond);
 
 // The recursive estimator, one sample per item.
 void BM_RecursiveEstimator(benchmark::State& state) {
