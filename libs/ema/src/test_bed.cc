@@ -411,8 +411,9 @@ void TestBed::ReducedCurrents(int e, const BedContext& c, const double* x, doubl
   if (cfg.back_emf == BackEmfShape::kSinusoidal) v_avail *= 1.5 / std::sqrt(3.0);
   double cmd = c.ema[e].i_cmd;
   if (r_path > 0.0) {
-    const double hi = (std::fabs(v_avail) - ke_path * omega) / r_path;
-    const double lo = (-std::fabs(v_avail) - ke_path * omega) / r_path;
+    const double inv_r = 1.0 / r_path;
+    const double hi = (std::fabs(v_avail) - ke_path * omega) * inv_r;
+    const double lo = (-std::fabs(v_avail) - ke_path * omega) * inv_r;
     cmd = std::clamp(cmd, std::min(lo, hi), std::max(lo, hi));
     if (v_avail == 0.0) cmd = hi;  // no power: windings shorted through the inverter
   }
@@ -488,9 +489,7 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
     // Rigid drivetrain: x = x0 + r theta, v = r omega. The nut force is the quasi-static load
     // plus the ram's inertia: J w' = tau - tau_f - r k (F_q + m r w'), k the efficiency factor.
     const double f_q = f_ext + f_stop + f_jam;
-    const double k = TransmissionMotorTorque(d.tr, f_q, omega) /
-                     (f_q != 0.0 ? r * f_q : 1.0);
-    const double kk = f_q != 0.0 ? k : 0.5 * (1.0 / d.tr.eta_f + d.tr.eta_b);
+    const double kk = TransmissionFactor(d.tr, f_q, omega);
     const double acc = (torque - tau_bearing - tau_rotor - r * kk * f_q) /
                        (p.motor.inertia + kk * p.ram.mass * r * r);
     const double f_total = f_q + p.ram.mass * r * acc;

@@ -245,10 +245,15 @@ inline Transmission MakeTransmission(const GearboxParams& g, const ScrewParams& 
 ///   tau = r F eta_b     when the load back-drives it     (P < 0),
 /// blended smoothly by w = (1 + s(P / P_s)) / 2 so the loss r F omega (w/eta_f + (1-w) eta_b - 1)
 /// stays continuous through zero power.
-inline double TransmissionMotorTorque(const Transmission& t, double force, double omega) {
+/// The blended efficiency factor k = w / eta_f + (1 - w) eta_b, so that tau = r F k
+/// (k = (1/eta_f + eta_b) / 2 at zero power).
+inline double TransmissionFactor(const Transmission& t, double force, double omega) {
   const double power = t.r * force * omega;
   const double w = 0.5 * (1.0 + SmoothSign(power * t.inv_smoothing_power));
-  return t.r * force * (w * t.inv_eta_f + (1.0 - w) * t.eta_b);
+  return w * t.inv_eta_f + (1.0 - w) * t.eta_b;
+}
+inline double TransmissionMotorTorque(const Transmission& t, double force, double omega) {
+  return t.r * force * TransmissionFactor(t, force, omega);
 }
 
 /// Axial drivetrain force (screw on ram) with free play b (total) as a dead zone:
