@@ -62,7 +62,8 @@ void BM_EfficiencyTracker(benchmark::State& state) {
   const auto bins = dx::MakeBins(d, 0, d.size(), 10, 5);
   for (auto _ : state) {
     dx::EfficiencyTracker tr(o.model, dx::EfficiencyTrackerOptions{});
-    for (const auto& b : bins) tr.Add(b, 0.01, 1.0, o.model.coulomb);
+    const dx::ModelState latest = dx::NominalState(o.model);
+    for (const auto& b : bins) tr.Add(b, 0.01, latest);
     benchmark::DoNotOptimize(tr.Estimate());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(bins.size()));

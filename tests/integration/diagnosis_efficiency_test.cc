@@ -121,9 +121,11 @@ TEST_F(DiagnosisEfficiency, LowForwardEfficiencyUnitRaisesNoWindingAlarm) {
   const double eta_nom = nom.windows.back().estimate.efficiency_prior;
   const double eta_low = low.windows.back().estimate.efficiency_prior;
   EXPECT_GT(nom.windows.back().estimate.efficiency_prior_sigma, 0.0) << "tracker identified";
+  ::testing::Test::RecordProperty("eta_ratio", std::to_string(eta_low / eta_nom));
   EXPECT_NEAR(eta_low / eta_nom, kLowEfficiency / 0.9, 0.004);
   // ... so kappa of the low-efficiency unit stays where the nominal unit's is.
   const double dk = MeanKappa(low, 25.0, kDuration) - MeanKappa(nom, 25.0, kDuration);
+  ::testing::Test::RecordProperty("dkappa_tracked", std::to_string(dk));
   EXPECT_LT(std::abs(dk), 0.003) << dk;
 }
 
@@ -132,6 +134,7 @@ TEST_F(DiagnosisEfficiency, WithEfficiencyHeldAtCalibrationTheUnitLooksShorted) 
   // calibrated value turns the extra driving current into a torque-constant loss.
   const double dk = MeanKappa(Run("low", false), 25.0, kDuration) -
                     MeanKappa(Run("nominal", false), 25.0, kDuration);
+  ::testing::Test::RecordProperty("dkappa_held", std::to_string(dk));
   EXPECT_LT(dk, -0.006);
 }
 
@@ -151,6 +154,7 @@ TEST_F(DiagnosisEfficiency, WindingShortOnLowEfficiencyUnitIsDetectedAndSized) {
   // still sees mostly healthy bins and the one ending at 30.5 s moves in one direction only
   // (not identifiable). The delay depends on the onset's phase against the 0.25 s window grid
   // and the motion; the bundled scenarios' onsets give <= 1.0 s (docs/diagnosis.md section 8).
+  ::testing::Test::RecordProperty("delay_s", std::to_string(confirmed - kShortOnset));
   EXPECT_LE(confirmed - kShortOnset, 1.25 + 1e-9);
   std::vector<double> sev;
   for (const auto& w : r.windows) {
@@ -160,6 +164,7 @@ TEST_F(DiagnosisEfficiency, WindingShortOnLowEfficiencyUnitIsDetectedAndSized) {
   ASSERT_GT(sev.size(), 20u);
   std::nth_element(sev.begin(), sev.begin() + static_cast<std::ptrdiff_t>(sev.size() / 2),
                    sev.end());
+  ::testing::Test::RecordProperty("severity_median", std::to_string(sev[sev.size() / 2]));
   EXPECT_NEAR(sev[sev.size() / 2], 0.3, 0.05);  // 5 % of full scale
 }
 

@@ -105,7 +105,7 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data,
   const double bin_s = static_cast<double>(l.bin_samples) * l.dt;
   EfficiencyTracker tracker(model, options.efficiency_tracking);
   std::size_t tracked_bins = 0;
-  double last_kappa = 1.0, last_coulomb = model.coulomb;
+  ModelState latest = NominalState(model);
   std::vector<WindowEstimate> out;
   std::vector<Bin> wbins;
   for (std::size_t j0 = 0; j0 + l.window_bins <= bins.size(); j0 += l.step_bins) {
@@ -115,16 +115,19 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data,
     const double lf = static_cast<double>(lim_prefix[s1] - lim_prefix[s0]) /
                       static_cast<double>(s1 - s0);
     // eta_d from the tracker state at the window end (causal), its bins corrected with the
-    // latest kappa and Coulomb estimates.
+    // latest window's kappa, tau_c, b and J.
     for (; tracked_bins < j0 + l.window_bins; ++tracked_bins) {
-      tracker.Add(bins[tracked_bins], bin_s, last_kappa, last_coulomb);
+      tracker.Add(bins[tracked_bins], bin_s, latest);
     }
     const EfficiencyEstimate eta_end = tracker.Estimate();
     WindowEstimate e = EstimateWindow(model, scales, options.estimator, wbins, lf, &eta_end);
     if (e.electrical_identifiable && std::isfinite(e.value[kKappa]) &&
-        std::isfinite(e.value[kCoulomb])) {
-      last_kappa = e.value[kKappa];
-      last_coulomb = e.value[kCoulomb];
+        std::isfinite(e.value[kCoulomb]) && std::isfinite(e.value[kViscous]) &&
+        std::isfinite(e.value[kInertia])) {
+      latest.kappa = e.value[kKappa];
+      latest.coulomb = e.value[kCoulomb];
+      latest.viscous = e.value[kViscous];
+      latest.inertia = e.value[kInertia];
     }
     e.t_start = data.t[s0];
     e.t_end = data.t[s1 - 1];
@@ -254,7 +257,7 @@ Calibration Calibrate(const std::vector<SampleData>& runs, const ReducedModelPar
       const Layout l = MakeLayout(d, options.window);
       EfficiencyTracker tr(m, options.efficiency_tracking);
       for (const Bin& b : MakeBins(d, 0, d.size(), l.bin_samples, l.guard_samples)) {
-        tr.Add(b, static_cast<double>(l.bin_samples) * l.dt, 1.0, m.coulomb);
+        tr.Add(b, static_cast<double>(l.bin_samples) * l.dt, NominalState(m));
       }
       const EfficiencyEstimate e = tr.Estimate();
       if (e.identified && e.sigma > 0.0) {

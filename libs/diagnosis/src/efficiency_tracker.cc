@@ -26,7 +26,8 @@ EfficiencyTracker::EfficiencyTracker(const ReducedModelParams& model,
                                      const EfficiencyTrackerOptions& options)
     : model_(model), options_(options) {}
 
-void EfficiencyTracker::Add(const Bin& b, double bin_seconds, double kappa, double coulomb) {
+void EfficiencyTracker::Add(const Bin& b, double bin_seconds, const ModelState& latest) {
+  const double kappa = latest.kappa, coulomb = latest.coulomb;
   if (!(options_.time_constant > 0.0)) return;
   if (std::abs(kappa - 1.0) > options_.max_kappa_deviation) return;
   if (std::abs(coulomb - model_.coulomb) >
@@ -47,8 +48,8 @@ void EfficiencyTracker::Add(const Bin& b, double bin_seconds, double kappa, doub
   const bool driving = DrivingQuadrant(model_, b.force, b.w);
   Cell& c = cells_[(driving ? 2 : 0) + (b.w > 0.0 ? 1 : 0)];
   const double x = model_.Scale() * b.force;
-  const double y = kappa * model_.torque_constant * b.i_eq - model_.inertia * b.dw -
-                   model_.viscous * b.w -
+  const double y = kappa * model_.torque_constant * b.i_eq - latest.inertia * b.dw -
+                   latest.viscous * b.w -
                    coulomb * SmoothSign(b.w / model_.friction_smoothing_speed);
   c.w += 1.0;
   c.w2 += 1.0;

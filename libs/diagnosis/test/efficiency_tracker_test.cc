@@ -38,8 +38,10 @@ EfficiencyEstimate Track(const SyntheticPlantOptions& o, const EfficiencyTracker
   ReducedModelParams model = o.model;
   model.efficiency_drive = kNominalEta;
   EfficiencyTracker tr(model, opt);
-  const double coulomb = model.coulomb + friction * model.TorqueCapacity();
-  for (const Bin& b : MakeBins(d, 0, d.size(), 10, 5)) tr.Add(b, 0.01, kappa, coulomb);
+  ModelState latest = NominalState(model);
+  latest.kappa = kappa;
+  latest.coulomb = model.coulomb + friction * model.TorqueCapacity();
+  for (const Bin& b : MakeBins(d, 0, d.size(), 10, 5)) tr.Add(b, 0.01, latest);
   return tr.Estimate();
 }
 
@@ -83,7 +85,9 @@ TEST(EfficiencyTracker, HoldsWhileKappaDeviates) {
   const auto o = Plant(kLowEta, 1.0, 0.0);
   const SampleData d = ExtractSamples(GenerateSyntheticRun(o), SignalNames{}, ExtractOptions{});
   EfficiencyTracker tr(o.model, EfficiencyTrackerOptions{});
-  for (const Bin& b : MakeBins(d, 0, d.size(), 10, 5)) tr.Add(b, 0.01, 0.9, o.model.coulomb);
+  ModelState latest = NominalState(o.model);
+  latest.kappa = 0.9;
+  for (const Bin& b : MakeBins(d, 0, d.size(), 10, 5)) tr.Add(b, 0.01, latest);
   EXPECT_FALSE(tr.Estimate().identified);  // learned nothing
 }
 

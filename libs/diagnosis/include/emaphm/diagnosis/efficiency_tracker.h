@@ -4,7 +4,7 @@
 // Coulomb friction.
 //
 // In the reduced model (reduced_model.h) the torque-producing current of a moving bin obeys
-//   kappa k_t i_eq - J dw - b w - tau_c sgn(w) = G_q s F,
+//   kappa k_t i_eq - J dw - b w - tau_c sgn(w) = G_q s F,   (kappa, J, b, tau_c: latest window)
 //   G_q = 1/eta_d in the driving quadrant (s F w > 0),  G_q = eta_b in the back-driven one,
 // so within one cell (quadrant x direction of motion) y = kappa k_t i_eq - J dw - b w - tau_c sgn
 // is linear in the reflected load s F with slope G_q. The ratio of the back-driven to the driving
@@ -59,11 +59,11 @@ class EfficiencyTracker {
  public:
   EfficiencyTracker(const ReducedModelParams& model, const EfficiencyTrackerOptions& options);
   /// Adds one bin (only electrically valid, moving bins contribute); bin_seconds = bin length.
-  /// kappa, coulomb: the latest window estimates of the torque-constant ratio and the Coulomb
-  /// friction (defaults: 1 and the calibrated value). y = kappa k_t i_eq - J dw - b w -
-  /// tau_c sgn(w / w_s), so that a kappa or friction changing within the weighting horizon
-  /// does not leak into the slopes (the ratio itself does not depend on constant values).
-  void Add(const Bin& b, double bin_seconds, double kappa, double coulomb);
+  /// latest: the latest window estimates (kappa, tau_c, b, J; NominalState(model) before the
+  /// first). y = kappa k_t i_eq - J dw - b w - tau_c sgn(w / w_s) with these, so that a fault
+  /// changing within the weighting horizon, or a unit's own b and J, do not leak into the
+  /// slopes (the ratio itself does not depend on a constant kappa or tau_c).
+  void Add(const Bin& b, double bin_seconds, const ModelState& latest);
   [[nodiscard]] EfficiencyEstimate Estimate() const;
 
  private:
