@@ -1,5 +1,8 @@
 // `emaphm simulate SCENARIO -o run.h5|run.csv` and `emaphm targets [SCENARIO]`.
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,8 +48,23 @@ std::string ResolveFormat(const SimulateOptions& o) {
       o.output));
 }
 
+// The output directory must exist and be writable, checked before simulating.
+void CheckWritable(const std::string& path, const char* option) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(fmt::format("{} {}: directory '{}' does not exist", option, path, dir.string()));
+  }
+  if (::access(dir.c_str(), W_OK) != 0) {
+    throw InputError(fmt::format("{} {}: directory '{}' is not writable", option, path, dir.string()));
+  }
+}
+
 int RunSimulate(const SimulateOptions& o) {
   const std::string format = o.output.empty() ? "" : ResolveFormat(o);
+  if (!o.output.empty()) CheckWritable(o.output, "-o");
+  if (!o.summary_json.empty()) CheckWritable(o.summary_json, "--summary-json");
   ema::Scenario scenario = ema::LoadScenarioFile(o.scenario, o.sets);
   if (!o.channels.empty()) scenario.channel_patterns = o.channels;
   Progress progress("simulate " + scenario.name);

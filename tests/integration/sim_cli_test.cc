@@ -194,6 +194,20 @@ TEST(SimCli, DivergenceStopsWithTimeAndStateAndExitCode1) {
   EXPECT_NE(err.find("state 'test."), std::string::npos) << err;
   EXPECT_NE(err.find("at t = "), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out));
+  // The rows streamed before the stop went to a temporary file, which is gone too.
+  EXPECT_TRUE(fs::is_empty(dir)) << "left behind: " << fs::directory_iterator(dir)->path();
+  fs::remove_all(dir);
+}
+
+TEST(SimCli, UnwritableOutputIsExitCode2BeforeSimulating) {
+  const fs::path dir = TempDir();
+  const std::string out = (dir / "missing" / "o.h5").string();
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Cli({"simulate", Scenario("landing-gear"), "-q", "-o", out}), 2);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("-o " + out), std::string::npos) << err;
+  EXPECT_NE(err.find("does not exist"), std::string::npos) << err;
+  EXPECT_EQ(err.find("HDF5-DIAG"), std::string::npos) << "no HDF5 error stack: " << err;
   fs::remove_all(dir);
 }
 

@@ -168,6 +168,7 @@ class Hdf5Writer final : public TimeSeriesWriter {
   Hdf5Writer(const std::string& path, std::vector<ChannelSpec> channels,
              std::map<std::string, std::string> metadata, const WriterOptions& options)
       : out_(path), channels_(std::move(channels)), metadata_(std::move(metadata)) {
+    QuietErrors quiet;  // failures become exceptions; no HDF5 error stack on stderr
     block_ = std::max<std::size_t>(1, options.block_rows);
     const std::size_t chunk =
         options.expected_rows > 0 ? std::min(block_, options.expected_rows) : block_;
@@ -212,6 +213,7 @@ class Hdf5Writer final : public TimeSeriesWriter {
   }
 
   void Commit() override {
+    QuietErrors quiet;
     FlushBuffer();
     std::string order;
     for (const auto& c : channels_) {
@@ -234,6 +236,7 @@ class Hdf5Writer final : public TimeSeriesWriter {
 
  private:
   void WriteSlab(std::size_t d, const double* data, std::size_t n) {
+    QuietErrors quiet;
     const hid_t ds = datasets_[d];
     const hsize_t start[1] = {static_cast<hsize_t>(rows_)};
     const hsize_t count[1] = {static_cast<hsize_t>(n)};
