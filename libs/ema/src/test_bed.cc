@@ -344,6 +344,11 @@ void TestBed::UpdateEmaDerived(BedContext& c) const {
     d.tau_capacity = d.kt * p.drive.current_limit;
     d.pole_pairs = p.motor.pole_pairs;
     ComputePhaseConstants(p.motor, p.motor.reference_temperature, &d.phase);
+    // Reduced fidelity's DC-equivalent path: sector averages of sum_k R_k g_k^2 and
+    // sum_k ke_k g_k^2 (six-step: each phase conducts 2/3 of the time; sine: mean of g^2 = 1/2).
+    const double share = cfg.back_emf == BackEmfShape::kSinusoidal ? 0.5 : 2.0 / 3.0;
+    d.r_path = share * (d.phase.r[0] + d.phase.r[1] + d.phase.r[2]);
+    d.ke_path = share * (d.phase.ke[0] + d.phase.ke[1] + d.phase.ke[2]);
     d.bearing = MakeBearingCoefficients(p.bearing, d.tau_capacity);
     d.thermal = MakeThermalCoefficients(p.thermal);
     d.inv_inertia = 1.0 / p.motor.inertia;
@@ -388,23 +393,19 @@ double TestBed::LoadCellForce(const BedParams& p, const double* x) const {
 
 // ---- Continuous dynamics ------------------------------------------------------------------
 
-void TestBed::ReducedCurrents(int e, const BedContext& c, const double* x, double i[3],
-                              double* g_out) const {
+double TestBed::ReducedDcCurrent(int e, const BedContext& c, const double* x) const {
   const EmaParams& p = e == 0 ? c.params.test : c.params.load;
   const EmaConfig& cfg = e == 0 ? config_.test : config_.load;
   const EmaDerived& d = c.derived[e];
   const double* xe = x + e * kEmaStates;
-  const double theta_e = d.pole_pairs * xe[kTheta];
   const double omega = xe[kOmega];
   const double thermal =
       1.0 + p.motor.temperature_coefficient * (xe[kTw] - p.motor.reference_temperature);
-  double g[3];
-  CommutationValues(cfg.back_emf, theta_e, g);
-  double r_path = 0.0, ke_path = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    r_path += d.phase.r[k] * thermal * g[k] * g[k];
-    ke_path += d.phase.ke[k] * g[k] * g[k];
-  }
+  // Path resistance and back-EMF constant averaged over the commutation sectors (equal to the
+  // instantaneous ones for a symmetric motor; for an asymmetric one the 2 ms step could not
+  // resolve the sector ripple anyway).
+  const double r_path = d.r_path * thermal;
+  const double ke_path = d.ke_path;
   // Available voltage for the conducting path: |r I + ke omega| <= V (six-step line-line);
   // sinusoidal: path quantities are 1.5x phase ones and the phase-peak limit is V / sqrt(3).
   double v_avail = p.drive.bus_voltage * c.ema[e].v[0];  // v[0] holds the voltage gain (faults)
@@ -417,10 +418,15 @@ void TestBed::ReducedCurrents(int e, const BedContext& c, const double* x, doubl
     cmd = std::clamp(cmd, std::min(lo, hi), std::max(lo, hi));
     if (v_avail == 0.0) cmd = hi;  // no power: windings shorted through the inverter
   }
-  for (int k = 0; k < 3; ++k) i[k] = cmd * g[k];
-  if (g_out) {
-    for (int k = 0; k < 3; ++k) g_out[k] = g[k];
-  }
+  return cmd;
+}
+
+void TestBed::ReducedCurrents(int e, const BedContext& c, const double* x, double i[3]) const {
+  const EmaConfig& cfg = e == 0 ? config_.test : config_.load;
+  const double dc = ReducedDcCurrent(e, c, x);
+  double g[3];
+  CommutationValues(cfg.back_emf, c.derived[e].pole_pairs * x[e * kEmaStates + kTheta], g);
+  for (int k = 0; k < 3; ++k) i[k] = dc * g[k];
 }
 
 inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, const double* x,
@@ -448,18 +454,10 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
     p_copper = me.p_copper;
     p_input = me.p_input;
   } else {
-    double i[3];
-    double f[3];
-    ReducedCurrents(e, c, x, i, f);
-    if (cfg.back_emf == BackEmfShape::kSinusoidal) {
-      BackEmfShapes(cfg.back_emf, d.pole_pairs * xe[kTheta], f);
-    }
-    torque = 0.0;
-    p_copper = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      torque += d.phase.ke[k] * f[k] * i[k];
-      p_copper += d.phase.r[k] * thermal * i[k] * i[k];
-    }
+    // DC equivalent: torque = ke_path I, copper loss = R_path I^2 (sector averages).
+    const double dc = ReducedDcCurrent(e, c, x);
+    torque = d.ke_path * dc;
+    p_copper = d.r_path * thermal * dc * dc;
     p_input = p_copper + torque * omega;
     xd[kIa] = xd[kIb] = xd[kIc] = 0.0;
   }
@@ -679,11 +677,7 @@ void TestBed::VelocityLoop(int e, BedContext& c) const {
     // The ideal current loop's voltage authority (1 = powered); faults on the voltage command
     // scale it.
     d.v[0] = Fault(c, e * kNumEmaSignals + kSigVoltageCommand, c.time(), 1.0);
-    const auto& x = c.continuous_state();
-    double i[3];
-    ReducedCurrents(e, c, x.data(), i);
-    double actual = 0.0;
-    for (int k = 0; k < 3; ++k) actual = std::max(actual, std::fabs(i[k]));
+    const double actual = std::fabs(ReducedDcCurrent(e, c, c.continuous_state().data()));
     d.voltage_saturated = std::fabs(d.i_cmd) - actual > 1e-9 * (1.0 + std::fabs(d.i_cmd));
   }
 }
@@ -819,17 +813,12 @@ void TestBed::DoApplyEvent(int event_index, sim::Context& context) const {
       double power = 0.0;
       if (config_.fidelity == Fidelity::kReduced &&
           config_.configuration != BedConfiguration::kMotorAlone) {
-        ReducedCurrents(e, c, x, i);
-        // Quasi-static: P = sum R i^2 + torque * omega.
+        // Quasi-static DC equivalent: P = R_path I^2 + ke_path I omega.
         const EmaDerived& dv = c.derived[e];
         const double thermal = 1.0 + p.motor.temperature_coefficient *
                                          (xe[kTw] - p.motor.reference_temperature);
-        double f[3];
-        BackEmfShapes((e == 0 ? config_.test : config_.load).back_emf,
-                      dv.pole_pairs * xe[kTheta], f);
-        for (int k = 0; k < 3; ++k) {
-          power += dv.phase.r[k] * thermal * i[k] * i[k] + dv.phase.ke[k] * f[k] * i[k] * xe[kOmega];
-        }
+        const double dc = ReducedDcCurrent(e, c, x);
+        power = dv.r_path * thermal * dc * dc + dv.ke_path * dc * xe[kOmega];
       } else {
         for (int k = 0; k < 3; ++k) power += d.v[k] * i[k];
       }

@@ -11,6 +11,7 @@
 #include "emaphm/ema/blocks.h"
 #include "emaphm/ema/run.h"
 #include "emaphm/ema/scenario.h"
+#include "emaphm/ema/test_bed.h"
 
 namespace emaphm::ema {
 namespace {
@@ -130,6 +131,45 @@ profiles:
   EXPECT_GT(e_in, 100.0);
   EXPECT_NEAR(rhs, e_in, 0.01 * e_in);
   EXPECT_GT(Last(ts, "test.energy.friction"), 0.0);
+}
+
+// Reduced fidelity is a DC equivalent: with phase A at 70 % of its turns, the copper loss is
+// R_path I^2 and the electromechanical power ke_path I omega with the sector averages
+// R_path = 2/3 sum R_k, ke_path = 2/3 sum ke_k (six-step: each phase conducts 2/3 of the time),
+// whatever the rotor angle; for the symmetric motor they are the instantaneous 2 R and 2 ke.
+TEST(Physics, ReducedFidelityUsesTheSectorAveragedDcPath) {
+  for (double n_a : {1.0, 0.7}) {
+    Scenario s = LoadScenarioString("configuration: single-actuator\nfidelity: reduced\n"
+                                    "solver: {step: 2.0e-3}\nlogging: {rate: 100}\nduration: 1\n",
+                                    "reduced.yaml");
+    s.params.test.motor.phase_a.turns_fraction = n_a;
+    TestBed bed(s.bed, s.params);
+    auto ctx = bed.CreateDefaultContext();
+    auto& c = static_cast<BedContext&>(*ctx);
+    const MotorParams& m = s.params.test.motor;
+    const double omega = 100.0, i = 2.0;
+    c.ema[0].i_cmd = i;
+    c.ema[0].v[0] = 1.0;  // full voltage authority
+    std::vector<double> x = c.continuous_state();
+    x[kOmega] = omega;
+    const double thermal =
+        1.0 + m.temperature_coefficient * (x[kTw] - m.reference_temperature);
+    const double r_path = 2.0 / 3.0 * m.resistance * (n_a + 2.0) * thermal;
+    const double ke_path = 2.0 / 3.0 * m.ke * m.flux_fraction * (n_a + 2.0);
+    ASSERT_LT(r_path * i + ke_path * omega, s.params.test.drive.bus_voltage);  // not voltage-limited
+    std::vector<double> xd(x.size());
+    for (double theta : {0.0, 0.1, 0.4, 0.9, 1.3, 2.2}) {
+      x[kTheta] = theta;
+      bed.CalcDerivatives(c, 0.0, x, xd);
+      EXPECT_NEAR(xd[kECopper], r_path * i * i, 1e-12 * r_path * i * i) << theta;
+      EXPECT_NEAR(xd[kEElec] - xd[kECopper], ke_path * i * omega, 1e-9 * ke_path * i * omega)
+          << theta;
+    }
+    if (n_a == 1.0) {
+      EXPECT_NEAR(r_path, 2.0 * m.resistance * thermal, 1e-15);
+      EXPECT_NEAR(ke_path, 2.0 * m.ke * m.flux_fraction, 1e-15);
+    }
+  }
 }
 
 // Torque mode pushing out with no load: the ram reaches the extended stop and stays there,

@@ -140,6 +140,8 @@ struct EmaDerived {
   double inv_inertia = 0.0;             ///< 1 / J_rotor [1/(kg*m^2)]
   double inv_mass = 0.0;                ///< 1 / m_ram [1/kg]
   double inv_smoothing_velocity = 0.0;  ///< 1 / v_s [s/m] (jam and end-stop smoothing)
+  double r_path = 0.0;   ///< reduced fidelity: sector-averaged path resistance at T_ref [ohm]
+  double ke_path = 0.0;  ///< reduced fidelity: sector-averaged path back-EMF constant [V*s/rad]
 };
 
 /// Held (discrete) state of one EMA's drive and sensors.
@@ -233,9 +235,11 @@ class TestBed final : public sim::System {
   void EmaDerivatives(int e, const BedContext& c, double t, const double* x, double f_ext,
                       double* xdot) const;
   void MotorAloneDerivatives(const BedContext& c, double t, const double* x, double* xdot) const;
-  /// Reduced fidelity: the algebraic phase currents for a DC-equivalent command.
-  void ReducedCurrents(int e, const BedContext& c, const double* x, double i[3],
-                       double* g_out = nullptr) const;
+  /// Reduced fidelity: the DC-equivalent current I, the command clamped by the voltage the
+  /// bus leaves over the path's back-EMF (sector-averaged path constants).
+  double ReducedDcCurrent(int e, const BedContext& c, const double* x) const;
+  /// Reduced fidelity: the phase currents I g_k(theta) (for sensors and outputs).
+  void ReducedCurrents(int e, const BedContext& c, const double* x, double i[3]) const;
   double SampleSensor(BedContext& c, int stream, int slot, double truth) const;
   /// The sensor parameters behind a noise stream index.
   static const SensorParams& SensorOf(const BedParams& p, int stream);
