@@ -353,6 +353,7 @@ void TestBed::UpdateEmaDerived(BedContext& c) const {
     d.thermal = MakeThermalCoefficients(p.thermal);
     d.inv_inertia = 1.0 / p.motor.inertia;
     d.inv_mass = 1.0 / p.ram.mass;
+    d.ram_mass_r2 = p.ram.mass * d.tr.r * d.tr.r;
     d.inv_smoothing_velocity = 1.0 / p.ram.smoothing_velocity;
   }
 }
@@ -489,7 +490,7 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
     const double f_q = f_ext + f_stop + f_jam;
     const double kk = TransmissionFactor(d.tr, f_q, omega);
     const double acc = (torque - tau_bearing - tau_rotor - r * kk * f_q) /
-                       (p.motor.inertia + kk * p.ram.mass * r * r);
+                       (p.motor.inertia + kk * d.ram_mass_r2);
     const double f_total = f_q + p.ram.mass * r * acc;
     tau_trans = r * kk * f_total;
     p_trans_loss = (kk - 1.0) * r * f_total * omega;
@@ -687,12 +688,14 @@ void TestBed::Master(BedContext& c) const {
   const BedParams& p = c.params;
   MasterDiscrete& m = c.master;
   const double dt = period_master_;
-  m.position_cmd = Fault(c, kSigCmdPosition, t, config_.command.Value(t));
+  double cmd_value = 0.0, cmd_rate_raw = 0.0, cmd_acc = 0.0;
+  config_.command.Evaluate(t, &cmd_value, &cmd_rate_raw, &cmd_acc);
+  m.position_cmd = Fault(c, kSigCmdPosition, t, cmd_value);
   m.load_cmd = Fault(c, kSigCmdLoad, t, config_.load_profile.Value(t));
   EmaDiscrete& dt_ema = c.ema[0];
   const double r_t = c.derived[0].tr.r;
   const bool position_mode = config_.test_mode == ControlMode::kPosition;
-  const double cmd_rate = position_mode ? config_.command.Rate(t) : 0.0;
+  const double cmd_rate = position_mode ? cmd_rate_raw : 0.0;
   double v_cmd = 0.0;
   switch (config_.test_mode) {
     case ControlMode::kPosition:
@@ -719,7 +722,7 @@ void TestBed::Master(BedContext& c) const {
     const double r_l = ld.tr.r;
     const bool follows = position_mode;
     const double v_ff = follows ? -cmd_rate : 0.0;
-    const double a_ff = follows ? -config_.command.Acceleration(t) : 0.0;
+    const double a_ff = follows ? -cmd_acc : 0.0;
     const double w_ff = v_ff / r_l;
     // Pushing while extending = driving (1/eta_f); pushing while retracting = back-driven.
     const double eff = w_ff >= 0.0 ? 1.0 / ld.tr.eta_f : ld.tr.eta_b;

@@ -125,6 +125,21 @@ double Profile::Acceleration(double t) const {
   return 0.0;
 }
 
+void Profile::Evaluate(double t, double* value, double* rate, double* acceleration) const {
+  if (type == Type::kSine && t >= start) {
+    const double w = kTwoPi * frequency;
+    const double arg = w * (t - start) + phase;
+    const double sn = std::sin(arg), cs = std::cos(arg);
+    *value = offset + amplitude * sn;
+    *rate = amplitude * w * cs;
+    *acceleration = -amplitude * w * w * sn;
+    return;
+  }
+  *value = Value(t);
+  *rate = Rate(t);
+  *acceleration = Acceleration(t);
+}
+
 void Profile::Bounds(double duration, double* lo, double* hi) const {
   double a = 0.0, b = 0.0;
   switch (type) {

@@ -317,6 +317,15 @@ TEST(Profile, ShapesMatchTheirDefinitions) {
     EXPECT_NEAR(chirp.Acceleration(t), fd, 1e-5 * (1.0 + std::fabs(fd))) << t;
   }
   EXPECT_EQ(ramp.Acceleration(2.0), 0.0);
+  for (const Profile* pr : {&sine, &chirp, &ramp, &table, &step}) {
+    for (double t : {0.2, 1.5, 2.7}) {
+      double v = 0, r = 0, a = 0;
+      pr->Evaluate(t, &v, &r, &a);
+      EXPECT_NEAR(v, pr->Value(t), 1e-12) << t;
+      EXPECT_NEAR(r, pr->Rate(t), 1e-12) << t;
+      EXPECT_NEAR(a, pr->Acceleration(t), 1e-12) << t;
+    }
+  }
   EXPECT_EQ(table.Acceleration(2.0), 0.0);
   double lo = 0, hi = 0;
   sine.Bounds(10.0, &lo, &hi);

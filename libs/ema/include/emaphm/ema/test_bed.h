@@ -139,6 +139,7 @@ struct EmaDerived {
   ThermalCoefficients thermal{};
   double inv_inertia = 0.0;             ///< 1 / J_rotor [1/(kg*m^2)]
   double inv_mass = 0.0;                ///< 1 / m_ram [1/kg]
+  double ram_mass_r2 = 0.0;             ///< m_ram r^2, the ram reflected to the motor [kg*m^2]
   double inv_smoothing_velocity = 0.0;  ///< 1 / v_s [s/m] (jam and end-stop smoothing)
   double r_path = 0.0;   ///< reduced fidelity: sector-averaged path resistance at T_ref [ohm]
   double ke_path = 0.0;  ///< reduced fidelity: sector-averaged path back-EMF constant [V*s/rad]

@@ -36,6 +36,9 @@ struct Profile {
   /// d2r/dt2: analytic for sine and chirp; 0 for the piecewise-constant and piecewise-linear
   /// shapes (between their corners).
   [[nodiscard]] double Acceleration(double t) const;
+  /// Value, rate and acceleration at t in one call (one sine and one cosine for the periodic
+  /// shapes); equal to the three calls above.
+  void Evaluate(double t, double* value, double* rate, double* acceleration) const;
   /// Smallest and largest value over [0, duration] (exact for these shapes).
   void Bounds(double duration, double* lo, double* hi) const;
   [[nodiscard]] std::string Describe() const;
