@@ -83,6 +83,13 @@ void BM_ReducedBed60s(benchmark::State& state) {
 }
 BENCHMARK(BM_ReducedBed60s)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
+void BM_ReducedBed60sRk3(benchmark::State& state) {
+  auto sets = kReduced;
+  sets.push_back("solver.method=rk3");
+  RunAndReport(state, Landing(sets), Output::kNone);
+}
+BENCHMARK(BM_ReducedBed60sRk3)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+
 void BM_ReducedBed60sStreamedHdf5At100Hz(benchmark::State& state) {
   RunAndReport(state, Landing(kReduced), Output::kStreamedHdf5);
 }

@@ -8,7 +8,7 @@ fidelity: full                 # full | reduced
 duration: 20                   # s
 seed: 1
 solver:
-  method: rk4                  # rk4 | cvode
+  method: rk4                  # rk4 | rk3 | cvode
   step: 1.0e-4                 # s: the current-loop period
 logging:
   rate: 1000                   # Hz

@@ -205,7 +205,9 @@ std::map<std::string, std::string> ScenarioMetadata(const Scenario& sc) {
   m["configuration"] = ToString(sc.bed.configuration);
   m["fidelity"] = ToString(sc.bed.fidelity);
   m["test.control_mode"] = ToString(sc.bed.test_mode);
-  m["solver.method"] = sc.sim.integrator.kind == sim::IntegratorKind::kRk4 ? "rk4" : "cvode";
+  m["solver.method"] = sc.sim.integrator.kind == sim::IntegratorKind::kRk4   ? "rk4"
+                        : sc.sim.integrator.kind == sim::IntegratorKind::kRk3 ? "rk3"
+                                                                                : "cvode";
   m["solver.step"] = fmt::format("{:.17g}", sc.sim.step);
   m["logging.period"] = fmt::format("{:.17g}", sc.sim.log_period);
   m["duration"] = fmt::format("{:.17g}", sc.sim.duration);

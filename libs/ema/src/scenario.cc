@@ -353,10 +353,12 @@ Scenario ParseScenario(const yaml::Node& root, const std::string& base_dir) {
       const auto method = m->As<std::string>();
       if (method == "rk4") {
         s.sim.integrator.kind = sim::IntegratorKind::kRk4;
+      } else if (method == "rk3") {
+        s.sim.integrator.kind = sim::IntegratorKind::kRk3;
       } else if (method == "cvode") {
         s.sim.integrator.kind = sim::IntegratorKind::kCvode;
       } else {
-        throw m->Error(fmt::format("unknown solver method '{}' (expected rk4 or cvode)", method));
+        throw m->Error(fmt::format("unknown solver method '{}' (expected rk4, rk3 or cvode)", method));
       }
     }
     if (solver->Has("step")) step = solver->RequirePositive("step");

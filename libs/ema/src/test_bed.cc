@@ -394,32 +394,40 @@ double TestBed::LoadCellForce(const BedParams& p, const double* x) const {
 
 // ---- Continuous dynamics ------------------------------------------------------------------
 
+namespace {
+// Reduced fidelity's DC-equivalent current: the command, clamped to what the voltage the bus
+// leaves over the path's back-EMF can drive, |R_path I + ke_path omega| <= V (six-step
+// line-line; sinusoidal: path quantities are 1.5x phase ones and the phase-peak limit is
+// V / sqrt(3)). The path constants are averaged over the commutation sectors (equal to the
+// instantaneous ones for a symmetric motor; for an asymmetric one the 2 ms step could not
+// resolve the sector ripple anyway). `voltage_gain` is the drive's voltage authority (1 =
+// powered; faults on the voltage command scale it); with none, the windings are shorted
+// through the inverter and carry the back-EMF current.
+inline double DcCurrent(const EmaDerived& d, const EmaParams& p, bool sinusoidal,
+                        double voltage_gain, double i_cmd, double thermal, double omega) {
+  const double r_path = d.r_path * thermal;
+  if (!(r_path > 0.0)) return i_cmd;
+  const double kSineLimit = 1.5 / std::sqrt(3.0);  // folded at compile time
+  const double v_avail =
+      std::fabs(p.drive.bus_voltage * voltage_gain) * (sinusoidal ? kSineLimit : 1.0);
+  const double emf = d.ke_path * omega;
+  // The voltage the command needs; divide only when it exceeds what is available.
+  const double needed = r_path * i_cmd + emf;
+  if (v_avail == 0.0) return -emf / r_path;
+  if (needed > v_avail) return (v_avail - emf) / r_path;
+  if (needed < -v_avail) return (-v_avail - emf) / r_path;
+  return i_cmd;
+}
+}  // namespace
+
 double TestBed::ReducedDcCurrent(int e, const BedContext& c, const double* x) const {
   const EmaParams& p = e == 0 ? c.params.test : c.params.load;
   const EmaConfig& cfg = e == 0 ? config_.test : config_.load;
-  const EmaDerived& d = c.derived[e];
   const double* xe = x + e * kEmaStates;
-  const double omega = xe[kOmega];
   const double thermal =
       1.0 + p.motor.temperature_coefficient * (xe[kTw] - p.motor.reference_temperature);
-  // Path resistance and back-EMF constant averaged over the commutation sectors (equal to the
-  // instantaneous ones for a symmetric motor; for an asymmetric one the 2 ms step could not
-  // resolve the sector ripple anyway).
-  const double r_path = d.r_path * thermal;
-  const double ke_path = d.ke_path;
-  // Available voltage for the conducting path: |r I + ke omega| <= V (six-step line-line);
-  // sinusoidal: path quantities are 1.5x phase ones and the phase-peak limit is V / sqrt(3).
-  double v_avail = p.drive.bus_voltage * c.ema[e].v[0];  // v[0] holds the voltage gain (faults)
-  if (cfg.back_emf == BackEmfShape::kSinusoidal) v_avail *= 1.5 / std::sqrt(3.0);
-  double cmd = c.ema[e].i_cmd;
-  if (r_path > 0.0) {
-    const double inv_r = 1.0 / r_path;
-    const double hi = (std::fabs(v_avail) - ke_path * omega) * inv_r;
-    const double lo = (-std::fabs(v_avail) - ke_path * omega) * inv_r;
-    cmd = std::clamp(cmd, std::min(lo, hi), std::max(lo, hi));
-    if (v_avail == 0.0) cmd = hi;  // no power: windings shorted through the inverter
-  }
-  return cmd;
+  return DcCurrent(c.derived[e], p, cfg.back_emf == BackEmfShape::kSinusoidal, c.ema[e].v[0],
+                   c.ema[e].i_cmd, thermal, xe[kOmega]);
 }
 
 void TestBed::ReducedCurrents(int e, const BedContext& c, const double* x, double i[3]) const {
@@ -432,6 +440,7 @@ void TestBed::ReducedCurrents(int e, const BedContext& c, const double* x, doubl
 
 inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, const double* x,
                                     double f_ext, double* xdot) const {
+  // Full fidelity: per-phase R-L electrics and the compliant drivetrain.
   const EmaParams& p = e == 0 ? c.params.test : c.params.load;
   const EmaConfig& cfg = e == 0 ? config_.test : config_.load;
   const EmaDerived& d = c.derived[e];
@@ -442,26 +451,13 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
   const double v = xe[kV];
   const double thermal =
       1.0 + p.motor.temperature_coefficient * (xe[kTw] - p.motor.reference_temperature);
-  double torque, p_copper, p_input;
-  if (config_.fidelity == Fidelity::kFull) {
-    double f[3];
-    BackEmfShapes(cfg.back_emf, d.pole_pairs * xe[kTheta], f);
-    MotorElectricalOutput me;
-    MotorElectrical(d.phase, thermal, dd.v, xe + kIa, omega, f, &me);
-    xd[kIa] = me.di[0];
-    xd[kIb] = me.di[1];
-    xd[kIc] = me.di[2];
-    torque = me.torque;
-    p_copper = me.p_copper;
-    p_input = me.p_input;
-  } else {
-    // DC equivalent: torque = ke_path I, copper loss = R_path I^2 (sector averages).
-    const double dc = ReducedDcCurrent(e, c, x);
-    torque = d.ke_path * dc;
-    p_copper = d.r_path * thermal * dc * dc;
-    p_input = p_copper + torque * omega;
-    xd[kIa] = xd[kIb] = xd[kIc] = 0.0;
-  }
+  double f[3];
+  BackEmfShapes(cfg.back_emf, d.pole_pairs * xe[kTheta], f);
+  MotorElectricalOutput me;
+  MotorElectrical(d.phase, thermal, dd.v, xe + kIa, omega, f, &me);
+  xd[kIa] = me.di[0];
+  xd[kIb] = me.di[1];
+  xd[kIc] = me.di[2];
   const double tau_bearing = BearingTorque(d.bearing, omega);
   const double tau_rotor = p.motor.damping * omega;
   const double f_stop = EndStopForce(p.ram, xe[kX], v);
@@ -472,38 +468,75 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
                                                  : 0.0;
   const double p_stop_loss = (f_stop - p.ram.end_stop_stiffness * pen) * v;
   const double r = d.tr.r;
-  double p_trans_loss, tau_trans;
-  if (config_.fidelity == Fidelity::kFull) {
-    const double delta = r * xe[kTheta] - (xe[kX] - p.ram.initial_position);
-    const double delta_rate = r * omega - v;
-    const double f_screw = DrivetrainForce(p.screw, delta, delta_rate);
-    tau_trans = TransmissionMotorTorque(d.tr, f_screw, omega);
-    const double half = 0.5 * p.screw.backlash;
-    const double de = delta > half ? delta - half : (delta < -half ? delta + half : 0.0);
-    p_trans_loss = (tau_trans - r * f_screw) * omega + (f_screw - p.screw.stiffness * de) * delta_rate;
-    xd[kOmega] = (torque - tau_bearing - tau_rotor - tau_trans) * d.inv_inertia;
-    xd[kV] = (f_screw - f_ext - f_stop - f_jam) * d.inv_mass;
-    xd[kX] = v;
-  } else {
-    // Rigid drivetrain: x = x0 + r theta, v = r omega. The nut force is the quasi-static load
-    // plus the ram's inertia: J w' = tau - tau_f - r k (F_q + m r w'), k the efficiency factor.
-    const double f_q = f_ext + f_stop + f_jam;
-    const double kk = TransmissionFactor(d.tr, f_q, omega);
-    const double acc = (torque - tau_bearing - tau_rotor - r * kk * f_q) /
-                       (p.motor.inertia + kk * d.ram_mass_r2);
-    const double f_total = f_q + p.ram.mass * r * acc;
-    tau_trans = r * kk * f_total;
-    p_trans_loss = (kk - 1.0) * r * f_total * omega;
-    xd[kOmega] = acc;
-    xd[kV] = r * acc;
-    xd[kX] = r * omega;
-  }
+  const double delta = r * xe[kTheta] - (xe[kX] - p.ram.initial_position);
+  const double delta_rate = r * omega - v;
+  const double f_screw = DrivetrainForce(p.screw, delta, delta_rate);
+  const double tau_trans = TransmissionMotorTorque(d.tr, f_screw, omega);
+  const double half = 0.5 * p.screw.backlash;
+  const double de = delta > half ? delta - half : (delta < -half ? delta + half : 0.0);
+  const double p_trans_loss =
+      (tau_trans - r * f_screw) * omega + (f_screw - p.screw.stiffness * de) * delta_rate;
+  xd[kOmega] = (me.torque - tau_bearing - tau_rotor - tau_trans) * d.inv_inertia;
+  xd[kV] = (f_screw - f_ext - f_stop - f_jam) * d.inv_mass;
+  xd[kX] = v;
   xd[kTheta] = omega;
+  ThermalDerivatives(d.thermal, me.p_copper, xe[kTw], xe[kTs], c.params.ambient_temperature,
+                     xd + kTw, xd + kTs);
+  xd[kEElec] = me.p_input;
+  xd[kECopper] = me.p_copper;
+  xd[kEFriction] = (tau_bearing + tau_rotor) * omega + p_trans_loss + f_jam * v + p_stop_loss;
+  xd[kEOutput] = f_ext * v;
+}
+
+inline void TestBed::ReducedEmaDerivatives(int e, const BedContext& c, const double* x,
+                                           double f_ext, double* xdot) const {
+  // Reduced fidelity: the DC equivalent of the electrics (torque = ke_path I, copper loss =
+  // R_path I^2, sector averages) and a rigid drivetrain, x = x0 + r theta, v = r omega. The nut
+  // force is the quasi-static load F_q (ram force, end stop, jam) plus the ram's inertia:
+  //   J w' = tau - tau_f - r k (F_q + m r w'),  k the transmission's efficiency factor.
+  const EmaParams& p = e == 0 ? c.params.test : c.params.load;
+  const EmaConfig& cfg = e == 0 ? config_.test : config_.load;
+  const EmaDerived& d = c.derived[e];
+  const EmaDiscrete& dd = c.ema[e];
+  const double* xe = x + e * kEmaStates;
+  double* xd = xdot + e * kEmaStates;
+  const double omega = xe[kOmega];
+  const double v = xe[kV];
+  const double pos = xe[kX];
+  const double thermal =
+      1.0 + p.motor.temperature_coefficient * (xe[kTw] - p.motor.reference_temperature);
+  const double dc = DcCurrent(d, p, cfg.back_emf == BackEmfShape::kSinusoidal, dd.v[0], dd.i_cmd,
+                              thermal, omega);
+  const double torque = d.ke_path * dc;
+  const double p_copper = d.r_path * thermal * dc * dc;
+  const double tau_loss = BearingTorque(d.bearing, omega) + p.motor.damping * omega;
+  double f_q = f_ext, p_extra_loss = 0.0;
+  if (pos > p.ram.stroke_max || pos < p.ram.stroke_min) [[unlikely]] {
+    const double f_stop = EndStopForce(p.ram, pos, v);
+    const double pen = pos > p.ram.stroke_max ? pos - p.ram.stroke_max : pos - p.ram.stroke_min;
+    f_q += f_stop;
+    p_extra_loss += (f_stop - p.ram.end_stop_stiffness * pen) * v;
+  }
+  if (p.screw.jam_force != 0.0) {
+    const double f_jam = p.screw.jam_force * SmoothSign(v * d.inv_smoothing_velocity);
+    f_q += f_jam;
+    p_extra_loss += f_jam * v;
+  }
+  const double r = d.tr.r;
+  const double kk = TransmissionFactor(d.tr, f_q, omega);
+  const double acc =
+      (torque - tau_loss - r * kk * f_q) / (p.motor.inertia + kk * d.ram_mass_r2);
+  const double f_total = f_q + p.ram.mass * r * acc;
+  xd[kIa] = xd[kIb] = xd[kIc] = 0.0;
+  xd[kTheta] = omega;
+  xd[kOmega] = acc;
+  xd[kX] = r * omega;
+  xd[kV] = r * acc;
   ThermalDerivatives(d.thermal, p_copper, xe[kTw], xe[kTs], c.params.ambient_temperature,
                      xd + kTw, xd + kTs);
-  xd[kEElec] = p_input;
+  xd[kEElec] = p_copper + torque * omega;
   xd[kECopper] = p_copper;
-  xd[kEFriction] = (tau_bearing + tau_rotor) * omega + p_trans_loss + f_jam * v + p_stop_loss;
+  xd[kEFriction] = tau_loss * omega + (kk - 1.0) * r * f_total * omega + p_extra_loss;
   xd[kEOutput] = f_ext * v;
 }
 
@@ -565,15 +598,25 @@ void TestBed::MotorAloneDerivatives(const BedContext& c, double t, const double*
 void TestBed::DoCalcDerivatives(const sim::Context& context, double t, const double* x,
                                 double* xdot) const {
   const auto& c = static_cast<const BedContext&>(context);
+  const bool reduced = config_.fidelity == Fidelity::kReduced;
   switch (config_.configuration) {
     case BedConfiguration::kTestBed: {
       const double f_lc = LoadCellForce(c.params, x);
-      EmaDerivatives(0, c, t, x, f_lc, xdot);
-      EmaDerivatives(1, c, t, x, f_lc, xdot);
+      if (reduced) {
+        ReducedEmaDerivatives(0, c, x, f_lc, xdot);
+        ReducedEmaDerivatives(1, c, x, f_lc, xdot);
+      } else {
+        EmaDerivatives(0, c, t, x, f_lc, xdot);
+        EmaDerivatives(1, c, t, x, f_lc, xdot);
+      }
       break;
     }
     case BedConfiguration::kSingleActuator:
-      EmaDerivatives(0, c, t, x, c.master.load_cmd, xdot);
+      if (reduced) {
+        ReducedEmaDerivatives(0, c, x, c.master.load_cmd, xdot);
+      } else {
+        EmaDerivatives(0, c, t, x, c.master.load_cmd, xdot);
+      }
       break;
     case BedConfiguration::kMotorAlone:
       MotorAloneDerivatives(c, t, x, xdot);

@@ -1,6 +1,7 @@
 #include "emaphm/sim/simulator.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -136,11 +137,22 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
   const std::span<const double> y(y_);
   int64_t rows = 0;
   const int64_t progress_every = std::max<int64_t>(1, total_ticks_ / 100);
+  // Tick counters instead of n % period in the loop (a 64-bit division costs tens of cycles,
+  // about a tenth of a reduced-fidelity step). Each runs modulo its period.
+  const int64_t table_period = std::max<int64_t>(schedule_period_, 1);
+  int64_t phase_counter = start_tick % table_period;
+  int64_t log_counter = start_tick % log_ticks_;
+  int64_t progress_counter = start_tick % progress_every;
   for (int64_t n = start_tick;; ++n) {
     const double t = static_cast<double>(n) * h;
     context_.set_time(t);
+    const auto phase = static_cast<std::size_t>(phase_counter);
+    if (++phase_counter == table_period) phase_counter = 0;
+    const bool log_now = log_counter == 0;
+    if (++log_counter == log_ticks_) log_counter = 0;
+    const bool progress_now = progress_counter == 0;
+    if (++progress_counter == progress_every) progress_counter = 0;
     if (schedule_period_ > 0 && n >= max_offset_) {
-      const auto phase = static_cast<std::size_t>(n % schedule_period_);
       const int end = schedule_start_[phase + 1];
       for (int k = schedule_start_[phase]; k < end; ++k) {
         system_.ApplyEvent(schedule_events_[static_cast<std::size_t>(k)], context_);
@@ -153,7 +165,7 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
         }
       }
     }
-    if (n % log_ticks_ == 0 && (log_row < log_capacity || observe)) {
+    if (log_now && (log_row < log_capacity || observe)) {
       system_.CalcOutputs(context_, y_);
       if (log_row < log_capacity) {
         log_.time()[log_row] = t;
@@ -176,12 +188,16 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
       break;
     }
     ++summary.steps;
-    // NaN and Inf propagate through a sum, so one test per step finds any non-finite state;
-    // only then is the first one looked for.
-    double sum = 0.0;
-    for (std::size_t i = 0; i < nx; ++i) sum += x[i] * 0.0;
+    // A state is non-finite when its exponent bits are all ones: OR the test over the states
+    // (integer operations without a serial floating-point chain; they vectorise), and look for
+    // the first one only when it fires.
+    uint64_t any_non_finite = 0;
+    for (std::size_t i = 0; i < nx; ++i) {
+      constexpr uint64_t kExponent = 0x7FF0000000000000ULL;
+      any_non_finite |= static_cast<uint64_t>((std::bit_cast<uint64_t>(x[i]) & kExponent) == kExponent);
+    }
     bool finite = true;
-    for (std::size_t i = 0; std::isnan(sum) && i < nx; ++i) {
+    for (std::size_t i = 0; any_non_finite != 0 && i < nx; ++i) {
       if (!std::isfinite(x[i])) [[unlikely]] {
         summary.termination = Termination::kNonFinite;
         summary.end_time = static_cast<double>(n + 1) * h;
@@ -192,7 +208,7 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
       }
     }
     if (!finite) break;
-    if (progress && (n % progress_every) == 0) progress(static_cast<double>(n) / total_ticks_);
+    if (progress && progress_now) progress(static_cast<double>(n) / total_ticks_);
   }
   context_.set_time(summary.end_time);
   if (log_row < log_capacity) {

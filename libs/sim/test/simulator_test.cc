@@ -51,25 +51,59 @@ class Oscillator final : public System {
   double w_;
 };
 
-double Rk4Error(double h) {
-  Oscillator osc(2.0 * 3.141592653589793, 0.1);
+// Runs the oscillator x'' = -w^2 x from (1, 0) for `duration` with the fixed-step method `kind`.
+std::pair<double, double> RunOscillator(IntegratorKind kind, double w, double h, double duration) {
+  Oscillator osc(w, duration);
   auto c = osc.CreateDefaultContext();
   SimulatorOptions o;
-  o.duration = 1.0;
+  o.duration = duration;
   o.step = h;
-  o.log_period = 0.1;
+  o.log_period = duration;
+  o.integrator.kind = kind;
   Simulator sim(osc, *c, o);
   EXPECT_TRUE(sim.Run().ok());
-  // Global error against the exact solution at t = 1: (x, v) = (cos w, -w sin w).
+  return {c->continuous_state()[0], c->continuous_state()[1]};
+}
+
+// Global error against the exact solution at t = 1: (x, v) = (cos w, -w sin w).
+double OscillatorError(IntegratorKind kind, double h) {
   const double w = 2.0 * 3.141592653589793;
-  return std::hypot(c->continuous_state()[0] - std::cos(w), c->continuous_state()[1] + w * std::sin(w));
+  const auto [x, v] = RunOscillator(kind, w, h, 1.0);
+  return std::hypot(x - std::cos(w), v + w * std::sin(w));
 }
 
 TEST(Rk4, FourthOrderConvergenceOnHarmonicOscillator) {
-  const double e1 = Rk4Error(1e-2), e2 = Rk4Error(5e-3);
+  const double e1 = OscillatorError(IntegratorKind::kRk4, 1e-2);
+  const double e2 = OscillatorError(IntegratorKind::kRk4, 5e-3);
   EXPECT_LT(e1, 1e-4);
   const double order = std::log2(e1 / e2);
   EXPECT_NEAR(order, 4.0, 0.3);
+}
+
+TEST(Rk3, ThirdOrderConvergenceOnHarmonicOscillator) {
+  const double e1 = OscillatorError(IntegratorKind::kRk3, 1e-2);
+  const double e2 = OscillatorError(IntegratorKind::kRk3, 5e-3);
+  EXPECT_LT(e1, 1e-3);
+  const double order = std::log2(e1 / e2);
+  EXPECT_NEAR(order, 3.0, 0.3);
+}
+
+// On an undamped mode, one step multiplies the energy w^2 x^2 + v^2 by |R(i y)|^2, y = w h,
+// R the method's stability polynomial:
+//   RK3: |R|^2 = 1 - y^4/12 + y^6/36,   RK4: |R|^2 = 1 - y^6/72 + y^8/576.
+// At y = 0.75 (the reduced-fidelity bed's load-cell mode at the 2 ms step) both decay.
+TEST(FixedStep, EnergyDecayOnAnUndampedModeMatchesTheStabilityPolynomial) {
+  const double w = 375.0, h = 0.75 / w;
+  const int steps = 400;
+  const double y = w * h;
+  const double r3 = 1.0 - std::pow(y, 4) / 12.0 + std::pow(y, 6) / 36.0;
+  const double r4 = 1.0 - std::pow(y, 6) / 72.0 + std::pow(y, 8) / 576.0;
+  for (auto [kind, r2] : {std::pair{IntegratorKind::kRk3, r3}, std::pair{IntegratorKind::kRk4, r4}}) {
+    const auto [x, v] = RunOscillator(kind, w, h, steps * h);
+    const double energy = w * w * x * x + v * v;  // initially w^2
+    EXPECT_NEAR(energy / (w * w), std::pow(r2, steps), 1e-9);
+    EXPECT_LT(energy / (w * w), 1.0);
+  }
 }
 
 TEST(Cvode, MatchesAnalyticSolution) {

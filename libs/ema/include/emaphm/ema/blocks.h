@@ -329,7 +329,8 @@ inline void ThermalDerivatives(const ThermalParams& p, double heat, double t_w, 
 inline double Quantize(double u, double resolution, double inv_resolution) {
   if (!(resolution > 0.0)) return u;
   const double c = u * inv_resolution;
-  return resolution * static_cast<double>(static_cast<long long>(c + (c >= 0.0 ? 0.5 : -0.5)));
+  // Round half away from zero; copysign keeps it branch-free (noise makes the sign random).
+  return resolution * static_cast<double>(static_cast<long long>(c + std::copysign(0.5, c)));
 }
 inline double Quantize(double u, double resolution) {
   return Quantize(u, resolution, resolution > 0.0 ? 1.0 / resolution : 0.0);

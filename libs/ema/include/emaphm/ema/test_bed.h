@@ -233,8 +233,12 @@ class TestBed final : public sim::System {
 
   void AddEvent(const std::string& name, double rate, EventType type, int ema);
   void DeclareOutputs();
+  /// Full fidelity: one EMA's derivatives with the force f_ext on its ram.
   void EmaDerivatives(int e, const BedContext& c, double t, const double* x, double f_ext,
                       double* xdot) const;
+  /// Reduced fidelity: the same with the DC-equivalent electrics and the rigid drivetrain.
+  void ReducedEmaDerivatives(int e, const BedContext& c, const double* x, double f_ext,
+                             double* xdot) const;
   void MotorAloneDerivatives(const BedContext& c, double t, const double* x, double* xdot) const;
   /// Reduced fidelity: the DC-equivalent current I, the command clamped by the voltage the
   /// bus leaves over the path's back-EMF (sector-averaged path constants).

@@ -14,6 +14,7 @@ namespace emaphm::sim {
 
 enum class IntegratorKind {
   kRk4,    ///< classical 4th-order Runge-Kutta, fixed step (the default)
+  kRk3,    ///< Kutta's 3rd-order Runge-Kutta, fixed step (3 evaluations per step)
   kCvode,  ///< SUNDIALS CVODE, variable-order BDF with Newton/dense LU, error-controlled
 };
 
@@ -54,6 +55,22 @@ class Rk4Integrator final : public Integrator {
  private:
   const System& system_;
   std::vector<double> k1_, k2_, k3_, k4_, tmp_;
+};
+
+/// Kutta's third-order method over one step h = t1 - t0:
+///   k1 = f(t0, x), k2 = f(t0 + h/2, x + h/2 k1), k3 = f(t1, x - h k1 + 2 h k2),
+///   x+ = x + h/6 (k1 + 4 k2 + k3).
+/// Three evaluations instead of RK4's four. Its stability region contains the imaginary axis
+/// up to |h lambda| = sqrt(3) (where every 2-stage RK2 is unstable), with numerical damping
+/// |R(i y)|^2 = 1 - y^4/12 + y^6/36 on undamped modes; docs/model.md gives where it is used.
+class Rk3Integrator final : public Integrator {
+ public:
+  explicit Rk3Integrator(const System& system);
+  [[nodiscard]] bool Advance(const Context& context, double t0, double t1, double* x) override;
+
+ private:
+  const System& system_;
+  std::vector<double> k1_, k2_, k3_, tmp_;
 };
 
 }  // namespace emaphm::sim
