@@ -59,4 +59,9 @@ double RandomStream::Normal() {
   return u * f;
 }
 
+void NormalBlockStream::Refill() {
+  for (double& z : block_) z = stream_.Normal();
+  next_ = 0;
+}
+
 }  // namespace emaphm

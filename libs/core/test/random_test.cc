@@ -1,6 +1,7 @@
 #include "emaphm/core/random.h"
 
 #include <cmath>
+#include <cstring>
 
 #include <gtest/gtest.h>
 
@@ -55,6 +56,23 @@ TEST(RandomStreamTest, KnownFirstValuesArePinned) {
   EXPECT_EQ(r.NextU64(), 14032141331834449566ULL);
   RandomStream s(1, "x");
   EXPECT_DOUBLE_EQ(s.Normal(), 0.35086665689184721);
+}
+
+}  // namespace
+}  // namespace emaphm
+
+namespace emaphm {
+namespace {
+
+// The block stream is the stream's Normal() sequence, draw for draw, across block boundaries.
+TEST(NormalBlockStreamTest, SameSequenceAsOneDrawAtATime) {
+  RandomStream one(42, "test.sensor.ram_position");
+  NormalBlockStream block(42, "test.sensor.ram_position");
+  for (int i = 0; i < 5 * NormalBlockStream::kBlock + 7; ++i) {
+    const double a = one.Normal();
+    const double b = block.Next();
+    ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << i;
+  }
 }
 
 }  // namespace

@@ -652,7 +652,7 @@ const SensorParams& TestBed::SensorOf(const BedParams& p, int stream) {
 double TestBed::SampleSensor(BedContext& c, int stream, int slot, double truth) const {
   const SensorCoefficients& s = c.sensors[static_cast<std::size_t>(stream)];
   double y = truth;
-  if (s.noise > 0.0) y += s.noise * c.sensor_noise[static_cast<std::size_t>(stream)].Normal();
+  if (s.noise > 0.0) y += s.noise * c.sensor_noise[static_cast<std::size_t>(stream)].Next();
   y = Quantize(y, s.resolution, s.inv_resolution);
   return Fault(c, slot, c.time(), y);
 }

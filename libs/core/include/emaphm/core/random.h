@@ -37,4 +37,30 @@ class RandomStream {
   bool has_spare_ = false;
 };
 
+/// The N(0, 1) draws of one RandomStream, generated a block at a time: the same sequence as
+/// calling RandomStream::Normal() one draw at a time (tested), but a block's draws are
+/// independent, so their latency chains (logarithm, division, square root) overlap instead of
+/// stalling the work around each single draw. For consumers that only draw normals (sensor
+/// noise, sampled once per step between dependent controller work).
+class NormalBlockStream {
+ public:
+  static constexpr int kBlock = 32;
+
+  NormalBlockStream() = default;
+  NormalBlockStream(uint64_t seed, std::string_view stream_name) : stream_(seed, stream_name) {}
+
+  /// Next standard normal draw.
+  double Next() {
+    if (next_ == kBlock) [[unlikely]] Refill();
+    return block_[next_++];
+  }
+
+ private:
+  void Refill();
+
+  RandomStream stream_;
+  double block_[kBlock] = {};
+  int next_ = kBlock;
+};
+
 }  // namespace emaphm

@@ -183,7 +183,7 @@ class BedContext final : public sim::Context {
   EmaDiscrete ema[2];
   MasterDiscrete master;
   sim::SignalFaults::State fault_state;
-  std::vector<RandomStream> sensor_noise;  ///< one named stream per sensor channel
+  std::vector<NormalBlockStream> sensor_noise;  ///< one named stream per sensor channel
   std::vector<SensorCoefficients> sensors;  ///< per stream, from the effective parameters
 };
 
