@@ -488,7 +488,7 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
   xd[kEOutput] = f_ext * v;
 }
 
-inline void TestBed::ReducedEmaDerivatives(int e, const BedContext& c, const double* x,
+[[gnu::always_inline]] inline void TestBed::ReducedEmaDerivatives(int e, const BedContext& c, const double* x,
                                            double f_ext, double* xdot) const {
   // Reduced fidelity: the DC equivalent of the electrics (torque = ke_path I, copper loss =
   // R_path I^2, sector averages) and a rigid drivetrain, x = x0 + r theta, v = r omega. The nut
