@@ -1,8 +1,8 @@
 // Simulation performance (issue 2, "Performance"):
 //  * full-fidelity two-EMA test bed at the 10 kHz current-loop step, 60 simulated seconds,
 //    including writing the default 1 kHz log to HDF5: target < 0.6 s (real-time factor >= 100);
-//  * reduced fidelity (quasi-static electrics, rigid drivetrain, 2 kHz step): target real-time
-//    factor >= 5000;
+//  * reduced fidelity (quasi-static electrics, rigid drivetrain, RK3 at 2 ms, 100 Hz log):
+//    target real-time factor >= 5000; RK4 at the same step side by side;
 //  * one derivative evaluation of the whole bed (the RK4 inner cost, 4 per step).
 //
 //   ninja -C build-sim sim_bench && build-sim/bench/sim_bench
@@ -75,20 +75,22 @@ void BM_FullBed60sNoOutput(benchmark::State& state) {
 }
 BENCHMARK(BM_FullBed60sNoOutput)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
+// The reduced model with its default solver (RK3 at 2 ms; landing-gear.yaml names RK4 at
+// 100 us for full fidelity, hence the overrides) and a 100 Hz log.
 const std::vector<std::string> kReduced = {"duration=60", "fidelity=reduced", "solver.step=2e-3",
-                                           "logging.rate=100"};
+                                           "solver.method=rk3", "logging.rate=100"};
 
 void BM_ReducedBed60s(benchmark::State& state) {
   RunAndReport(state, Landing(kReduced), Output::kNone);
 }
 BENCHMARK(BM_ReducedBed60s)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
-void BM_ReducedBed60sRk3(benchmark::State& state) {
+void BM_ReducedBed60sRk4(benchmark::State& state) {
   auto sets = kReduced;
-  sets.push_back("solver.method=rk3");
+  sets.push_back("solver.method=rk4");
   RunAndReport(state, Landing(sets), Output::kNone);
 }
-BENCHMARK(BM_ReducedBed60sRk3)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+BENCHMARK(BM_ReducedBed60sRk4)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
 
 void BM_ReducedBed60sStreamedHdf5At100Hz(benchmark::State& state) {
   RunAndReport(state, Landing(kReduced), Output::kStreamedHdf5);

@@ -169,19 +169,46 @@ TEST(SimReference, Rk4AgreesWithCvode) {
 
 // Reduced fidelity (quasi-static electrics, rigid drivetrain, 2 ms step) against full fidelity
 // on the default scenario: ram position within 0.2 mm, RMS phase current within 5 %, winding
-// temperature rise within 5 %.
+// temperature rise within 5 %; with RK3 (the reduced default) and with RK4, which agree with
+// each other to 20 um and 1 %.
 TEST(SimReference, ReducedAgreesWithFull) {
   const RunResult full = RunNamed("landing-gear", {"duration=10"});
-  const RunResult reduced = RunNamed("landing-gear", {"duration=10", "fidelity=reduced",
-                                                 "solver.step=2e-3", "logging.rate=500"});
-  const Window wf{full.series, 2.0, 10.0}, wr{reduced.series, 2.0, 10.0};
-  EXPECT_NEAR(wr.RmsPhaseCurrent(), wf.RmsPhaseCurrent(), 0.05 * wf.RmsPhaseCurrent());
-  const double rise_f = wf.At("test.motor.winding_temperature", 9.99) - 293.15;
-  const double rise_r = wr.At("test.motor.winding_temperature", 9.99) - 293.15;
-  EXPECT_NEAR(rise_r, rise_f, 0.05 * rise_f);
-  for (double t : {3.0, 5.5, 8.0, 9.5}) {
-    EXPECT_NEAR(wr.At("test.ram.position", t), wf.At("test.ram.position", t), 0.2e-3) << t;
+  const Window wf{full.series, 2.0, 10.0};
+  std::vector<RunResult> reduced;
+  for (const char* method : {"solver.method=rk3", "solver.method=rk4"}) {
+    reduced.push_back(RunNamed("landing-gear", {"duration=10", "fidelity=reduced",
+                                                "solver.step=2e-3", "logging.rate=500", method}));
+    const Window wr{reduced.back().series, 2.0, 10.0};
+    EXPECT_NEAR(wr.RmsPhaseCurrent(), wf.RmsPhaseCurrent(), 0.05 * wf.RmsPhaseCurrent()) << method;
+    const double rise_f = wf.At("test.motor.winding_temperature", 9.99) - 293.15;
+    const double rise_r = wr.At("test.motor.winding_temperature", 9.99) - 293.15;
+    EXPECT_NEAR(rise_r, rise_f, 0.05 * rise_f) << method;
+    for (double t : {3.0, 5.5, 8.0, 9.5}) {
+      EXPECT_NEAR(wr.At("test.ram.position", t), wf.At("test.ram.position", t), 0.2e-3)
+          << method << " " << t;
+    }
   }
+  const Window w3{reduced[0].series, 2.0, 10.0}, w4{reduced[1].series, 2.0, 10.0};
+  EXPECT_EQ(reduced[0].summary.sim.derivative_evaluations * 4,
+            reduced[1].summary.sim.derivative_evaluations * 3);
+  EXPECT_NEAR(w3.RmsPhaseCurrent(), w4.RmsPhaseCurrent(), 0.01 * w4.RmsPhaseCurrent());
+  for (double t : {3.0, 5.5, 8.0, 9.5}) {
+    EXPECT_NEAR(w3.At("test.ram.position", t), w4.At("test.ram.position", t), 20e-6) << t;
+  }
+}
+
+// Without solver settings, reduced fidelity integrates with RK3 at 2 ms, full with RK4 at the
+// current-loop period.
+TEST(SimReference, SolverDefaultsFollowTheFidelity) {
+  const Scenario r = LoadScenarioString("fidelity: reduced\nduration: 1\n", "r.yaml");
+  EXPECT_EQ(r.sim.integrator.kind, sim::IntegratorKind::kRk3);
+  EXPECT_DOUBLE_EQ(r.sim.step, 2.0e-3);
+  const Scenario f = LoadScenarioString("fidelity: full\nduration: 1\n", "f.yaml");
+  EXPECT_EQ(f.sim.integrator.kind, sim::IntegratorKind::kRk4);
+  EXPECT_DOUBLE_EQ(f.sim.step, 1.0e-4);
+  const Scenario m = LoadScenarioString(
+      "fidelity: reduced\nduration: 1\nsolver: {method: rk4}\nlogging: {rate: 100}\n", "m.yaml");
+  EXPECT_EQ(m.sim.integrator.kind, sim::IntegratorKind::kRk4);
 }
 
 }  // namespace

@@ -345,7 +345,11 @@ Scenario ParseScenario(const yaml::Node& root, const std::string& base_dir) {
     if (r->Has("position_loop")) s.bed.rates.position_loop = r->RequirePositive("position_loop");
   }
   // Solver.
+  // Defaults: full fidelity RK4 at the current-loop period; reduced fidelity RK3 at 2 ms (the
+  // velocity loop bounds the step; RK3 is stable on the load-cell mode there, docs/model.md).
   double step = s.bed.fidelity == Fidelity::kFull ? 1.0 / s.bed.rates.current_loop : 2.0e-3;
+  s.sim.integrator.kind =
+      s.bed.fidelity == Fidelity::kFull ? sim::IntegratorKind::kRk4 : sim::IntegratorKind::kRk3;
   std::optional<yaml::Node> solver = root.Optional("solver");
   if (solver) {
     solver->CheckKeys({"method", "step", "rtol", "atol"});
@@ -380,8 +384,8 @@ Scenario ParseScenario(const yaml::Node& root, const std::string& base_dir) {
   }
   CheckGrid(step_where, 1.0 / s.bed.rates.velocity_loop, step, "the velocity-loop period");
   CheckGrid(step_where, 1.0 / s.bed.rates.position_loop, step, "the position-loop period");
-  // Logging.
-  double log_rate = 1000.0;
+  // Logging: 1 kHz by default, or once per step when the step is longer (reduced fidelity).
+  double log_rate = std::min(1000.0, 1.0 / step);
   s.channel_patterns = {"*"};
   if (auto l = root.Optional("logging")) {
     l->CheckKeys({"rate", "channels"});
