@@ -1,9 +1,9 @@
 #include "emaphm/sim/simulator.h"
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -188,16 +188,21 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
       break;
     }
     ++summary.steps;
-    // A state is non-finite when its exponent bits are all ones: OR the test over the states
-    // (integer operations without a serial floating-point chain; they vectorise), and look for
-    // the first one only when it fires.
-    uint64_t any_non_finite = 0;
-    for (std::size_t i = 0; i < nx; ++i) {
-      constexpr uint64_t kExponent = 0x7FF0000000000000ULL;
-      any_non_finite |= static_cast<uint64_t>((std::bit_cast<uint64_t>(x[i]) & kExponent) == kExponent);
+    // x * 0 is 0 for a finite x and NaN otherwise, and NaN survives a sum: one test per step
+    // finds any non-finite state (two-wide partial sums, so the chain is half as long), and
+    // the first one is looked for only then.
+    using V2 = double __attribute__((vector_size(16)));
+    V2 partial = {0.0, 0.0};
+    std::size_t i2 = 0;
+    for (; i2 + 2 <= nx; i2 += 2) {
+      V2 pair;
+      std::memcpy(&pair, x.data() + i2, sizeof pair);
+      partial += pair * 0.0;
     }
+    double any_non_finite = partial[0] + partial[1];
+    for (; i2 < nx; ++i2) any_non_finite += x[i2] * 0.0;
     bool finite = true;
-    for (std::size_t i = 0; any_non_finite != 0 && i < nx; ++i) {
+    for (std::size_t i = 0; std::isnan(any_non_finite) && i < nx; ++i) {
       if (!std::isfinite(x[i])) [[unlikely]] {
         summary.termination = Termination::kNonFinite;
         summary.end_time = static_cast<double>(n + 1) * h;
