@@ -649,7 +649,8 @@ const SensorParams& TestBed::SensorOf(const BedParams& p, int stream) {
   }
 }
 
-double TestBed::SampleSensor(BedContext& c, int stream, int slot, double truth) const {
+[[gnu::always_inline]] inline double TestBed::SampleSensor(BedContext& c, int stream, int slot,
+                                                          double truth) const {
   const SensorCoefficients& s = c.sensors[static_cast<std::size_t>(stream)];
   double y = truth;
   if (s.noise > 0.0) y += s.noise * c.sensor_noise[static_cast<std::size_t>(stream)].Next();

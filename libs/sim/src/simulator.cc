@@ -155,12 +155,12 @@ SimulationSummary Simulator::Run(const std::function<void(double)>& progress) {
     if (schedule_period_ > 0 && n >= max_offset_) {
       const int end = schedule_start_[phase + 1];
       for (int k = schedule_start_[phase]; k < end; ++k) {
-        system_.ApplyEvent(schedule_events_[static_cast<std::size_t>(k)], context_);
+        system_.ApplyEventUnchecked(schedule_events_[static_cast<std::size_t>(k)], context_);
       }
     } else {
       for (std::size_t e = 0; e < n_events; ++e) {
         if (n == next_event_[e]) {
-          system_.ApplyEvent(static_cast<int>(e), context_);
+          system_.ApplyEventUnchecked(static_cast<int>(e), context_);
           next_event_[e] += event_ticks_[e];
         }
       }

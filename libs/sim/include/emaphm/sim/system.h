@@ -83,6 +83,10 @@ class System {
                                 double* xdot) const {
     DoCalcDerivatives(context, t, x, xdot);
   }
+  /// Hot-path entry used by the simulator, whose event schedule holds only declared indices.
+  void ApplyEventUnchecked(int event_index, Context& context) const {
+    DoApplyEvent(event_index, context);
+  }
 
  protected:
   System() = default;
