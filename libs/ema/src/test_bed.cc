@@ -197,12 +197,13 @@ TestBed::TestBed(BedConfig config, BedParams params)
 void TestBed::AddEvent(const std::string& name, double rate, EventType type, int ema) {
   EMAPHM_CHECK(rate > 0.0, fmt::format("rate of '{}' must be positive", name));
   // A sampler faster than the integration step samples once per step. In reduced fidelity the
-  // samplers no controller reads (phase currents, bus, temperatures) run at most at the
-  // logging rate: their only consumer is the log.
+  // samplers no controller reads (phase currents, bus, temperatures, the load EMA's LVDT) run
+  // at most at the logging rate: their only consumer is the log.
   double period = 1.0 / rate;
   if (config_.fidelity == Fidelity::kReduced &&
       (type == EventType::kSampleCurrents || type == EventType::kSampleBus ||
-       type == EventType::kSampleTemperatures)) {
+       type == EventType::kSampleTemperatures ||
+       (type == EventType::kSampleRamPosition && ema == 1))) {
     period = std::max(period, config_.log_period);
   }
   const double step = config_.step;
@@ -721,9 +722,9 @@ void TestBed::VelocityLoop(int e, BedContext& c) const {
   if (config_.fidelity == Fidelity::kReduced) {
     // The ideal current loop's voltage authority (1 = powered); faults on the voltage command
     // scale it.
+    // The voltage-limit flag is evaluated when it is logged (DoCalcOutputs), from the state
+    // then: the DC current follows the state continuously, unlike full fidelity's sampled loop.
     d.v[0] = Fault(c, e * kNumEmaSignals + kSigVoltageCommand, c.time(), 1.0);
-    const double actual = std::fabs(ReducedDcCurrent(e, c, c.continuous_state().data()));
-    d.voltage_saturated = std::fabs(d.i_cmd) - actual > 1e-9 * (1.0 + std::fabs(d.i_cmd));
   }
 }
 
@@ -947,7 +948,12 @@ void TestBed::DoCalcOutputs(const sim::Context& context, double* y) const {
     y[o++] = d.surface_temperature;
     if (!motor_alone) {
       y[o++] = d.i_cmd;
-      y[o++] = (d.speed_saturated || d.voltage_saturated) ? 1.0 : 0.0;
+      bool voltage_limited = d.voltage_saturated;
+      if (config_.fidelity == Fidelity::kReduced) {
+        const double actual = std::fabs(ReducedDcCurrent(e, c, x));
+        voltage_limited = std::fabs(d.i_cmd) - actual > 1e-9 * (1.0 + std::fabs(d.i_cmd));
+      }
+      y[o++] = (d.speed_saturated || voltage_limited) ? 1.0 : 0.0;
       y[o++] = d.omega_cmd;
     }
     double i[3] = {xe[kIa], xe[kIb], xe[kIc]};

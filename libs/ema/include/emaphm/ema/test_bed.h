@@ -156,7 +156,7 @@ struct EmaDiscrete {
   double omega_meas = 0.0;       ///< [rad/s]
   double theta_prev = 0.0;       ///< motor angle sample at the previous velocity-loop instant
   bool speed_saturated = false;
-  bool voltage_saturated = false;
+  bool voltage_saturated = false;  ///< full fidelity: at the last current-loop sample
   int sector = -1;               ///< motor-alone six-step sector
   // sensor samples
   double ram_position = 0.0, motor_angle = 0.0, phase_current[3] = {0, 0, 0};
