@@ -65,6 +65,18 @@ struct Window {
     });
     return s / n;
   }
+  /// RMS of a - b over the window.
+  double RmsDiff(const char* a, const char* b) const {
+    const auto& va = ts.Get(a).values;
+    const auto& vb = ts.Get(b).values;
+    double sq = 0.0;
+    int n = 0;
+    ForEach([&](std::size_t i) {
+      sq += (va[i] - vb[i]) * (va[i] - vb[i]);
+      ++n;
+    });
+    return n ? std::sqrt(sq / n) : 0.0;
+  }
   double At(const char* name, double t) const {
     const auto& v = ts.Get(name).values;
     const auto& tt = ts.time();
@@ -187,6 +199,11 @@ TEST(SimReference, ReducedAgreesWithFull) {
       EXPECT_NEAR(wr.At("test.ram.position", t), wf.At("test.ram.position", t), 0.2e-3)
           << method << " " << t;
     }
+    // The mean load agrees; its ripple does not (loops at 500 Hz instead of 2 kHz, docs/model.md):
+    // RMS load-tracking error 48 N in full fidelity, 241 N (RK3) and 262 N (RK4) in reduced.
+    EXPECT_NEAR(wr.Mean("bed.load_cell.force"), wf.Mean("bed.load_cell.force"), 5.0) << method;
+    EXPECT_LT(wf.RmsDiff("bed.load_cell.force", "cmd.load"), 60.0);
+    EXPECT_LT(wr.RmsDiff("bed.load_cell.force", "cmd.load"), 300.0) << method;
   }
   const Window w3{reduced[0].series, 2.0, 10.0}, w4{reduced[1].series, 2.0, 10.0};
   EXPECT_EQ(reduced[0].summary.sim.derivative_evaluations * 4,
