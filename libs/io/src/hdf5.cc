@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -169,9 +170,11 @@ class Hdf5Writer final : public TimeSeriesWriter {
              std::map<std::string, std::string> metadata, const WriterOptions& options)
       : out_(path), channels_(std::move(channels)), metadata_(std::move(metadata)) {
     QuietErrors quiet;  // failures become exceptions; no HDF5 error stack on stderr
+    // The block (rows buffered between writes) is the chunk, capped by the expected rows so
+    // that a short run does not allocate and touch a long run's buffer.
     block_ = std::max<std::size_t>(1, options.block_rows);
-    const std::size_t chunk =
-        options.expected_rows > 0 ? std::min(block_, options.expected_rows) : block_;
+    if (options.expected_rows > 0) block_ = std::min(block_, options.expected_rows);
+    const std::size_t chunk = block_;
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     file_ = H5Fcreate(out_.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
     Require(file_ >= 0, "create file " + out_.temp_path());
@@ -190,7 +193,8 @@ class Hdf5Writer final : public TimeSeriesWriter {
       WriteStringAttribute(datasets_.back(), "unit", c.unit);
       if (!c.description.empty()) WriteStringAttribute(datasets_.back(), "description", c.description);
     }
-    buffer_.assign(datasets_.size() * block_, 0.0);
+    // Every value is written before it is read (rows [0, buffered_) of each column): no fill.
+    buffer_.reset(new double[datasets_.size() * block_]);
   }
 
   ~Hdf5Writer() override { Close(); }
@@ -253,7 +257,7 @@ class Hdf5Writer final : public TimeSeriesWriter {
   void FlushBuffer() {
     if (buffered_ == 0) return;
     for (std::size_t d = 0; d < datasets_.size(); ++d) {
-      WriteSlab(d, buffer_.data() + d * block_, buffered_);
+      WriteSlab(d, buffer_.get() + d * block_, buffered_);
     }
     rows_ += buffered_;
     buffered_ = 0;
@@ -275,7 +279,7 @@ class Hdf5Writer final : public TimeSeriesWriter {
   hid_t channels_group_ = -1;
   std::vector<hid_t> datasets_;  // time, then one per channel
   std::size_t block_ = 1;
-  std::vector<double> buffer_;  // column-major: dataset d at [d * block_, (d + 1) * block_)
+  std::unique_ptr<double[]> buffer_;  // column-major: dataset d at [d * block_, (d + 1) * block_)
   std::size_t buffered_ = 0;
   std::size_t rows_ = 0;  // rows written to the file
 };
