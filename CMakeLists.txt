@@ -19,7 +19,6 @@ include(cmake/EmaphmHelpers.cmake)
 
 # --- Third-party packages, all from Debian (see scripts/install-deps.sh) -------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -6,7 +6,8 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev          # linear algebra (Eigen 3.4)
-  libyaml-cpp-dev        # scenario / model / config files
+  libyaml-dev            # scenario / model / config files (libs/core's YAML reader)
+  libyaml-cpp-dev libfyaml-dev   # bench/yaml_bench.cc only: the parsers libyaml was chosen against
   libfmt-dev             # formatting
   libcli11-dev           # command-line parsing
   nlohmann-json3-dev     # JSON summaries

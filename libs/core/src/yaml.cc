@@ -1,24 +1,15 @@
 #include "emaphm/core/yaml.h"
 
-#include <algorithm>
-#include <cmath>
-#include <fstream>
-#include <limits>
-#include <sstream>
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace emaphm::yaml {
 
 namespace {
-
-SourceMark ToMark(const std::string& file, const YAML::Mark& m) {
-  SourceMark out{file, 0, 0};
-  if (m.line >= 0) out.line = m.line + 1;
-  if (m.column >= 0) out.column = m.column + 1;
-  return out;
-}
 
 std::size_t EditDistance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
@@ -36,11 +27,6 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
 
 }  // namespace
 
-class NodeAccess {
- public:
-  static void SetKeyMark(Node& n, SourceMark m) { n.key_mark_ = std::move(m); }
-};
-
 std::string ClosestMatch(std::string_view word, const std::vector<std::string>& candidates) {
   std::string best;
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
@@ -55,61 +41,76 @@ std::string ClosestMatch(std::string_view word, const std::vector<std::string>& 
   return best_d <= limit ? best : std::string();
 }
 
-Node::Node(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
-
-Node Node::LoadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceMark{path, 0, 0}, "", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return LoadString(ss.str(), path);
+namespace {
+const Document& EmptyDocument() {
+  static const Document kEmpty;
+  return kEmpty;
 }
+}  // namespace
+
+Node::Node(Document doc)
+    : doc_(std::make_shared<const Document>(std::move(doc))), index_(doc_->root()) {}
+
+Node::Node(std::shared_ptr<const Document> doc, int32_t index, std::string path, int32_t key)
+    : doc_(std::move(doc)), index_(index), key_(key), path_(std::move(path)) {}
+
+Node Node::LoadFile(const std::string& path) { return Node(Document::LoadFile(path)); }
 
 Node Node::LoadString(const std::string& text, const std::string& name) {
-  try {
-    return Node(YAML::Load(text), name, "");
-  } catch (const YAML::Exception& e) {
-    throw InputError(ToMark(name, e.mark), "", fmt::format("YAML syntax error: {}", e.msg));
-  }
+  return Node(Document::Parse(text, name));
+}
+
+const Document& Node::document() const { return doc_ ? *doc_ : EmptyDocument(); }
+
+const std::string& Node::file() const { return document().file(); }
+
+std::size_t Node::size() const { return doc_ ? static_cast<std::size_t>(doc_->size(index_)) : 0; }
+
+SourceMark Node::MarkOf(int32_t node) const {
+  return SourceMark{doc_->file(), doc_->line(node), doc_->column(node)};
 }
 
 SourceMark Node::mark() const {
-  if (node_ && node_.Mark().line >= 0) return ToMark(file_, node_.Mark());
-  if (key_mark_.line > 0) return key_mark_;
-  return SourceMark{file_, 0, 0};
+  if (!doc_) return SourceMark{};
+  if (doc_->line(index_) > 0) return MarkOf(index_);
+  if (key_ != Document::kNone && doc_->line(key_) > 0) return MarkOf(key_);
+  return SourceMark{doc_->file(), 0, 0};
 }
 
 std::string Node::ChildPath(std::string_view key) const {
   if (path_.empty()) return std::string(key);
-  return fmt::format("{}.{}", path_, key);
+  std::string out;
+  out.reserve(path_.size() + 1 + key.size());
+  out += path_;
+  out += '.';
+  out += key;
+  return out;
 }
-
-std::string Node::KeyName() const { return path_.empty() ? std::string("<root>") : path_; }
 
 InputError Node::Error(const std::string& message) const {
   return InputError(mark(), path_, message);
 }
 
+std::string_view Node::EntryKey(int32_t entry) const {
+  const int32_t k = doc_->key(index_, entry);
+  return doc_->kind(k) == Document::Kind::kScalar ? doc_->scalar(k) : std::string_view("?");
+}
+
+Node Node::EntryValue(int32_t entry) const {
+  return Node(doc_, doc_->value(index_, entry), ChildPath(EntryKey(entry)),
+              doc_->key(index_, entry));
+}
+
 bool Node::Has(std::string_view key) const {
-  if (!node_ || !node_.IsMap()) return false;
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
-    if (it->first.IsScalar() && it->first.Scalar() == key) return true;
-  }
-  return false;
+  return IsMap() && doc_->FindEntry(index_, key) != Document::kNone;
 }
 
 std::optional<Node> Node::Optional(std::string_view key) const {
-  if (!node_ || node_.IsNull()) return std::nullopt;
+  if (IsNull()) return std::nullopt;
   ExpectMap();
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
-    if (it->first.IsScalar() && it->first.Scalar() == key) {
-      Node child(it->second, file_, ChildPath(key));
-      NodeAccess::SetKeyMark(child, ToMark(file_, it->first.Mark()));
-      return child;
-    }
-  }
-  return std::nullopt;
+  const int32_t e = doc_->FindEntry(index_, key);
+  if (e == Document::kNone) return std::nullopt;
+  return Node(doc_, doc_->value(index_, e), ChildPath(key), doc_->key(index_, e));
 }
 
 Node Node::Child(std::string_view key) const {
@@ -121,28 +122,30 @@ Node Node::Child(std::string_view key) const {
 }
 
 void Node::ExpectMap() const {
-  if (!node_ || !node_.IsMap()) throw Error("expected a map (key: value entries)");
+  if (!IsMap()) throw Error("expected a map (key: value entries)");
 }
 
 void Node::ExpectSequence() const {
-  if (!node_ || !node_.IsSequence()) throw Error("expected a sequence (list)");
+  if (!IsSequence()) throw Error("expected a sequence (list)");
 }
 
 template <>
 std::string Node::As<std::string>() const {
-  if (!node_ || !node_.IsScalar()) throw Error("expected a string");
-  return node_.Scalar();
+  if (!IsScalar()) throw Error("expected a string");
+  return std::string(doc_->scalar(index_));
 }
 
 template <>
 double Node::As<double>() const {
-  if (!node_ || !node_.IsScalar()) throw Error("expected a number");
-  const std::string& s = node_.Scalar();
-  std::string lower = s;
-  std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
-  if (lower == ".inf" || lower == "inf") return std::numeric_limits<double>::infinity();
-  if (lower == "-.inf" || lower == "-inf") return -std::numeric_limits<double>::infinity();
-  if (lower == ".nan" || lower == "nan") throw Error("expected a number, got NaN");
+  if (!IsScalar()) throw Error("expected a number");
+  const std::string s(doc_->scalar(index_));
+  if (s.size() <= 5) {  // the YAML spellings of infinity and NaN
+    std::string lower = s;
+    std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
+    if (lower == ".inf" || lower == "inf") return std::numeric_limits<double>::infinity();
+    if (lower == "-.inf" || lower == "-inf") return -std::numeric_limits<double>::infinity();
+    if (lower == ".nan" || lower == "nan") throw Error("expected a number, got NaN");
+  }
   std::size_t used = 0;
   double v = 0;
   try {
@@ -151,6 +154,7 @@ double Node::As<double>() const {
     throw Error(fmt::format("expected a number, got '{}'", s));
   }
   if (used != s.size()) throw Error(fmt::format("expected a number, got '{}'", s));
+  if (std::isnan(v)) throw Error("expected a number, got NaN");  // -nan, nan(1), ...
   return v;
 }
 
@@ -161,8 +165,8 @@ float Node::As<float>() const {
 
 template <>
 int64_t Node::As<int64_t>() const {
-  if (!node_ || !node_.IsScalar()) throw Error("expected an integer");
-  const std::string& s = node_.Scalar();
+  if (!IsScalar()) throw Error("expected an integer");
+  const std::string s(doc_->scalar(index_));
   std::size_t used = 0;
   long long v = 0;
   try {
@@ -192,12 +196,12 @@ uint64_t Node::As<uint64_t>() const {
 
 template <>
 bool Node::As<bool>() const {
-  if (!node_ || !node_.IsScalar()) throw Error("expected true or false");
-  std::string s = node_.Scalar();
+  if (!IsScalar()) throw Error("expected true or false");
+  std::string s(doc_->scalar(index_));
   std::transform(s.begin(), s.end(), s.begin(), ::tolower);
   if (s == "true" || s == "yes" || s == "on") return true;
   if (s == "false" || s == "no" || s == "off") return false;
-  throw Error(fmt::format("expected true or false, got '{}'", node_.Scalar()));
+  throw Error(fmt::format("expected true or false, got '{}'", doc_->scalar(index_)));
 }
 
 double Node::RequirePositive(std::string_view key) const {
@@ -217,32 +221,39 @@ double Node::RequireInRange(std::string_view key, double lo, double hi) const {
 std::vector<double> Node::AsDoubleVector() const {
   ExpectSequence();
   std::vector<double> out;
-  out.reserve(node_.size());
+  out.reserve(size());
   for (const Node& item : Items()) out.push_back(item.As<double>());
   return out;
 }
 
 void Node::CheckKeys(std::initializer_list<std::string_view> allowed) const {
-  std::vector<std::string> v;
-  v.reserve(allowed.size());
-  for (auto a : allowed) v.emplace_back(a);
-  CheckKeys(v);
+  CheckKeysIn(allowed.begin(), allowed.size());
 }
 
 void Node::CheckKeys(const std::vector<std::string>& allowed) const {
+  CheckKeys(std::vector<std::string_view>(allowed.begin(), allowed.end()));
+}
+
+void Node::CheckKeys(const std::vector<std::string_view>& allowed) const {
+  CheckKeysIn(allowed.data(), allowed.size());
+}
+
+void Node::CheckKeysIn(const std::string_view* allowed, std::size_t count) const {
   ExpectMap();
-  std::vector<std::string> seen;
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("?");
-    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
-      throw InputError(ToMark(file_, it->first.Mark()), ChildPath(key), "duplicate key");
+  const auto n = static_cast<int32_t>(size());
+  for (int32_t e = 0; e < n; ++e) {
+    const int32_t key_node = doc_->key(index_, e);
+    const std::string_view key = EntryKey(e);
+    for (int32_t prev = 0; prev < e; ++prev) {
+      if (EntryKey(prev) == key) {
+        throw InputError(MarkOf(key_node), ChildPath(key), "duplicate key");
+      }
     }
-    seen.push_back(key);
-    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    if (std::find(allowed, allowed + count, key) != allowed + count) continue;
     std::string msg = "unknown key";
-    const std::string near = ClosestMatch(key, allowed);
+    const std::string near = ClosestMatch(key, std::vector<std::string>(allowed, allowed + count));
     if (!near.empty()) msg += fmt::format(" (did you mean '{}'?)", near);
-    throw InputError(ToMark(file_, it->first.Mark()), ChildPath(key), msg);
+    throw InputError(MarkOf(key_node), ChildPath(key), msg);
   }
 }
 
@@ -257,25 +268,25 @@ InputError Node::UnknownValueError(const std::string& value,
 
 std::vector<Node> Node::Items() const {
   ExpectSequence();
+  const auto n = static_cast<int32_t>(size());
   std::vector<Node> out;
-  out.reserve(node_.size());
-  std::size_t i = 0;
-  for (auto it = node_.begin(); it != node_.end(); ++it, ++i) {
-    out.emplace_back(*it, file_, fmt::format("{}[{}]", path_, i));
+  out.reserve(static_cast<std::size_t>(n));
+  for (int32_t i = 0; i < n; ++i) {
+    std::string path = path_;
+    path += '[';
+    path += std::to_string(i);
+    path += ']';
+    out.push_back(Node(doc_, doc_->item(index_, i), std::move(path), Document::kNone));
   }
   return out;
 }
 
 std::vector<std::pair<std::string, Node>> Node::Entries() const {
   ExpectMap();
+  const auto n = static_cast<int32_t>(size());
   std::vector<std::pair<std::string, Node>> out;
-  out.reserve(node_.size());
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("?");
-    Node child(it->second, file_, ChildPath(key));
-    NodeAccess::SetKeyMark(child, ToMark(file_, it->first.Mark()));
-    out.emplace_back(key, std::move(child));
-  }
+  out.reserve(static_cast<std::size_t>(n));
+  for (int32_t e = 0; e < n; ++e) out.emplace_back(std::string(EntryKey(e)), EntryValue(e));
   return out;
 }
 

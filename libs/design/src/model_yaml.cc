@@ -423,9 +423,10 @@ void ParseList(const Node& root, std::string_view key, std::vector<T>* out, Prob
       out->push_back(parse(item));
     } catch (const InputError& e) {
       problems->errors.push_back(e);
-      const YAML::Node& raw = item.raw();
-      if (raw.IsMap() && raw["id"] && raw["id"].IsScalar()) {
-        invalid_ids->push_back(raw["id"].Scalar());
+      if (item.IsMap()) {
+        if (const auto id = item.Optional("id"); id && id->IsScalar()) {
+          invalid_ids->push_back(id->As<std::string>());
+        }
       }
     }
   }

@@ -519,21 +519,35 @@ Scenario ParseScenario(const yaml::Node& root, const std::string& base_dir) {
 
 namespace {
 
-void ApplyOverride(YAML::Node root, const std::string& assignment) {
+/// The --set edit `key=value` of a scenario document: dotted keys walk maps (missing keys and
+/// null values become maps) and sequences (by index); a bed parameter name, or a key under
+/// `parameters.`, is one key of the parameters map; `sensors.<sensor name>.<field>` keeps the
+/// dotted sensor name as one key. The value is parsed as YAML.
+void ApplyOverride(yaml::Document& doc, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw InputError(SourceMark{"--set", 0, 0}, assignment, "expected key=value");
   }
   const std::string key = assignment.substr(0, eq);
   const std::string value_text = assignment.substr(eq + 1);
-  YAML::Node value;
+  auto fail = [&key](const std::string& message) {
+    return InputError(SourceMark{"--set", 0, 0}, key, message);
+  };
+  int32_t value = yaml::Document::kNone;
   try {
-    value = YAML::Load(value_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(SourceMark{"--set", 0, 0}, key, fmt::format("bad value: {}", e.msg));
+    value = doc.Import(yaml::Document::Parse(value_text, doc.file()));
+  } catch (const yaml::SyntaxError& e) {
+    throw fail(fmt::format("bad value: {}", e.problem()));
   }
+  // Entry() refuses only scalars and sequences.
+  auto entry = [&](int32_t node, const std::string& k, const std::string& where) {
+    const int32_t v = doc.Entry(node, k);
+    if (v == yaml::Document::kNone) throw fail(fmt::format("'{}' is not a map", where));
+    return v;
+  };
+  const int32_t root = doc.root();
   if (BedParameterTable().Find(key) >= 0) {
-    root["parameters"][key] = value;
+    doc.Assign(entry(entry(root, "parameters", ""), key, "parameters"), value);
     return;
   }
   std::vector<std::string> parts;
@@ -544,66 +558,61 @@ void ApplyOverride(YAML::Node root, const std::string& assignment) {
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
-  // A key under `parameters.` or `sensors.` keeps its dotted remainder as one map key.
-  YAML::Node cur = root;
+  auto joined = [&parts](std::size_t from, std::size_t to) {
+    std::string out;
+    for (std::size_t j = from; j < to; ++j) out += (out.empty() ? "" : ".") + parts[j];
+    return out;
+  };
+  if (parts.size() > 1 && parts[0] == "parameters") {
+    doc.Assign(entry(entry(root, "parameters", ""), joined(1, parts.size()), "parameters"), value);
+    return;
+  }
+  if (parts.size() > 1 && parts[0] == "sensors") {
+    // sensors.<sensor name>.<field>: the sensor name is everything but the last part.
+    const std::string sensor = joined(1, parts.size() - 1);
+    const int32_t sensors = entry(root, "sensors", "");
+    doc.Assign(entry(entry(sensors, sensor, "sensors"), parts.back(), "sensors." + sensor), value);
+    return;
+  }
+  int32_t cur = root;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::string& part = parts[i];
-    const bool last = i + 1 == parts.size();
-    if ((part == "parameters" || part == "sensors") && i == 0 && parts.size() > 1) {
-      std::string rest;
-      std::size_t j = 1;
-      if (part == "sensors") {
-        // sensors.<sensor name>.<field>: the sensor name is everything but the last part.
-        for (; j + 1 < parts.size(); ++j) rest += (rest.empty() ? "" : ".") + parts[j];
-        YAML::Node sensors = root["sensors"];
-        YAML::Node entry = sensors[rest];
-        entry[parts.back()] = value;
-        return;
-      }
-      for (; j < parts.size(); ++j) rest += (rest.empty() ? "" : ".") + parts[j];
-      root["parameters"][rest] = value;
-      return;
-    }
-    YAML::Node next;
-    if (cur.IsSequence()) {
+    int32_t next = yaml::Document::kNone;
+    if (doc.kind(cur) == yaml::Document::Kind::kSequence) {
       char* end = nullptr;
       const long idx = std::strtol(part.c_str(), &end, 10);
-      if (end == part.c_str() || *end != '\0' || idx < 0 ||
-          static_cast<std::size_t>(idx) >= cur.size()) {
-        throw InputError(SourceMark{"--set", 0, 0}, key,
-                         fmt::format("'{}' is not a valid index into a list of {}", part, cur.size()));
+      if (end == part.c_str() || *end != '\0' || idx < 0 || idx >= doc.size(cur)) {
+        throw fail(fmt::format("'{}' is not a valid index into a list of {}", part, doc.size(cur)));
       }
-      next.reset(cur[static_cast<std::size_t>(idx)]);
+      next = doc.item(cur, static_cast<int32_t>(idx));
     } else {
-      if (cur.IsScalar()) {
-        throw InputError(SourceMark{"--set", 0, 0}, key,
-                         fmt::format("'{}' is not a map", key.substr(0, key.find(part) - 1)));
+      if (doc.kind(cur) == yaml::Document::Kind::kScalar) {
+        throw fail(fmt::format("'{}' is not a map", key.substr(0, key.find(part) - 1)));
       }
-      if (last) {
-        cur[part] = value;
-        return;
-      }
-      next.reset(cur[part]);
+      next = doc.Entry(cur, part);
     }
-    if (last) {
-      next = value;
+    if (i + 1 == parts.size()) {
+      doc.Assign(next, value);
       return;
     }
-    cur.reset(next);
+    cur = next;
   }
 }
 
 Scenario LoadWithOverrides(yaml::Node doc, const std::vector<std::string>& overrides,
                            const std::string& base_dir) {
-  YAML::Node root = doc.raw();
-  if (!root.IsMap()) throw doc.Error("a scenario must be a YAML map");
+  if (!doc.IsMap()) throw doc.Error("a scenario must be a YAML map");
   std::vector<std::pair<std::string, std::string>> applied;
-  for (const auto& o : overrides) {
-    ApplyOverride(root, o);
-    const auto eq = o.find('=');
-    applied.emplace_back(o.substr(0, eq), o.substr(eq + 1));
+  if (!overrides.empty()) {
+    yaml::Document edited = doc.document();
+    for (const auto& o : overrides) {
+      ApplyOverride(edited, o);
+      const auto eq = o.find('=');
+      applied.emplace_back(o.substr(0, eq), o.substr(eq + 1));
+    }
+    doc = yaml::Node(std::move(edited));
   }
-  Scenario s = ParseScenario(yaml::Node(root, doc.file(), ""), base_dir);
+  Scenario s = ParseScenario(doc, base_dir);
   s.overrides = std::move(applied);
   return s;
 }

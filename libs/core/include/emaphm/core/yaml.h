@@ -1,30 +1,32 @@
 #pragma once
 // Strict YAML reading with source positions.
 //
-// yaml::Node wraps a yaml-cpp node together with the file it came from and its dotted key
-// path ("test.motor.resistance"), so that every error a loader raises names the file, line,
-// column and key. Loaders call CheckKeys() on every map so that a misspelt key is an error,
-// not a silently ignored default.
+// yaml::Node is a view of one node of a parsed yaml::Document (yaml_document.h) together with
+// its dotted key path ("test.motor.resistance"), so that every error a loader raises names the
+// file, line, column and key. Loaders call CheckKeys() on every map so that a misspelt key is
+// an error, not a silently ignored default.
 
 #include <cstdint>
 #include <initializer_list>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "emaphm/core/enum_names.h"
 #include "emaphm/core/error.h"
+#include "emaphm/core/yaml_document.h"
 
 namespace emaphm::yaml {
 
 class Node {
  public:
+  /// An absent node (IsNull(), no position).
   Node() = default;
-  Node(YAML::Node node, std::string file, std::string path);
+  /// The root of `doc` (for a document edited before it is read, e.g. by --set overrides).
+  explicit Node(Document doc);
 
   /// Parses a YAML file. Throws InputError (with line and column) on I/O or syntax errors.
   static Node LoadFile(const std::string& path);
@@ -34,14 +36,16 @@ class Node {
   [[nodiscard]] SourceMark mark() const;
   /// Dotted key path from the document root ("" for the root; sequence items as "[3]").
   [[nodiscard]] const std::string& path() const { return path_; }
-  [[nodiscard]] const std::string& file() const { return file_; }
-  [[nodiscard]] const YAML::Node& raw() const { return node_; }
+  [[nodiscard]] const std::string& file() const;
+  /// The whole document this node belongs to (an empty one for an absent node).
+  [[nodiscard]] const Document& document() const;
 
-  [[nodiscard]] bool IsMap() const { return node_.IsMap(); }
-  [[nodiscard]] bool IsSequence() const { return node_.IsSequence(); }
-  [[nodiscard]] bool IsScalar() const { return node_.IsScalar(); }
-  [[nodiscard]] bool IsNull() const { return !node_ || node_.IsNull(); }
-  [[nodiscard]] std::size_t size() const { return node_.size(); }
+  [[nodiscard]] bool IsMap() const { return Is(Document::Kind::kMap); }
+  [[nodiscard]] bool IsSequence() const { return Is(Document::Kind::kSequence); }
+  [[nodiscard]] bool IsScalar() const { return Is(Document::Kind::kScalar); }
+  [[nodiscard]] bool IsNull() const { return !doc_ || Is(Document::Kind::kNull); }
+  /// Items of a sequence or entries of a map; 0 otherwise.
+  [[nodiscard]] std::size_t size() const;
 
   /// True if this is a map holding `key`.
   [[nodiscard]] bool Has(std::string_view key) const;
@@ -84,6 +88,7 @@ class Node {
   /// `allowed`. Also throws if this node is not a map.
   void CheckKeys(std::initializer_list<std::string_view> allowed) const;
   void CheckKeys(const std::vector<std::string>& allowed) const;
+  void CheckKeys(const std::vector<std::string_view>& allowed) const;
   /// Throws "expected a map" etc. unless the node has that shape.
   void ExpectMap() const;
   void ExpectSequence() const;
@@ -100,14 +105,18 @@ class Node {
                                              const std::vector<std::string>& names) const;
 
  private:
+  Node(std::shared_ptr<const Document> doc, int32_t index, std::string path, int32_t key);
+  [[nodiscard]] bool Is(Document::Kind k) const { return doc_ && doc_->kind(index_) == k; }
   [[nodiscard]] std::string ChildPath(std::string_view key) const;
-  [[nodiscard]] std::string KeyName() const;
+  [[nodiscard]] Node EntryValue(int32_t entry) const;
+  [[nodiscard]] std::string_view EntryKey(int32_t entry) const;
+  [[nodiscard]] SourceMark MarkOf(int32_t node) const;
+  void CheckKeysIn(const std::string_view* allowed, std::size_t count) const;
 
-  YAML::Node node_;
-  std::string file_;
+  std::shared_ptr<const Document> doc_;
+  int32_t index_ = 0;
+  int32_t key_ = Document::kNone;  // the key node that introduced this node, if any
   std::string path_;
-  SourceMark key_mark_;  // position of the key that introduced this node, if any
-  friend class NodeAccess;
 };
 
 /// The closest candidate by edit distance, or "" if none is reasonably close.
