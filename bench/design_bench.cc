@@ -8,7 +8,8 @@
 #include <memory>
 
 #include "emaphm/design/analyses.h"
-#include "emaphm/design/report.h"
+#include "emaphm/design/report_json.h"
+#include "emaphm/design/synth.h"
 
 namespace {
 

@@ -10,7 +10,7 @@
 
 #include "emaphm/core/yaml.h"
 #include "emaphm/design/model.h"
-#include "emaphm/design/report.h"
+#include "emaphm/design/synth.h"
 
 #ifdef EMAPHM_BENCH_LIBYAML
 #include <yaml.h>

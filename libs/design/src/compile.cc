@@ -13,63 +13,9 @@
 
 namespace emaphm::design {
 
-Csr Csr::FromPairs(int32_t rows, std::vector<std::pair<int32_t, int32_t>> pairs) {
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  Csr c;
-  c.offsets.assign(static_cast<std::size_t>(rows) + 1, 0);
-  c.cols.reserve(pairs.size());
-  for (const auto& [r, col] : pairs) {
-    ++c.offsets[static_cast<std::size_t>(r) + 1];
-    c.cols.push_back(col);
-  }
-  for (int32_t r = 0; r < rows; ++r) c.offsets[r + 1] += c.offsets[r];
-  return c;
-}
-
-Csr Csr::Transposed(int32_t cols_count) const {
-  std::vector<std::pair<int32_t, int32_t>> pairs;
-  pairs.reserve(cols.size());
-  for (int32_t r = 0; r < rows(); ++r) {
-    for (const int32_t* p = begin(r); p != end(r); ++p) pairs.emplace_back(*p, r);
-  }
-  return FromPairs(cols_count, std::move(pairs));
-}
-
-const std::string& CompiledModel::node_id(int32_t node) const {
-  if (node < num_modes) return model.failure_modes[node].id;
-  if (node < num_modes + num_symptoms) return model.symptoms[node - num_modes].id;
-  return model.effects[node - num_modes - num_symptoms].id;
-}
-
-const std::string& CompiledModel::test_id(int32_t test) const {
-  if (test < num_sensors) return model.sensors[test].id;
-  return model.algorithms[test - num_sensors].id;
-}
-
 namespace {
 
-enum class Kind { kBlock, kMode, kSymptom, kEffect, kSensor, kAlgorithm, kTask };
-
-const char* KindName(Kind k) {
-  switch (k) {
-    case Kind::kBlock:
-      return "block";
-    case Kind::kMode:
-      return "failure_mode";
-    case Kind::kSymptom:
-      return "symptom";
-    case Kind::kEffect:
-      return "effect";
-    case Kind::kSensor:
-      return "sensor";
-    case Kind::kAlgorithm:
-      return "algorithm";
-    case Kind::kTask:
-      return "maintenance";
-  }
-  return "?";
-}
+using Kind = EntityKind;
 
 struct Entry {
   Kind kind;
@@ -107,7 +53,7 @@ class Compiler {
     cm_->num_tasks = static_cast<int32_t>(m.maintenance.size());
 
     Register(m.blocks, Kind::kBlock);
-    Register(m.failure_modes, Kind::kMode);
+    Register(m.failure_modes, Kind::kFailureMode);
     Register(m.symptoms, Kind::kSymptom);
     Register(m.effects, Kind::kEffect);
     Register(m.sensors, Kind::kSensor);
@@ -131,7 +77,7 @@ class Compiler {
       if (!inserted) {
         p_->errors.emplace_back(e.mark, e.key + ".id",
                                 fmt::format("duplicate id '{}' (already defined as {} at {})", e.id,
-                                            KindName(it->second.kind), it->second.mark.ToString()));
+                                            EnumName(it->second.kind), it->second.mark.ToString()));
       }
     }
   }
@@ -163,7 +109,7 @@ class Compiler {
     if (std::find(kinds.begin(), kinds.end(), it->second.kind) == kinds.end()) {
       p_->errors.emplace_back(
           ref.mark, ref.key,
-          fmt::format("'{}' is a {}, expected a {}", ref.id, KindName(it->second.kind), what));
+          fmt::format("'{}' is a {}, expected a {}", ref.id, EnumName(it->second.kind), what));
       return {Kind::kBlock, -1};
     }
     return {it->second.kind, it->second.index};
@@ -172,7 +118,7 @@ class Compiler {
   int32_t EventNode(std::pair<Kind, int32_t> r) const {
     if (r.second < 0) return -1;
     switch (r.first) {
-      case Kind::kMode:
+      case Kind::kFailureMode:
         return r.second;
       case Kind::kSymptom:
         return cm_->symptom_node(r.second);
@@ -289,7 +235,7 @@ class Compiler {
               : f.mode_ratio * f.life.rate_per_mh;
       cm_->mode_critical[i] = (f.safety_critical || f.flight_critical) ? 1 : 0;
       for (const Ref& c : f.causes) {
-        const int32_t j = Resolve(c, {Kind::kMode}, "failure mode").second;
+        const int32_t j = Resolve(c, {Kind::kFailureMode}, "failure mode").second;
         if (j == i) {
           p_->errors.emplace_back(c.mark, c.key, "a failure mode cannot cause itself");
         } else if (j >= 0) {
@@ -369,7 +315,8 @@ class Compiler {
     std::string key = f.key + ".causes";
     for (const Ref& c : f.causes) {
       auto it = ids_.find(c.id);
-      if (it != ids_.end() && it->second.kind == Kind::kMode && it->second.index == walk.back()) {
+      if (it != ids_.end() && it->second.kind == Kind::kFailureMode &&
+          it->second.index == walk.back()) {
         mark = c.mark;
         key = c.key;
         break;
@@ -443,7 +390,7 @@ class Compiler {
       if (sensor.block) (void)Resolve(*sensor.block, {Kind::kBlock}, "block");
       for (const Ref& r : sensor.observes) {
         auto res = ids_.find(r.id);
-        if (res != ids_.end() && res->second.kind == Kind::kMode) {
+        if (res != ids_.end() && res->second.kind == Kind::kFailureMode) {
           p_->errors.emplace_back(r.mark, r.key,
                                   fmt::format("sensors observe symptoms or effects; '{}' is a "
                                               "failure mode (use an algorithm's 'detects')",
@@ -489,8 +436,9 @@ class Compiler {
         }
       }
       for (const Ref& r : alg.detects) {
-        const int32_t node = EventNode(Resolve(r, {Kind::kMode, Kind::kSymptom, Kind::kEffect},
-                                               "failure mode, symptom or effect"));
+        const int32_t node =
+            EventNode(Resolve(r, {Kind::kFailureMode, Kind::kSymptom, Kind::kEffect},
+                              "failure mode, symptom or effect"));
         if (node >= 0) test_nodes.emplace_back(t, node);
       }
     }
@@ -505,7 +453,7 @@ class Compiler {
     for (int32_t k = 0; k < cm_->num_tasks; ++k) {
       const MaintenanceTask& task = m.maintenance[k];
       for (const Ref& r : task.addresses) {
-        const int32_t i = Resolve(r, {Kind::kMode}, "failure mode").second;
+        const int32_t i = Resolve(r, {Kind::kFailureMode}, "failure mode").second;
         if (i >= 0) pairs.emplace_back(k, i);
       }
       for (const Ref& r : task.lrus) {
@@ -543,43 +491,10 @@ class Compiler {
 
 }  // namespace
 
-bool CompiledModel::Find(const std::string& id, std::string* kind, int32_t* index) const {
-  auto search = [&](const auto& list, const char* name) {
-    auto it = std::lower_bound(list.begin(), list.end(), id,
-                               [](const auto& e, const std::string& v) { return e.id < v; });
-    if (it != list.end() && it->id == id) {
-      *kind = name;
-      *index = static_cast<int32_t>(it - list.begin());
-      return true;
-    }
-    return false;
-  };
-  return search(model.failure_modes, "failure_mode") || search(model.symptoms, "symptom") ||
-         search(model.effects, "effect") || search(model.blocks, "block") ||
-         search(model.sensors, "sensor") || search(model.algorithms, "algorithm") ||
-         search(model.maintenance, "maintenance");
-}
-
 CompiledModel Compile(Model model, Problems* problems) {
   CompiledModel cm;
   cm.model = std::move(model);
   Compiler(&cm, problems).Run();
-  return cm;
-}
-
-CompiledModel CompileOrThrow(Model model) {
-  Problems problems;
-  CompiledModel cm = Compile(std::move(model), &problems);
-  if (!problems.ok()) throw problems.errors.front();
-  return cm;
-}
-
-CompiledModel LoadAndCompile(const std::string& path) {
-  Problems problems;
-  Model model = LoadModelFile(path, &problems);
-  if (!problems.ok()) throw problems.errors.front();
-  CompiledModel cm = Compile(std::move(model), &problems);
-  if (!problems.ok()) throw problems.errors.front();
   return cm;
 }
 

@@ -154,56 +154,57 @@ bool DiagnosabilityOptions::IsValid(const CompiledModel& model, std::string* err
   return true;
 }
 
-DiagnosabilityResult AnalyzeDiagnosability(const CompiledModel& m,
-                                           const DiagnosabilityOptions& options) {
-  std::string error;
-  EMAPHM_CHECK(options.IsValid(m, &error), error);
-  DiagnosabilityResult r;
-  r.signatures = ComputeSignatures(m);
-  r.mask = EffectiveTestMask(m, options.fitted, options.sensors_as_tests);
-  const int32_t nm = m.num_modes;
-  const int32_t words = r.signatures.full.words;
-  for (uint64_t w : r.mask) r.tests_used += std::popcount(w);
-  // Masked signatures, grouped by hash (collisions resolved by comparing the words).
-  std::vector<uint64_t> sig(static_cast<std::size_t>(nm) * words);
-  for (int32_t i = 0; i < nm; ++i) {
-    const uint64_t* src = r.signatures.full.row(i);
-    for (int32_t w = 0; w < words; ++w) sig[i * words + w] = src[w] & r.mask[w];
+namespace {
+
+/// Full signatures masked with the effective tests, one row of `words` per mode.
+struct MaskedSignatures {
+  int32_t words = 0;
+  std::vector<uint64_t> bits;
+  [[nodiscard]] const uint64_t* row(int32_t i) const {
+    return bits.data() + static_cast<std::size_t>(i) * words;
   }
-  auto row = [&](int32_t i) { return sig.data() + static_cast<std::size_t>(i) * words; };
-  r.mode_group.assign(nm, -1);
+};
+
+/// Ambiguity groups: modes with equal masked signatures, grouped by hash (collisions resolved
+/// by comparing the words); modes with an empty signature are undetected.
+void GroupModes(const MaskedSignatures& sig, int32_t nm, DiagnosabilityResult* r) {
+  const int32_t words = sig.words;
+  r->mode_group.assign(nm, -1);
   std::unordered_map<uint64_t, std::vector<int32_t>> buckets;  // hash -> group indices
   buckets.reserve(static_cast<std::size_t>(nm) * 2);
   for (int32_t i = 0; i < nm; ++i) {
-    const uint64_t* s = row(i);
+    const uint64_t* s = sig.row(i);
     bool any = false;
     for (int32_t w = 0; w < words; ++w) any |= s[w] != 0;
     if (!any) {
-      r.undetected.push_back(i);
+      r->undetected.push_back(i);
       continue;
     }
     auto& bucket = buckets[HashWords(s, words)];
     int32_t g = -1;
     for (int32_t cand : bucket) {
-      if (std::equal(s, s + words, row(r.groups[cand].modes.front()))) {
+      if (std::equal(s, s + words, sig.row(r->groups[cand].modes.front()))) {
         g = cand;
         break;
       }
     }
     if (g < 0) {
-      g = static_cast<int32_t>(r.groups.size());
-      r.groups.emplace_back();
+      g = static_cast<int32_t>(r->groups.size());
+      r->groups.emplace_back();
       bucket.push_back(g);
     }
-    r.groups[g].modes.push_back(i);
-    r.mode_group[i] = g;
+    r->groups[g].modes.push_back(i);
+    r->mode_group[i] = g;
   }
-  // Group attributes.
+}
+
+/// Each group's shared signature, rate weight and number of distinct LRUs.
+void GroupAttributes(const CompiledModel& m, const MaskedSignatures& sig, DiagnosabilityResult* r) {
   std::vector<int32_t> lru_stamp(m.num_blocks(), -1);
-  for (std::size_t g = 0; g < r.groups.size(); ++g) {
-    AmbiguityGroup& grp = r.groups[g];
-    const uint64_t* s = row(grp.modes.front());
-    for (int32_t w = 0; w < words; ++w) {
+  for (std::size_t g = 0; g < r->groups.size(); ++g) {
+    AmbiguityGroup& grp = r->groups[g];
+    const uint64_t* s = sig.row(grp.modes.front());
+    for (int32_t w = 0; w < sig.words; ++w) {
       for (uint64_t x = s[w]; x; x &= x - 1) grp.tests.push_back(w * 64 + std::countr_zero(x));
     }
     for (int32_t i : grp.modes) {
@@ -216,24 +217,28 @@ DiagnosabilityResult AnalyzeDiagnosability(const CompiledModel& m,
       }
     }
   }
-  // Fractions.
+}
+
+/// Detection and isolation fractions, plain and rate-weighted.
+void Fractions(const CompiledModel& m, const MaskedSignatures& sig, DiagnosabilityResult* r) {
+  const int32_t nm = m.num_modes;
   double detected = 0, detected_w = 0, expected_w = 0;
   std::array<double, 3> iso_m{}, iso_mw{}, iso_l{}, iso_lw{};
   for (int32_t i = 0; i < nm; ++i) {
-    const int32_t g = r.mode_group[i];
+    const int32_t g = r->mode_group[i];
     if (g < 0) continue;
     const double w = m.mode_weight[i];
     detected += 1;
     detected_w += w;
     double miss = 1.0;
-    const uint64_t* s = row(i);
-    for (int32_t ww = 0; ww < words; ++ww) {
+    const uint64_t* s = sig.row(i);
+    for (int32_t ww = 0; ww < sig.words; ++ww) {
       for (uint64_t x = s[ww]; x; x &= x - 1)
         miss *= 1.0 - m.test_pd[ww * 64 + std::countr_zero(x)];
     }
     expected_w += w * (1.0 - miss);
-    const std::size_t size = r.groups[g].modes.size();
-    const int32_t lrus = r.groups[g].lru_count;
+    const std::size_t size = r->groups[g].modes.size();
+    const int32_t lrus = r->groups[g].lru_count;
     for (std::size_t k = 0; k < 3; ++k) {
       if (size <= k + 1) {
         iso_m[k] += 1;
@@ -246,79 +251,104 @@ DiagnosabilityResult AnalyzeDiagnosability(const CompiledModel& m,
     }
   }
   const double n = nm > 0 ? static_cast<double>(nm) : 1.0;
-  r.detection = detected / n;
-  r.detection_weighted = detected_w;
-  r.detection_expected_weighted = expected_w;
+  r->detection = detected / n;
+  r->detection_weighted = detected_w;
+  r->detection_expected_weighted = expected_w;
   for (std::size_t k = 0; k < 3; ++k) {
-    r.isolation_mode[k] = iso_m[k] / n;
-    r.isolation_mode_weighted[k] = iso_mw[k];
-    r.isolation_lru[k] = iso_l[k] / n;
-    r.isolation_lru_weighted[k] = iso_lw[k];
+    r->isolation_mode[k] = iso_m[k] / n;
+    r->isolation_mode_weighted[k] = iso_mw[k];
+    r->isolation_lru[k] = iso_l[k] / n;
+    r->isolation_lru_weighted[k] = iso_lw[k];
   }
+}
 
-  // Split suggestions: for each group with >= 2 members, count for every causal node how many
-  // members reach it (forward BFS per member); the best new test location maximises
-  // min(count, size - count), preferring symptoms, then effects, then failure modes.
-  if (options.suggest_splits) {
-    const int32_t nv = m.num_nodes();
-    std::vector<int32_t> visit_stamp(nv, -1), count(nv, 0), queue;
-    std::vector<int32_t> touched;
-    int64_t budget = options.split_search_budget;
-    int32_t stamp = 0;
-    auto kind_rank = [&m](int32_t v) {
-      switch (m.kind(v)) {
-        case NodeKind::kSymptom:
-          return 0;
-        case NodeKind::kEffect:
-          return 1;
-        case NodeKind::kFailureMode:
-          return 2;
-      }
-      return 3;
-    };
-    for (AmbiguityGroup& grp : r.groups) {
-      const int32_t k = static_cast<int32_t>(grp.modes.size());
-      if (k < 2) continue;
-      if (budget <= 0) {
-        r.split_search_truncated = true;
-        break;
-      }
-      touched.clear();
-      for (int32_t member : grp.modes) {
-        ++stamp;
-        queue.assign(1, member);
-        visit_stamp[member] = stamp;
-        for (std::size_t q = 0; q < queue.size(); ++q) {
-          const int32_t u = queue[q];
-          if (count[u]++ == 0) touched.push_back(u);
-          for (const int32_t* p = m.causal_out.begin(u); p != m.causal_out.end(u); ++p) {
-            if (visit_stamp[*p] != stamp) {
-              visit_stamp[*p] = stamp;
-              queue.push_back(*p);
-            }
+/// Rank of a split location: symptoms first, then effects, then failure modes.
+int KindRank(const CompiledModel& m, int32_t v) {
+  switch (m.kind(v)) {
+    case NodeKind::kSymptom:
+      return 0;
+    case NodeKind::kEffect:
+      return 1;
+    case NodeKind::kFailureMode:
+      return 2;
+  }
+  return 3;
+}
+
+/// Split suggestions: for each group with >= 2 members, count for every causal node how many
+/// members reach it (forward BFS per member); the best new test location maximises
+/// min(count, size - count), preferring symptoms, then effects, then failure modes.
+void SuggestSplits(const CompiledModel& m, int64_t budget, DiagnosabilityResult* r) {
+  const int32_t nv = m.num_nodes();
+  std::vector<int32_t> visit_stamp(nv, -1), count(nv, 0), queue;
+  std::vector<int32_t> touched;
+  int32_t stamp = 0;
+  for (AmbiguityGroup& grp : r->groups) {
+    const int32_t k = static_cast<int32_t>(grp.modes.size());
+    if (k < 2) continue;
+    if (budget <= 0) {
+      r->split_search_truncated = true;
+      break;
+    }
+    touched.clear();
+    for (int32_t member : grp.modes) {
+      ++stamp;
+      queue.assign(1, member);
+      visit_stamp[member] = stamp;
+      for (std::size_t q = 0; q < queue.size(); ++q) {
+        const int32_t u = queue[q];
+        if (count[u]++ == 0) touched.push_back(u);
+        for (const int32_t* p = m.causal_out.begin(u); p != m.causal_out.end(u); ++p) {
+          if (visit_stamp[*p] != stamp) {
+            visit_stamp[*p] = stamp;
+            queue.push_back(*p);
           }
         }
-        budget -= static_cast<int64_t>(queue.size());
       }
-      int32_t best = -1, best_split = 0;
-      for (int32_t v : touched) {
-        const int32_t c = count[v];
-        const int32_t split = std::min(c, k - c);
-        if (split <= 0) continue;
-        if (best < 0 || split > best_split ||
-            (split == best_split &&
-             std::pair(kind_rank(v), v) < std::pair(kind_rank(best), best))) {
-          best = v;
-          best_split = split;
-        }
-      }
-      if (best >= 0) {
-        grp.split_node = best;
-        grp.split_count = count[best];
-      }
-      for (int32_t v : touched) count[v] = 0;
+      budget -= static_cast<int64_t>(queue.size());
     }
+    int32_t best = -1, best_split = 0;
+    for (int32_t v : touched) {
+      const int32_t c = count[v];
+      const int32_t split = std::min(c, k - c);
+      if (split <= 0) continue;
+      if (best < 0 || split > best_split ||
+          (split == best_split &&
+           std::pair(KindRank(m, v), v) < std::pair(KindRank(m, best), best))) {
+        best = v;
+        best_split = split;
+      }
+    }
+    if (best >= 0) {
+      grp.split_node = best;
+      grp.split_count = count[best];
+    }
+    for (int32_t v : touched) count[v] = 0;
   }
+}
+
+}  // namespace
+
+DiagnosabilityResult AnalyzeDiagnosability(const CompiledModel& m,
+                                           const DiagnosabilityOptions& options) {
+  std::string error;
+  EMAPHM_CHECK(options.IsValid(m, &error), error);
+  DiagnosabilityResult r;
+  r.signatures = ComputeSignatures(m);
+  r.mask = EffectiveTestMask(m, options.fitted, options.sensors_as_tests);
+  for (uint64_t w : r.mask) r.tests_used += std::popcount(w);
+  const int32_t nm = m.num_modes;
+  MaskedSignatures sig;
+  sig.words = r.signatures.full.words;
+  sig.bits.resize(static_cast<std::size_t>(nm) * sig.words);
+  for (int32_t i = 0; i < nm; ++i) {
+    const uint64_t* src = r.signatures.full.row(i);
+    for (int32_t w = 0; w < sig.words; ++w) sig.bits[i * sig.words + w] = src[w] & r.mask[w];
+  }
+  GroupModes(sig, nm, &r);
+  GroupAttributes(m, sig, &r);
+  Fractions(m, sig, &r);
+  if (options.suggest_splits) SuggestSplits(m, options.split_search_budget, &r);
   return r;
 }
 

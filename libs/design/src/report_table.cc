@@ -1,4 +1,4 @@
-// Readable terminal tables for design analyses, and the Graphviz DOT export.
+// Readable terminal tables for design analyses (docs/design-model.md, "Output").
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -108,9 +108,8 @@ void CriticalityTable(const CompiledModel& m, const CriticalityResult& c, std::s
     const int32_t i = c.high_risk[k];
     const ModeCriticality& x = c.modes[i];
     o += fmt::format("  {:<34} {:<22} {:>4} {:>5} {:>12.4g} {:>12.4g}\n", m.node_id(i),
-                     m.mode_block[i] >= 0 ? m.model.blocks[m.mode_block[i]].id : "",
-                     Roman(m.model.failure_modes[i].severity), c.levels[x.level].name, x.mode_rate,
-                     x.cm);
+                     m.block_id(m.mode_block[i]), Roman(m.model.failure_modes[i].severity),
+                     c.levels[x.level].name, x.mode_rate, x.cm);
   }
   if (c.high_risk.size() > 40) o += fmt::format("  ... ({} more)\n", c.high_risk.size() - 40);
   o += fmt::format(
@@ -238,9 +237,8 @@ void DiagnosabilityTable(const CompiledModel& m, const DiagnosabilityResult& d, 
                      ListOf(
                          g.tests.size(), [&](std::size_t k) { return m.test_id(g.tests[k]); }, 12));
     if (g.split_node >= 0) {
-      const char* kind = m.kind(g.split_node) == NodeKind::kSymptom  ? "symptom"
-                         : m.kind(g.split_node) == NodeKind::kEffect ? "effect"
-                                                                     : "failure mode";
+      std::string kind = EnumName(m.kind(g.split_node));  // "failure_mode" -> "failure mode"
+      std::replace(kind.begin(), kind.end(), '_', ' ');
       o += fmt::format("         split: a test on {} '{}' separates {} from {}\n", kind,
                        m.node_id(g.split_node), g.split_count,
                        static_cast<int32_t>(g.modes.size()) - g.split_count);
@@ -270,7 +268,7 @@ void CoverageTable(const CompiledModel& m, const CoverageResult& c, std::string&
         if (c.modes[i].area == kAreas[a] && c.modes[i].condition == cond) list.push_back(i);
       }
       if (list.empty()) continue;
-      o += fmt::format("  {} / {:<8} {}\n", kAreas[a], ToString(cond),
+      o += fmt::format("  {} / {:<8} {}\n", kAreas[a], EnumName(cond),
                        ListOf(
                            list.size(), [&](std::size_t k) { return m.node_id(list[k]); }, 15));
     }
@@ -283,7 +281,7 @@ void CoverageTable(const CompiledModel& m, const CoverageResult& c, std::string&
     const ModeCoverage& x = c.modes[i];
     o += fmt::format(
         "  {:<34} {:>8.3f} {:>5} {:>7} {:<8} {}\n", m.node_id(i), x.coverage, x.area,
-        ToString(x.region), ToString(x.condition),
+        EnumName(x.region), EnumName(x.condition),
         ListOf(
             x.algorithms.size(), [&](std::size_t q) { return m.test_id(x.algorithms[q]); }, 4));
   }
@@ -309,7 +307,7 @@ std::string PointLine(const CompiledModel& m, const char* name, const TradePoint
 
 void TradeTable(const CompiledModel& m, const TradeResult& t, std::string& o) {
   o += fmt::format("TRADE STUDY  ({} method, {} candidates, {} baseline items, {} evaluations)\n\n",
-                   ToString(t.method), t.candidates.size(), t.baseline.size(), t.evaluations);
+                   EnumName(t.method), t.candidates.size(), t.baseline.size(), t.evaluations);
   o += fmt::format("  {:<10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>9}  {}\n", "set", "cost", "kg",
                    "detect", "isolate", "cover", "objective", "chosen (beyond baseline)");
   o += PointLine(m, "baseline", t.none);
@@ -338,7 +336,7 @@ std::string RenderTable(const CompiledModel& m, const DesignReport& r) {
   if (!r.reachability.empty()) {
     o += "REACHABILITY\n\n";
     for (const ReachabilityResult& x : r.reachability) {
-      o += fmt::format("{} '{}'\n", x.target_kind, x.target);
+      o += fmt::format("{} '{}'\n", EnumName(x.target_kind), x.target);
       ReachSetTable(m, "at the target", x.at_target, o);
       ReachSetTable(m, "upstream (causes)", x.upstream, o);
       ReachSetTable(m, "downstream (consequences)", x.downstream, o);
@@ -348,106 +346,6 @@ std::string RenderTable(const CompiledModel& m, const DesignReport& r) {
   if (r.diagnosability) DiagnosabilityTable(m, *r.diagnosability, o);
   if (r.coverage) CoverageTable(m, *r.coverage, o);
   if (r.trade) TradeTable(m, *r.trade, o);
-  return o;
-}
-
-// ---------------------------------------------------------------------------------------------
-
-namespace {
-
-std::string DotId(const std::string& prefix, const std::string& id) {
-  std::string s = "\"" + prefix;
-  for (char c : id) {
-    if (c == '"' || c == '\\') s += '\\';
-    s += c;
-  }
-  return s + "\"";
-}
-
-std::string DotLabel(const std::string& text) {
-  std::string s = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') s += '\\';
-    s += c;
-  }
-  return s + "\"";
-}
-
-const char* ConnectionColor(ConnectionType t) {
-  switch (t) {
-    case ConnectionType::kMechanical:
-      return "black";
-    case ConnectionType::kElectrical:
-      return "blue";
-    case ConnectionType::kFluid:
-      return "cyan4";
-    case ConnectionType::kSignal:
-      return "darkgreen";
-    case ConnectionType::kThermal:
-      return "red";
-  }
-  return "gray";
-}
-
-void BlockCluster(const CompiledModel& m, int32_t b, int depth, std::string& o) {
-  const Block& blk = m.model.blocks[b];
-  const std::string indent(static_cast<std::size_t>(2 * depth + 2), ' ');
-  const std::string label = blk.name + (blk.lru ? " [LRU]" : "");
-  if (m.block_children.degree(b) == 0) {
-    o += fmt::format("{}{} [label={}, shape=box{}];\n", indent, DotId("b:", blk.id),
-                     DotLabel(label), blk.lru ? ", style=bold" : "");
-    return;
-  }
-  o += fmt::format("{}subgraph {} {{\n{}  label={};{}\n", indent, DotId("cluster_", blk.id), indent,
-                   DotLabel(label), blk.lru ? " style=bold;" : "");
-  o += fmt::format("{}  {} [label={}, shape=box, style=dashed];\n", indent, DotId("b:", blk.id),
-                   DotLabel(blk.name));
-  for (const int32_t* p = m.block_children.begin(b); p != m.block_children.end(b); ++p) {
-    BlockCluster(m, *p, depth + 1, o);
-  }
-  o += indent + "}\n";
-}
-
-}  // namespace
-
-std::string ToDot(const CompiledModel& m, GraphView view) {
-  std::string o = fmt::format("digraph {} {{\n  rankdir=LR;\n  node [fontsize=10];\n",
-                              DotLabel(m.model.name.empty() ? "design" : m.model.name));
-  if (view != GraphView::kPropagation) {
-    o += "  // functional model: blocks (nested), typed connections\n";
-    for (int32_t b = 0; b < m.num_blocks(); ++b) {
-      if (m.block_parent[b] < 0) BlockCluster(m, b, 0, o);
-    }
-    for (const Connection& c : m.model.connections) {
-      o += fmt::format("  {} -> {} [color={}, label={}];\n", DotId("b:", c.from.id),
-                       DotId("b:", c.to.id), ConnectionColor(c.type), DotLabel(ToString(c.type)));
-    }
-  }
-  if (view != GraphView::kFunctional) {
-    o += "  // failure propagation: modes -> symptoms/effects; tests observing them\n";
-    for (int32_t v = 0; v < m.num_nodes(); ++v) {
-      const char* shape = m.kind(v) == NodeKind::kFailureMode ? "ellipse, color=red"
-                          : m.kind(v) == NodeKind::kSymptom   ? "diamond, color=orange"
-                                                              : "box, color=purple";
-      o += fmt::format("  {} [label={}, shape={}];\n", DotId("n:", m.node_id(v)),
-                       DotLabel(m.node_id(v)), shape);
-    }
-    for (int32_t v = 0; v < m.num_nodes(); ++v) {
-      for (const int32_t* p = m.causal_out.begin(v); p != m.causal_out.end(v); ++p) {
-        o += fmt::format("  {} -> {};\n", DotId("n:", m.node_id(v)), DotId("n:", m.node_id(*p)));
-      }
-    }
-    for (int32_t t = 0; t < m.num_tests(); ++t) {
-      o += fmt::format("  {} [label={}, shape={}];\n", DotId("t:", m.test_id(t)),
-                       DotLabel(m.test_id(t)),
-                       t < m.num_sensors ? "house, color=darkgreen" : "hexagon, color=blue");
-      for (const int32_t* p = m.test_nodes.begin(t); p != m.test_nodes.end(t); ++p) {
-        o += fmt::format("  {} -> {} [style=dashed, color=gray40];\n", DotId("n:", m.node_id(*p)),
-                         DotId("t:", m.test_id(t)));
-      }
-    }
-  }
-  o += "}\n";
   return o;
 }
 

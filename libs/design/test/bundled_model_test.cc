@@ -6,7 +6,8 @@
 
 #include "emaphm/core/random.h"
 #include "emaphm/design/analyses.h"
-#include "emaphm/design/report.h"
+#include "emaphm/design/graph.h"
+#include "emaphm/design/report_json.h"
 
 namespace emaphm::design {
 namespace {
@@ -57,10 +58,9 @@ TEST(BundledModel, ReferenceStudyModesAreHighRiskAndLinkedToTheSimulator) {
         Expect{"lvdt.bias", "test.sensor.ram_position", "bias"},
         Expect{"power.loss_of_motor_power", "test.drive.voltage_command", "gain"}}) {
     EXPECT_NE(std::find(high.begin(), high.end(), e.mode), high.end()) << e.mode;
-    std::string kind;
-    int32_t index = -1;
-    ASSERT_TRUE(m.Find(e.mode, &kind, &index));
-    const auto& sim = m.model.failure_modes[index].simulator;
+    const auto found = m.Find(e.mode);
+    ASSERT_TRUE(found);
+    const auto& sim = m.model.failure_modes[found->index].simulator;
     ASSERT_TRUE(sim.has_value()) << e.mode;
     EXPECT_EQ(sim->target, e.target);
     EXPECT_EQ(sim->kind, e.kind);

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "emaphm/design/analyses.h"
-#include "emaphm/design/report.h"
+#include "emaphm/design/synth.h"
 #include "test_util.h"
 
 namespace emaphm::design {

@@ -6,7 +6,7 @@
 
 #include "emaphm/core/random.h"
 #include "emaphm/design/analyses.h"
-#include "emaphm/design/report.h"
+#include "emaphm/design/synth.h"
 #include "test_util.h"
 
 namespace emaphm::design {
@@ -157,7 +157,7 @@ maintenance:
   - {id: replace_k, lrus: [k]}
 )");
   const ReachabilityResult r = AnalyzeReachability(m, {"wear"});
-  EXPECT_EQ(r.target_kind, "failure_mode");
+  EXPECT_EQ(r.target_kind, EntityKind::kFailureMode);
   auto ids = [&](const auto& list, const std::vector<int32_t>& idx) {
     std::vector<std::string> out;
     for (int32_t i : idx) out.push_back(list[i].id);

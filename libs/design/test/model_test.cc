@@ -7,7 +7,8 @@
 #include <fstream>
 
 #include "emaphm/design/analyses.h"
-#include "emaphm/design/report.h"
+#include "emaphm/design/report_json.h"
+#include "emaphm/design/synth.h"
 #include "test_util.h"
 
 namespace emaphm::design {

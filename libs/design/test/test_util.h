@@ -32,20 +32,20 @@ inline std::vector<std::string> ErrorsOf(const std::string& text,
 }
 
 inline int32_t ModeIndex(const CompiledModel& m, const std::string& id) {
-  std::string kind;
-  int32_t index = -1;
-  EXPECT_TRUE(m.Find(id, &kind, &index)) << id;
-  EXPECT_EQ(kind, "failure_mode") << id;
-  return index;
+  const auto found = m.Find(id);
+  EXPECT_TRUE(found) << id;
+  if (!found) return -1;
+  EXPECT_EQ(found->kind, EntityKind::kFailureMode) << id;
+  return found->index;
 }
 
 inline int32_t TestIndex(const CompiledModel& m, const std::string& id) {
-  std::string kind;
-  int32_t index = -1;
-  EXPECT_TRUE(m.Find(id, &kind, &index)) << id;
-  if (kind == "algorithm") return m.num_sensors + index;
-  EXPECT_EQ(kind, "sensor") << id;
-  return index;
+  const auto found = m.Find(id);
+  EXPECT_TRUE(found) << id;
+  if (!found) return -1;
+  if (found->kind == EntityKind::kAlgorithm) return m.num_sensors + found->index;
+  EXPECT_EQ(found->kind, EntityKind::kSensor) << id;
+  return found->index;
 }
 
 }  // namespace emaphm::design::testing

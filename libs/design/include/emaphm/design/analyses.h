@@ -112,7 +112,7 @@ struct ReachSet {
 
 struct ReachabilityResult {
   std::string target;
-  std::string target_kind;
+  EntityKind target_kind = EntityKind::kBlock;
   ReachSet at_target;   ///< the target's own nodes and what is attached to them directly
   ReachSet upstream;    ///< causes of the target (and tests/tasks attached to them)
   ReachSet downstream;  ///< consequences of the target (and tests/tasks attached to them)
@@ -206,7 +206,11 @@ struct DiagnosabilityResult {
 // Prognostic coverage
 
 enum class CoverageCondition { kOk = 0, kWarning = 1, kAlarm = 2 };
-[[nodiscard]] const char* ToString(CoverageCondition c);
+constexpr auto EnumNames(CoverageCondition) {
+  using C = CoverageCondition;
+  return std::array{EnumEntry{C::kOk, "ok"}, EnumEntry{C::kWarning, "warning"},
+                    EnumEntry{C::kAlarm, "alarm"}};
+}
 
 struct CoverageOptions {
   double required_lead_time_h = 100.0;
@@ -246,7 +250,11 @@ struct CoverageResult {
 // Trade study
 
 enum class TradeMethod { kAuto, kGreedy, kExact };
-[[nodiscard]] const char* ToString(TradeMethod m);
+constexpr auto EnumNames(TradeMethod) {
+  using M = TradeMethod;
+  return std::array{EnumEntry{M::kAuto, "auto"}, EnumEntry{M::kGreedy, "greedy"},
+                    EnumEntry{M::kExact, "exact"}};
+}
 
 struct TradeOptions {
   double budget_cost = 0.0;       ///< 0 = unlimited

@@ -8,7 +8,9 @@
 // Edges: mode -> mode (causes), mode -> symptom/effect, symptom/effect -> symptom/effect.
 // Tests: [0, NS) sensors, [NS, NS+NA) algorithms.
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,7 +32,29 @@ struct Csr {
   [[nodiscard]] Csr Transposed(int32_t cols_count) const;
 };
 
+/// The kinds of causal graph node.
 enum class NodeKind { kFailureMode, kSymptom, kEffect };
+constexpr auto EnumNames(NodeKind) {
+  return std::array{EnumEntry{NodeKind::kFailureMode, "failure_mode"},
+                    EnumEntry{NodeKind::kSymptom, "symptom"},
+                    EnumEntry{NodeKind::kEffect, "effect"}};
+}
+
+/// Every kind of entity with an id (ids are unique across all of them).
+enum class EntityKind { kBlock, kFailureMode, kSymptom, kEffect, kSensor, kAlgorithm, kTask };
+constexpr auto EnumNames(EntityKind) {
+  using K = EntityKind;
+  return std::array{EnumEntry{K::kBlock, "block"},     EnumEntry{K::kFailureMode, "failure_mode"},
+                    EnumEntry{K::kSymptom, "symptom"}, EnumEntry{K::kEffect, "effect"},
+                    EnumEntry{K::kSensor, "sensor"},   EnumEntry{K::kAlgorithm, "algorithm"},
+                    EnumEntry{K::kTask, "maintenance"}};
+}
+
+/// An entity found by id: its kind and its index among the entities of that kind.
+struct EntityRef {
+  EntityKind kind = EntityKind::kBlock;
+  int32_t index = -1;
+};
 
 struct CompiledModel {
   Model model;  ///< the source model, entity vectors sorted by id
@@ -48,6 +72,8 @@ struct CompiledModel {
   }
   [[nodiscard]] const std::string& node_id(int32_t node) const;
   [[nodiscard]] const std::string& test_id(int32_t test) const;
+  /// Id of block b, or "" for -1 (no block).
+  [[nodiscard]] const std::string& block_id(int32_t b) const;
   [[nodiscard]] int32_t symptom_node(int32_t i) const { return num_modes + i; }
   [[nodiscard]] int32_t effect_node(int32_t i) const { return num_modes + num_symptoms + i; }
 
@@ -85,9 +111,8 @@ struct CompiledModel {
   Csr mode_tasks;
   int32_t num_tasks = 0;
 
-  /// Finds any entity by id: returns its kind name ("failure_mode", "symptom", "effect",
-  /// "block", "sensor", "algorithm", "maintenance") and index, or false.
-  bool Find(const std::string& id, std::string* kind, int32_t* index) const;
+  /// Finds any entity by id (binary search in each kind's sorted list).
+  [[nodiscard]] std::optional<EntityRef> Find(const std::string& id) const;
 };
 
 /// Resolves and checks the model: duplicate ids (across all entity kinds), dangling references,
@@ -100,5 +125,14 @@ struct CompiledModel {
 /// Loads and compiles, throwing the first InputError if there is any problem.
 [[nodiscard]] CompiledModel LoadAndCompile(const std::string& path);
 [[nodiscard]] CompiledModel CompileOrThrow(Model model);
+
+/// Every problem of a model file (`design check`): loading, then compiling even when loading
+/// found problems (so dangling references are reported in the same run), sorted in file order
+/// (the root file first, then by line and column).
+struct ModelCheck {
+  CompiledModel model;  ///< usable only if problems.ok()
+  Problems problems;
+};
+[[nodiscard]] ModelCheck CheckModelFile(const std::string& path);
 
 }  // namespace emaphm::design

@@ -5,10 +5,12 @@
 // every reference the mark of where it was written, so that Compile() can report a dangling id
 // at the exact file:line:column. The format is documented in docs/design-model.md.
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "emaphm/core/enum_names.h"
 #include "emaphm/core/error.h"
 
 namespace emaphm::design {
@@ -32,7 +34,12 @@ struct Block {
 };
 
 enum class ConnectionType { kMechanical, kElectrical, kFluid, kSignal, kThermal };
-[[nodiscard]] const char* ToString(ConnectionType type);
+constexpr auto EnumNames(ConnectionType) {
+  using T = ConnectionType;
+  return std::array{EnumEntry{T::kMechanical, "mechanical"},
+                    EnumEntry{T::kElectrical, "electrical"}, EnumEntry{T::kFluid, "fluid"},
+                    EnumEntry{T::kSignal, "signal"}, EnumEntry{T::kThermal, "thermal"}};
+}
 
 /// Directed connection between blocks; effects may propagate along it (from -> to).
 struct Connection {
@@ -84,7 +91,11 @@ struct FailureMode {
 /// An observable manifestation (symptom) or a consequence (effect). Both propagate via
 /// `leads_to`; effects carry the FMECA level.
 enum class EffectLevel { kLocal, kNextHigher, kEnd };
-[[nodiscard]] const char* ToString(EffectLevel level);
+constexpr auto EnumNames(EffectLevel) {
+  using L = EffectLevel;
+  return std::array{EnumEntry{L::kLocal, "local"}, EnumEntry{L::kNextHigher, "next_higher"},
+                    EnumEntry{L::kEnd, "end"}};
+}
 
 struct Event {
   std::string id;
@@ -110,7 +121,11 @@ struct Sensor {
 };
 
 enum class AlgorithmType { kBit, kDiagnostic, kPrognostic };
-[[nodiscard]] const char* ToString(AlgorithmType type);
+constexpr auto EnumNames(AlgorithmType) {
+  using A = AlgorithmType;
+  return std::array{EnumEntry{A::kBit, "bit"}, EnumEntry{A::kDiagnostic, "diagnostic"},
+                    EnumEntry{A::kPrognostic, "prognostic"}};
+}
 
 struct Algorithm {
   std::string id;
@@ -151,9 +166,17 @@ enum class OccurrenceMethod {
   kRateLimits,  ///< user limits on the mode failure rate alpha * lambda_p [per 10^6 h]
   kMil1629a,    ///< MIL-STD-1629A levels A-E on the mode's share of the failure probability
 };
+constexpr auto EnumNames(OccurrenceMethod) {
+  return std::array{EnumEntry{OccurrenceMethod::kRateLimits, "rate_limits"},
+                    EnumEntry{OccurrenceMethod::kMil1629a, "mil1629a"}};
+}
 
 enum class RiskRegion { kLow = 0, kMedium = 1, kHigh = 2 };
-[[nodiscard]] const char* ToString(RiskRegion region);
+constexpr auto EnumNames(RiskRegion) {
+  using R = RiskRegion;
+  return std::array{EnumEntry{R::kLow, "low"}, EnumEntry{R::kMedium, "medium"},
+                    EnumEntry{R::kHigh, "high"}};
+}
 
 /// Analysis settings that belong to the model (the CLI may override some).
 struct ModelSettings {

@@ -1,9 +1,7 @@
-// JSON and CSV rendering of design analyses (schema: docs/design-model.md).
-#include <fmt/format.h>
+// JSON rendering of design analyses (schema emaphm.design.analysis/1: docs/design-model.md).
+#include "emaphm/design/report_json.h"
 
 #include <algorithm>
-
-#include "emaphm/design/report.h"
 
 namespace emaphm::design {
 
@@ -30,14 +28,26 @@ Json EntityIds(const List& list, const std::vector<int32_t>& idx) {
   return a;
 }
 
-std::string BlockId(const CompiledModel& m, int32_t b) {
-  return b >= 0 ? m.model.blocks[b].id : std::string();
+/// The criticality matrix cell by cell: severity, level, region and the modes in the cell.
+Json MatrixJson(const CompiledModel& m, const std::vector<OccurrenceLevel>& levels,
+                const std::vector<std::vector<RiskRegion>>& risk,
+                const std::vector<std::vector<std::vector<int32_t>>>& cells) {
+  Json matrix = Json::array();
+  for (std::size_t s = 0; s < cells.size(); ++s) {
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+      matrix.push_back({{"severity", s + 1},
+                        {"level", levels[l].name},
+                        {"region", EnumName(risk[s][l])},
+                        {"modes", Ids(m, cells[s][l])}});
+    }
+  }
+  return matrix;
 }
 
 Json CriticalityJson(const CompiledModel& m, const CriticalityResult& c) {
   Json j;
   j["operating_time_h"] = c.operating_time_h;
-  j["method"] = c.method == OccurrenceMethod::kMil1629a ? "mil1629a" : "rate_limits";
+  j["method"] = EnumName(c.method);
   j["levels"] = Json::array();
   for (const OccurrenceLevel& l : c.levels) {
     j["levels"].push_back({{"name", l.name}, {"label", l.label}, {"min", l.min}});
@@ -45,7 +55,7 @@ Json CriticalityJson(const CompiledModel& m, const CriticalityResult& c) {
   j["risk_matrix"] = Json::array();
   for (const auto& row : c.risk) {
     Json r = Json::array();
-    for (RiskRegion x : row) r.push_back(ToString(x));
+    for (RiskRegion x : row) r.push_back(EnumName(x));
     j["risk_matrix"].push_back(r);
   }
   j["modes"] = Json::array();
@@ -53,24 +63,16 @@ Json CriticalityJson(const CompiledModel& m, const CriticalityResult& c) {
     const ModeCriticality& x = c.modes[i];
     const FailureMode& f = m.model.failure_modes[i];
     j["modes"].push_back({{"id", f.id},
-                          {"block", BlockId(m, m.mode_block[i])},
+                          {"block", m.block_id(m.mode_block[i])},
                           {"severity", f.severity},
                           {"mode_rate_per_mh", x.mode_rate},
                           {"probability", x.probability},
                           {"share", x.share},
                           {"cm", x.cm},
                           {"level", c.levels[x.level].name},
-                          {"region", ToString(x.region)}});
+                          {"region", EnumName(x.region)}});
   }
-  j["matrix"] = Json::array();
-  for (int s = 0; s < 4; ++s) {
-    for (std::size_t l = 0; l < c.levels.size(); ++l) {
-      j["matrix"].push_back({{"severity", s + 1},
-                             {"level", c.levels[l].name},
-                             {"region", ToString(c.risk[s][l])},
-                             {"modes", Ids(m, c.cells[s][l])}});
-    }
-  }
+  j["matrix"] = MatrixJson(m, c.levels, c.risk, c.cells);
   j["items"] = Json::array();
   for (int32_t b = 0; b < m.num_blocks(); ++b) {
     const auto& cr = c.item[b];
@@ -93,13 +95,13 @@ Json ReliabilityJson(const CompiledModel& m, const ReliabilityResult& r) {
     std::vector<double> v(r.mode_reliability.begin() + static_cast<std::ptrdiff_t>(i * nt),
                           r.mode_reliability.begin() + static_cast<std::ptrdiff_t>((i + 1) * nt));
     j["modes"].push_back(
-        {{"id", m.node_id(i)}, {"block", BlockId(m, m.mode_block[i])}, {"reliability", v}});
+        {{"id", m.node_id(i)}, {"block", m.block_id(m.mode_block[i])}, {"reliability", v}});
   }
   j["total_paths"] = r.total_paths;
   j["paths_truncated"] = r.paths_truncated;
   j["paths"] = Json::array();
   for (const FaultPath& p : r.paths) {
-    j["paths"].push_back({{"root_block", BlockId(m, p.root_block)},
+    j["paths"].push_back({{"root_block", m.block_id(p.root_block)},
                           {"modes", Ids(m, p.modes)},
                           {"reliability", p.reliability}});
   }
@@ -114,18 +116,6 @@ Json ReachSetJson(const CompiledModel& m, const ReachSet& s) {
               {"algorithms", EntityIds(m.model.algorithms, s.algorithms)},
               {"maintenance", EntityIds(m.model.maintenance, s.tasks)},
               {"blocks", EntityIds(m.model.blocks, s.blocks)}};
-}
-
-const char* KindName(const CompiledModel& m, int32_t v) {
-  switch (m.kind(v)) {
-    case NodeKind::kFailureMode:
-      return "failure_mode";
-    case NodeKind::kSymptom:
-      return "symptom";
-    case NodeKind::kEffect:
-      return "effect";
-  }
-  return "?";
 }
 
 Json DiagnosabilityJson(const CompiledModel& m, const DiagnosabilityResult& d) {
@@ -148,7 +138,7 @@ Json DiagnosabilityJson(const CompiledModel& m, const DiagnosabilityResult& d) {
             {"lrus", g.lru_count},
             {"weight", g.weight}};
     if (g.split_node >= 0) {
-      gj["split"] = {{"kind", KindName(m, g.split_node)},
+      gj["split"] = {{"kind", EnumName(m.kind(g.split_node))},
                      {"id", m.node_id(g.split_node)},
                      {"reached_by", g.split_count}};
     } else {
@@ -171,23 +161,15 @@ Json CoverageJson(const CompiledModel& m, const CoverageResult& c) {
         {"ok", c.counts[a][0]}, {"warning", c.counts[a][1]}, {"alarm", c.counts[a][2]}};
   }
   j["counts"] = counts;
-  j["matrix"] = Json::array();
-  for (std::size_t s = 0; s < c.cells.size(); ++s) {
-    for (std::size_t l = 0; l < c.levels.size(); ++l) {
-      j["matrix"].push_back({{"severity", s + 1},
-                             {"level", c.levels[l].name},
-                             {"region", ToString(c.risk[s][l])},
-                             {"modes", Ids(m, c.cells[s][l])}});
-    }
-  }
+  j["matrix"] = MatrixJson(m, c.levels, c.risk, c.cells);
   j["modes"] = Json::array();
   for (int32_t i : c.by_coverage) {
     const ModeCoverage& x = c.modes[i];
     j["modes"].push_back({{"id", m.node_id(i)},
                           {"coverage", x.coverage},
                           {"area", x.area},
-                          {"region", ToString(x.region)},
-                          {"condition", ToString(x.condition)},
+                          {"region", EnumName(x.region)},
+                          {"condition", EnumName(x.condition)},
                           {"algorithms", TestIds(m, x.algorithms)}});
   }
   return j;
@@ -205,7 +187,7 @@ Json PointJson(const CompiledModel& m, const TradePoint& p) {
 
 Json TradeJson(const CompiledModel& m, const TradeResult& t) {
   Json j;
-  j["method"] = ToString(t.method);
+  j["method"] = EnumName(t.method);
   j["candidates"] = TestIds(m, t.candidates);
   j["baseline"] = TestIds(m, t.baseline);
   j["none"] = PointJson(m, t.none);
@@ -242,7 +224,7 @@ nlohmann::ordered_json ToJson(const CompiledModel& m, const DesignReport& r) {
     j["reachability"] = Json::array();
     for (const ReachabilityResult& x : r.reachability) {
       j["reachability"].push_back({{"target", x.target},
-                                   {"kind", x.target_kind},
+                                   {"kind", EnumName(x.target_kind)},
                                    {"at_target", ReachSetJson(m, x.at_target)},
                                    {"upstream", ReachSetJson(m, x.upstream)},
                                    {"downstream", ReachSetJson(m, x.downstream)}});
@@ -254,133 +236,8 @@ nlohmann::ordered_json ToJson(const CompiledModel& m, const DesignReport& r) {
   return j;
 }
 
-// ---------------------------------------------------------------------------------------------
-// CSV
-
-namespace {
-
-std::string G(double v) { return fmt::format("{:.10g}", v); }
-
-std::string Joined(const CompiledModel& m, const std::vector<int32_t>& tests) {
-  std::string s;
-  for (std::size_t k = 0; k < tests.size(); ++k) {
-    if (k) s += ';';
-    s += m.test_id(tests[k]);
-  }
-  return s;
-}
-
-}  // namespace
-
-std::string RenderCsv(const CompiledModel& m, const DesignReport& r) {
-  std::vector<std::pair<std::string, std::string>> tables;
-  if (r.criticality) {
-    const CriticalityResult& c = *r.criticality;
-    std::string t = "mode,block,severity,level,region,mode_rate_per_mh,probability,share,cm\n";
-    for (int32_t i = 0; i < m.num_modes; ++i) {
-      const ModeCriticality& x = c.modes[i];
-      t += fmt::format("{},{},{},{},{},{},{},{},{}\n", m.node_id(i), BlockId(m, m.mode_block[i]),
-                       m.model.failure_modes[i].severity, c.levels[x.level].name,
-                       ToString(x.region), G(x.mode_rate), G(x.probability), G(x.share), G(x.cm));
-    }
-    tables.emplace_back("criticality", std::move(t));
-  }
-  if (r.reliability) {
-    const ReliabilityResult& rel = *r.reliability;
-    std::string t = "series,id,block,time_h,reliability\n";
-    for (std::size_t k = 0; k < rel.times_h.size(); ++k) {
-      t += fmt::format("system,,,{},{}\n", G(rel.times_h[k]), G(rel.system[k]));
-    }
-    for (std::size_t k = 0; k < rel.times_h.size(); ++k) {
-      t += fmt::format("sensors,,,{},{}\n", G(rel.times_h[k]), G(rel.sensors[k]));
-    }
-    for (int32_t i = 0; i < m.num_modes; ++i) {
-      for (std::size_t k = 0; k < rel.times_h.size(); ++k) {
-        t += fmt::format("mode,{},{},{},{}\n", m.node_id(i), BlockId(m, m.mode_block[i]),
-                         G(rel.times_h[k]), G(rel.mode(i, k)));
-      }
-    }
-    for (const FaultPath& p : rel.paths) {
-      std::string id;
-      for (std::size_t q = 0; q < p.modes.size(); ++q) {
-        if (q) id += '>';
-        id += m.node_id(p.modes[q]);
-      }
-      for (std::size_t k = 0; k < rel.times_h.size(); ++k) {
-        t += fmt::format("path,{},{},{},{}\n", id, BlockId(m, p.root_block), G(rel.times_h[k]),
-                         G(p.reliability[k]));
-      }
-    }
-    tables.emplace_back("reliability", std::move(t));
-  }
-  if (!r.reachability.empty()) {
-    std::string t = "target,side,kind,id\n";
-    for (const ReachabilityResult& x : r.reachability) {
-      auto side = [&](const char* name, const ReachSet& s) {
-        auto emit = [&](const char* kind, const auto& list, const std::vector<int32_t>& idx) {
-          for (int32_t i : idx) t += fmt::format("{},{},{},{}\n", x.target, name, kind, list[i].id);
-        };
-        emit("failure_mode", m.model.failure_modes, s.modes);
-        emit("symptom", m.model.symptoms, s.symptoms);
-        emit("effect", m.model.effects, s.effects);
-        emit("sensor", m.model.sensors, s.sensors);
-        emit("algorithm", m.model.algorithms, s.algorithms);
-        emit("maintenance", m.model.maintenance, s.tasks);
-        emit("block", m.model.blocks, s.blocks);
-      };
-      side("target", x.at_target);
-      side("upstream", x.upstream);
-      side("downstream", x.downstream);
-    }
-    tables.emplace_back("reachability", std::move(t));
-  }
-  if (r.diagnosability) {
-    const DiagnosabilityResult& d = *r.diagnosability;
-    std::string t = "mode,block,lru,group,group_size,group_lrus,detected,tests\n";
-    for (int32_t i = 0; i < m.num_modes; ++i) {
-      const int32_t g = d.mode_group[i];
-      const int32_t b = m.mode_block[i];
-      t += fmt::format("{},{},{},{},{},{},{},{}\n", m.node_id(i), BlockId(m, b),
-                       b >= 0 ? BlockId(m, m.block_lru[b]) : "", g,
-                       g >= 0 ? d.groups[g].modes.size() : 0, g >= 0 ? d.groups[g].lru_count : 0,
-                       g >= 0 ? 1 : 0, g >= 0 ? Joined(m, d.groups[g].tests) : "");
-    }
-    tables.emplace_back("diagnosability", std::move(t));
-  }
-  if (r.coverage) {
-    const CoverageResult& c = *r.coverage;
-    std::string t = "mode,area,region,coverage,condition,algorithms\n";
-    for (int32_t i : c.by_coverage) {
-      const ModeCoverage& x = c.modes[i];
-      t += fmt::format("{},{},{},{},{},{}\n", m.node_id(i), x.area, ToString(x.region),
-                       G(x.coverage), ToString(x.condition), Joined(m, x.algorithms));
-    }
-    tables.emplace_back("coverage", std::move(t));
-  }
-  if (r.trade) {
-    const TradeResult& tr = *r.trade;
-    std::string t = "point,cost,weight_kg,detection,isolation,coverage,objective,selected\n";
-    auto row = [&](const std::string& name, const TradePoint& p) {
-      t += fmt::format("{},{},{},{},{},{},{},{}\n", name, G(p.cost), G(p.weight_kg), G(p.detection),
-                       G(p.isolation), G(p.coverage), G(p.objective), Joined(m, p.selected));
-    };
-    row("none", tr.none);
-    row("best", tr.best);
-    row("all", tr.all);
-    for (std::size_t k = 0; k < tr.pareto.size(); ++k)
-      row(fmt::format("pareto{}", k), tr.pareto[k]);
-    for (std::size_t k = 0; k < tr.greedy_path.size(); ++k) {
-      row(fmt::format("greedy{}", k), tr.greedy_path[k]);
-    }
-    tables.emplace_back("trade", std::move(t));
-  }
-  if (tables.size() == 1) return tables.front().second;
-  std::string out;
-  for (std::size_t k = 0; k < tables.size(); ++k) {
-    if (k) out += '\n';
-    out += fmt::format("# {}\n{}", tables[k].first, tables[k].second);
-  }
-  return out;
+std::string RenderJson(const CompiledModel& m, const DesignReport& r) {
+  return ToJson(m, r).dump(2) + "\n";
 }
 
 }  // namespace emaphm::design
