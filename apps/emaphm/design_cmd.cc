@@ -1,7 +1,5 @@
 // `emaphm design analyze|graph|check|synth`: PHM design model (FMECA extended for PHM).
 // Parses options, calls libs/design, prints. Definitions: docs/design-model.md.
-#include <fmt/format.h>
-
 #include <cstdio>
 #include <memory>
 #include <string>

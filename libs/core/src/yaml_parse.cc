@@ -36,6 +36,10 @@ class DocumentBuilder {
     doc_.file_ = std::move(file);
     doc_.nodes_.clear();
     doc_.root_ = Document::kNone;
+    // About one node per 9 bytes of YAML (the 3.5 MB synthetic model: 378,000 events).
+    doc_.nodes_.reserve(text.size() / 8 + 1);
+    doc_.children_.reserve(text.size() / 8);
+    doc_.text_.reserve(text.size() / 2);
     ascii_ = true;
     for (unsigned char c : text_) {
       if (c >= 0x80) {

@@ -33,6 +33,8 @@ class Node {
   /// Parses YAML text; `name` is used as the file name in messages.
   static Node LoadString(const std::string& text, const std::string& name = "<string>");
 
+  /// Where the node starts; for a node without a position (one an edit created) where its key
+  /// starts; for neither, the file alone.
   [[nodiscard]] SourceMark mark() const;
   /// Dotted key path from the document root ("" for the root; sequence items as "[3]").
   [[nodiscard]] const std::string& path() const { return path_; }
