@@ -7,7 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "commands.h"
-#include "emaphm/diagnosis/cranfield_validation.h"
+#include "emaphm/validation/rig_validation.h"
 #include "emaphm/io/cranfield_import.h"
 
 namespace {
@@ -28,10 +28,10 @@ BENCHMARK(BM_ValidateCommand)->Unit(benchmark::kMillisecond)->Iterations(3);
 void BM_ImportAndFeatures(benchmark::State& state) {
   std::size_t cycles = 0;
   for (auto _ : state) {
-    std::vector<emaphm::diagnosis::CycleRecord> records;
+    std::vector<emaphm::validation::CycleRecord> records;
     for (const std::string& path : emaphm::io::ListCranfieldFiles(kData)) {
       for (const auto& ts : emaphm::io::ReadCranfieldFile(path).cycles) {
-        records.push_back(emaphm::diagnosis::MakeCycleRecord(emaphm::diagnosis::RigCycleFromTimeSeries(ts)));
+        records.push_back(emaphm::validation::MakeCycleRecord(emaphm::validation::RigCycleFromTimeSeries(ts)));
       }
     }
     cycles = records.size();
@@ -42,14 +42,14 @@ void BM_ImportAndFeatures(benchmark::State& state) {
 BENCHMARK(BM_ImportAndFeatures)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_LeaveOneRunOutProtocol(benchmark::State& state) {
-  std::vector<emaphm::diagnosis::CycleRecord> records;
+  std::vector<emaphm::validation::CycleRecord> records;
   for (const std::string& path : emaphm::io::ListCranfieldFiles(kData)) {
     for (const auto& ts : emaphm::io::ReadCranfieldFile(path).cycles) {
-      records.push_back(emaphm::diagnosis::MakeCycleRecord(emaphm::diagnosis::RigCycleFromTimeSeries(ts)));
+      records.push_back(emaphm::validation::MakeCycleRecord(emaphm::validation::RigCycleFromTimeSeries(ts)));
     }
   }
   for (auto _ : state) {
-    const auto report = emaphm::diagnosis::RunRigValidation(records, {});
+    const auto report = emaphm::validation::RunRigValidation(records, {});
     benchmark::DoNotOptimize(report.monitors.data());
   }
 }

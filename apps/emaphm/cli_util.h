@@ -1,5 +1,5 @@
 #pragma once
-// Small helpers shared by the command files: terminal detection and output-format parsing.
+// Small helpers shared by the command files: terminal detection and a progress line.
 
 #include <cstdio>
 #include <string>

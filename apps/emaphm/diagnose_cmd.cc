@@ -1,5 +1,6 @@
 // emaphm diagnose calibrate|run|evaluate: model-based diagnosis (libs/diagnosis) on time-series
-// files. This file only parses options, reads and writes files, and prints.
+// files; evaluation campaigns in libs/workflow. This file only parses options, reads and writes
+// files, and prints.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -9,15 +10,16 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "diagnose_campaign.h"
 #include "emaphm/core/error.h"
+#include "emaphm/core/json.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
-#include "emaphm/diagnosis/evaluation.h"
+#include "emaphm/diagnosis/diagnosis_json.h"
 #include "emaphm/io/channel_map.h"
 #include "emaphm/io/csv.h"
 #include "emaphm/io/hdf5.h"
-#include "emaphm/core/json.h"
+#include "emaphm/workflow/campaign.h"
+#include "emaphm/workflow/campaign_json.h"
 
 namespace emaphm::cli {
 
@@ -98,7 +100,13 @@ int RunCalibrate(const DiagnoseArgs& a) {
   const Loaded l = LoadConfig(a.config);
   std::vector<dx::SampleData> runs;
   for (const auto& p : a.data) runs.push_back(LoadRun(l, p, nullptr));
-  const dx::Calibration cal = dx::Calibrate(runs, l.config.model, l.config.options);
+  dx::Calibration cal;
+  const dx::CalibrationSummary summary = dx::Calibrate(runs, l.config.model, l.config.options, &cal);
+  if (!summary.converged()) {
+    std::fprintf(stderr, "emaphm: error: calibration did not converge (%s); nothing written\n",
+                 summary.BriefReport().c_str());
+    return 1;
+  }
   nlohmann::json j = dx::CalibrationToJson(cal);
   j["healthy_files"] = a.data;
   WriteJsonAtomically(a.output, j);
@@ -159,40 +167,39 @@ int RunRun(const DiagnoseArgs& a) {
 
 int RunEvaluate(const DiagnoseArgs& a) {
   const Loaded l = LoadConfig(a.config);
-  const dx::Calibration cal = LoadCalibration(l, a.calibration);
+  workflow::DiagnosisSetup setup;
+  setup.calibration = LoadCalibration(l, a.calibration);
+  setup.options = l.config.options;
+  setup.evaluation = l.config.evaluation;
   std::string err;
-  if (!l.config.evaluation.IsValid(&err)) throw InputError(SourceMark{a.config, 0, 0}, "evaluation", err);
-  dx::EvaluationTotals tot;
-  Progress progress("diagnose evaluate");
-  nlohmann::json per_run = nlohmann::json::array();
+  if (!setup.evaluation.IsValid(&err)) throw InputError(SourceMark{a.config, 0, 0}, "evaluation", err);
+  workflow::EvaluationPlan plan;
   if (!a.scenario.empty()) {
-    CampaignOptions co;
+    workflow::CampaignOptions co;
     co.scenario = a.scenario;
     co.runs = a.runs;
     co.first_seed = a.first_seed;
     co.overrides = a.sets;
-    co.dispersions = ParseDispersions(a.disperse);
-    tot.Merge(RunCampaign(co, cal, l.config.options, l.config.evaluation, &per_run));
+    co.dispersions = workflow::ParseDispersions(a.disperse);
+    plan.campaign = co;
   }
   if (a.scenario.empty() && a.data.empty()) {
     throw InputError("diagnose evaluate needs data files or --scenario");
   }
-  for (std::size_t r = 0; r < a.data.size(); ++r) {
-    TimeSeries raw;
-    const dx::SampleData d = LoadRun(l, a.data[r], &raw);
-    const dx::DiagnosisResult res = dx::Diagnose(d, cal, l.config.options);
-    const dx::EvaluationTotals t = dx::EvaluateRun(res, raw, l.config.options, l.config.evaluation);
-    nlohmann::json pr = dx::EvaluationToJson(t, l.config.evaluation);
-    per_run.push_back({{"file", a.data[r]},
-                       {"severity", pr["severity"]},
-                       {"detection_delay", pr["detection_delay"]},
-                       {"false_alarms", pr["false_alarms"]}});
-    tot.Merge(t);
-    progress.Update(static_cast<double>(r + 1) / static_cast<double>(a.data.size()));
-  }
-  progress.Finish();
-  nlohmann::json j = dx::EvaluationToJson(tot, l.config.evaluation);
-  j["runs_detail"] = per_run;
+  plan.recorded = a.data;
+  Progress simulated("diagnose evaluate"), recorded("diagnose evaluate");
+  const auto progress = [&](const workflow::Progress& p) {
+    (p.stage == "simulated" ? simulated : recorded).Update(static_cast<double>(p.done) / p.total);
+  };
+  const auto load = [&l](const std::string& path) {
+    workflow::RecordedRun run;
+    run.samples = LoadRun(l, path, &run.series);
+    return run;
+  };
+  const workflow::EvaluationSummary summary = workflow::Evaluate(plan, setup, load, progress);
+  simulated.Finish();
+  recorded.Finish();
+  nlohmann::json j = workflow::EvaluationSummaryToJson(summary, setup.evaluation);
   j["config"] = a.config;
   if (!a.output.empty()) WriteJsonAtomically(a.output, j);
   nlohmann::json brief = j;

@@ -10,11 +10,11 @@
 #include "commands.h"
 #include "emaphm/core/atomic_file.h"
 #include "emaphm/core/error.h"
-#include "emaphm/core/yaml.h"
-#include "emaphm/diagnosis/cranfield_validation.h"
-#include "emaphm/diagnosis/cycle.h"
-#include "emaphm/io/cranfield_import.h"
 #include "emaphm/core/json.h"
+#include "emaphm/core/yaml.h"
+#include "emaphm/validation/rig_report.h"
+#include "emaphm/validation/rig_validation.h"
+#include "emaphm/validation/validation_json.h"
 #include "validate_load.h"
 
 namespace emaphm::cli {
@@ -26,7 +26,7 @@ struct ValidateCranfieldArgs {
   std::string json_path;
   std::string channel_map_path;
   std::string features_csv;
-  double false_alarm_rate = 0.10;
+  double false_alarm_rate = 0.10;  ///< --far: fraction of healthy cycles
   double explained_variance = 0.80;
   bool skip_bad_cycles = false;
   bool quiet = false;
@@ -41,8 +41,8 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
     throw InputError(fmt::format("option --explained-variance: expected a fraction in (0, 1], got {}",
                                  args.explained_variance));
   }
-  diagnosis::ValidationOptions options;
-  options.false_alarm_rate = args.false_alarm_rate;
+  validation::ValidationOptions options;
+  options.false_alarm_fraction = args.false_alarm_rate;
   options.pca.explained_variance = args.explained_variance;
   std::string why;
   if (!options.IsValid(&why)) throw InputError("invalid option: " + why);
@@ -64,28 +64,18 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
                  train.skipped + test.skipped, (train.skip_log + test.skip_log).c_str());
   }
   if (!args.features_csv.empty()) {
-    std::string csv = "set,source,condition,run,cycle,load_N";
-    for (const std::string& n : diagnosis::CycleFeatureNames(options.features)) csv += "," + n;
-    csv += "\n";
-    for (const auto* set : {&train, &test}) {
-      for (const diagnosis::CycleRecord& r : set->records) {
-        csv += fmt::format("{},{},{},{},{},{}", set == &train ? "train" : "test", r.source,
-                           r.condition, r.run, r.cycle, r.load);
-        for (double v : r.features) csv += fmt::format(",{}", v);
-        csv += "\n";
-      }
-    }
-    WriteFileAtomically(args.features_csv, csv);
+    WriteFileAtomically(args.features_csv,
+                        validation::FormatFeatureTable(train.records, test.records, options.features));
   }
-  const diagnosis::ValidationReport report =
-      diagnosis::RunRigValidation(train.records, test.records, options);
-  nlohmann::json j = diagnosis::ValidationReportToJson(report);
+  const validation::ValidationReport report =
+      validation::RunRigValidation(train.records, test.records, options);
+  nlohmann::json j = validation::ValidationReportToJson(report);
   j["protocol"]["skipped_cycles"] = train.skipped + test.skipped;
   j["protocol"]["train_dir"] = args.train_dir;
   j["protocol"]["test_dir"] = args.test_dir;
   if (!args.json_path.empty()) WriteJsonAtomically(args.json_path, j);
   if (!args.quiet && args.json_path != "-") {
-    std::fputs(diagnosis::FormatValidationReport(report).c_str(), stdout);
+    std::fputs(validation::FormatValidationReport(report).c_str(), stdout);
   }
   return 0;
 }

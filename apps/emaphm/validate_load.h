@@ -1,16 +1,16 @@
 #pragma once
-// Loading a directory of recorded rig-cycle CSV files into diagnosis records (validate_load.cc).
+// Loading a directory of recorded rig-cycle CSV files into validation records (validate_load.cc).
 
 #include <string>
 #include <vector>
 
-#include "emaphm/diagnosis/cranfield_validation.h"
+#include "emaphm/validation/rig_validation.h"
 #include "emaphm/io/channel_map.h"
 
 namespace emaphm::cli {
 
 struct LoadedRigCycles {
-  std::vector<diagnosis::CycleRecord> records;
+  std::vector<validation::CycleRecord> records;
   int skipped = 0;
   std::string skip_log;  ///< one line per skipped cycle
 };
@@ -20,6 +20,6 @@ struct LoadedRigCycles {
 /// it is counted and logged.
 [[nodiscard]] LoadedRigCycles LoadRigCycleDirectory(const std::string& directory,
                                                     const io::ChannelMap* map, bool skip_bad_cycles,
-                                                    const diagnosis::FeatureOptions& features);
+                                                    const validation::FeatureOptions& features);
 
 }  // namespace emaphm::cli

@@ -1,2 +1,2 @@
-emaphm_add_library(NAME diagnosis DEPS emaphm::sim emaphm::core nlohmann_json::nlohmann_json
-                   PRIVATE_DEPS Ceres::ceres TEST_DEPS emaphm::io)
+emaphm_add_library(NAME diagnosis DEPS emaphm::core nlohmann_json::nlohmann_json
+                   PRIVATE_DEPS Ceres::ceres)

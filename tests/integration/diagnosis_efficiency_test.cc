@@ -18,6 +18,7 @@
 #include "commands.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
+#include "emaphm/diagnosis/diagnosis_json.h"
 #include "emaphm/io/hdf5.h"
 #include "emaphm/core/json.h"
 

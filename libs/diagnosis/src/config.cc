@@ -1,6 +1,10 @@
 #include "emaphm/diagnosis/config.h"
 
 #include <filesystem>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 namespace emaphm::diagnosis {
 
@@ -21,6 +25,12 @@ void Range(const yaml::Node& n, const char* key, double lo, double hi, double* v
 }
 void Number(const yaml::Node& n, const char* key, double* v) {
   if (n.Has(key)) *v = n.Require<double>(key);
+}
+void AtLeast(const yaml::Node& n, const char* key, int lo, int* v) {
+  if (!n.Has(key)) return;
+  const int x = n.Require<int>(key);
+  if (x < lo) throw n.Child(key).Error(fmt::format("must be >= {}", lo));
+  *v = x;
 }
 
 void ParseModel(const yaml::Node& n, ReducedModelParams* m) {
@@ -50,14 +60,127 @@ void ParseModel(const yaml::Node& n, ReducedModelParams* m) {
   Number(n, "position_offset", &m->position_offset);
 }
 
+
+void ParseInput(const yaml::Node& n, ExtractOptions* x) {
+  n.CheckKeys({"skip_nan", "current_method", "back_emf", "pole_pairs", "angle_offset"});
+  x->skip_nan = n.Get<bool>("skip_nan", false);
+  if (auto m = n.Optional("current_method")) x->current_method = m->AsEnum<CurrentMethod>();
+  if (auto m = n.Optional("back_emf")) x->back_emf = m->AsEnum<BackEmfShape>();
+  if (n.Has("pole_pairs")) {
+    x->pole_pairs = n.Require<int>("pole_pairs");
+    if (x->pole_pairs < 1) throw n.Child("pole_pairs").Error("must be >= 1");
+  }
+  Number(n, "angle_offset", &x->angle_offset);
+}
+
+void ParseWindow(const yaml::Node& n, WindowOptions* w) {
+  n.CheckKeys({"length", "step", "bin", "limit_guard"});
+  Positive(n, "length", &w->length);
+  Positive(n, "step", &w->step);
+  Positive(n, "bin", &w->bin);
+  NonNegative(n, "limit_guard", &w->limit_guard);
+  std::string err;
+  if (!w->IsValid(&err)) throw n.Error(err);
+}
+
+void ParseEstimator(const yaml::Node& n, WindowEstimatorOptions* e) {
+  n.CheckKeys({"loss", "loss_scale", "max_iterations", "estimate_viscous", "estimate_resistance",
+               "min_speed", "min_moving_fraction", "min_valid_fraction", "min_position_range",
+               "max_kappa_sigma", "min_direction_fraction", "prior_resistance", "prior_viscous",
+               "prior_inertia", "power_weight", "prior_efficiency_drive",
+               "min_sigma_efficiency_drive", "covariance_lag"});
+  if (auto l = n.Optional("loss")) e->loss = l->AsEnum<LossKind>();
+  Positive(n, "loss_scale", &e->loss_scale);
+  AtLeast(n, "max_iterations", 1, &e->max_iterations);
+  e->estimate_viscous = n.Get<bool>("estimate_viscous", e->estimate_viscous);
+  e->estimate_resistance = n.Get<bool>("estimate_resistance", e->estimate_resistance);
+  NonNegative(n, "min_speed", &e->min_speed);
+  Range(n, "min_moving_fraction", 0.0, 1.0, &e->min_moving_fraction);
+  Range(n, "min_valid_fraction", 0.0, 1.0, &e->min_valid_fraction);
+  NonNegative(n, "min_position_range", &e->min_position_range);
+  Positive(n, "max_kappa_sigma", &e->max_kappa_sigma);
+  Range(n, "min_direction_fraction", 0.0, 0.5, &e->min_direction_fraction);
+  NonNegative(n, "prior_resistance", &e->prior_resistance);
+  NonNegative(n, "prior_viscous", &e->prior_viscous);
+  Positive(n, "power_weight", &e->power_weight);
+  NonNegative(n, "prior_inertia", &e->prior_inertia);
+  NonNegative(n, "prior_efficiency_drive", &e->prior_efficiency_drive);
+  Positive(n, "min_sigma_efficiency_drive", &e->min_sigma_efficiency_drive);
+  AtLeast(n, "covariance_lag", 0, &e->covariance_lag);
+}
+
+void ParseTracking(const yaml::Node& n, EfficiencyTrackerOptions* t) {
+  n.CheckKeys({"time_constant", "min_speed", "min_load_spread", "min_bins", "correlation_bins",
+               "max_kappa_deviation", "max_friction_deviation", "max_relative_sigma"});
+  NonNegative(n, "time_constant", &t->time_constant);
+  NonNegative(n, "min_speed", &t->min_speed);
+  Positive(n, "min_load_spread", &t->min_load_spread);
+  Positive(n, "max_kappa_deviation", &t->max_kappa_deviation);
+  Positive(n, "max_relative_sigma", &t->max_relative_sigma);
+  Positive(n, "max_friction_deviation", &t->max_friction_deviation);
+  if (n.Has("min_bins")) {
+    t->min_bins = n.Require<double>("min_bins");
+    if (!(t->min_bins >= 3.0)) throw n.Child("min_bins").Error("must be >= 3");
+  }
+  AtLeast(n, "correlation_bins", 0, &t->correlation_bins);
+}
+
+void ParseRecursive(const yaml::Node& n, DiagnosisOptions* o) {
+  n.CheckKeys({"enabled", "forgetting_time", "filter_time_constant", "min_speed", "noise_scale"});
+  o->run_recursive = n.Get<bool>("enabled", true);
+  RecursiveEstimatorOptions& r = o->recursive;
+  Positive(n, "forgetting_time", &r.forgetting_time);
+  Positive(n, "filter_time_constant", &r.filter_time_constant);
+  NonNegative(n, "min_speed", &r.min_speed);
+  Positive(n, "noise_scale", &r.noise_scale);
+}
+
+void ParseDetection(const yaml::Node& n, DetectionOptions* d) {
+  n.CheckKeys({"false_alarm_rate", "persistence", "clear_ratio", "max_margin", "min_threshold"});
+  Positive(n, "false_alarm_rate", &d->false_alarms_per_hour);
+  AtLeast(n, "persistence", 1, &d->persistence);
+  if (n.Has("clear_ratio")) d->clear_ratio = n.RequireInRange("clear_ratio", 0.01, 1.0);
+  if (n.Has("max_margin")) d->max_margin = n.RequireInRange("max_margin", 1.0, 100.0);
+  if (auto m = n.Optional("min_threshold")) {
+    m->CheckKeys({"winding", "friction", "bias", "gain", "residual"});
+    for (int i = 0; i < kNumIndicators; ++i) {
+      NonNegative(*m, IndicatorName(i), &d->min_threshold[i]);
+    }
+  }
+}
+
+void ParseEvaluation(const yaml::Node& n, EvaluationOptions* e) {
+  n.CheckKeys({"full_scale", "detect_level", "mild_fraction", "steady_tolerance",
+               "detection_horizon"});
+  // One entry per evaluated mode (the first three modes; "unknown" has no truth).
+  const std::vector<std::string> modes = {ModeName(0), ModeName(1), ModeName(2)};
+  if (auto f = n.Optional("full_scale")) {
+    f->CheckKeys(modes);
+    for (int m = 0; m < 3; ++m) Positive(*f, ModeName(m), &e->full_scale[m]);
+  }
+  if (auto f = n.Optional("detect_level")) {
+    f->CheckKeys(modes);
+    for (int m = 0; m < 3; ++m) Positive(*f, ModeName(m), &e->detect_level[m]);
+  }
+  if (n.Has("mild_fraction")) e->mild_fraction = n.RequireInRange("mild_fraction", 0.01, 0.99);
+  Positive(n, "steady_tolerance", &e->steady_tolerance);
+  Positive(n, "detection_horizon", &e->detection_horizon);
+}
+
+void ParseCalibrationSolver(const yaml::Node& n, CalibrationOptions* c) {
+  n.CheckKeys({"max_iterations", "loss_scale"});
+  AtLeast(n, "max_iterations", 1, &c->max_iterations);
+  Positive(n, "loss_scale", &c->loss_scale);
+}
+
 }  // namespace
 
 DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& base_dir) {
   DiagnosisConfig c;
   c.source = root.file();
   root.CheckKeys({"calibration", "model", "channel_map", "input", "window", "estimator",
-                  "efficiency_tracking",
-                  "recursive", "detection", "evaluation", "description"});
+                  "efficiency_tracking", "recursive", "detection", "evaluation",
+                  "calibration_solver", "description"});
   if (auto n = root.Optional("calibration")) {
     const std::string p = n->As<std::string>();
     c.calibration_mark = n->mark();
@@ -66,152 +189,15 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
   }
   if (auto n = root.Optional("model")) ParseModel(*n, &c.model);
   if (auto n = root.Optional("channel_map")) c.channel_map = *n;
-  if (auto n = root.Optional("input")) {
-    n->CheckKeys({"skip_nan", "current_method", "back_emf", "pole_pairs", "angle_offset"});
-    ExtractOptions& x = c.options.extract;
-    x.skip_nan = n->Get<bool>("skip_nan", false);
-    if (auto m = n->Optional("current_method")) {
-      const std::string s = m->As<std::string>();
-      if (s == "angle") {
-        x.current_method = CurrentMethod::kAngle;
-      } else if (s == "command_sign") {
-        x.current_method = CurrentMethod::kCommandSign;
-      } else {
-        throw m->Error("unknown current_method '" + s + "' (expected angle or command_sign)");
-      }
-    }
-    if (auto m = n->Optional("back_emf")) {
-      const std::string s = m->As<std::string>();
-      if (s == "trapezoidal") {
-        x.back_emf = BackEmfKind::kTrapezoidal;
-      } else if (s == "sinusoidal") {
-        x.back_emf = BackEmfKind::kSinusoidal;
-      } else {
-        throw m->Error("unknown back_emf '" + s + "' (expected trapezoidal or sinusoidal)");
-      }
-    }
-    if (n->Has("pole_pairs")) {
-      x.pole_pairs = n->Require<int>("pole_pairs");
-      if (x.pole_pairs < 1) throw n->Child("pole_pairs").Error("must be >= 1");
-    }
-    Number(*n, "angle_offset", &x.angle_offset);
-  }
-  if (auto n = root.Optional("window")) {
-    n->CheckKeys({"length", "step", "bin", "limit_guard"});
-    WindowOptions& w = c.options.window;
-    Positive(*n, "length", &w.length);
-    Positive(*n, "step", &w.step);
-    Positive(*n, "bin", &w.bin);
-    NonNegative(*n, "limit_guard", &w.limit_guard);
-    std::string err;
-    if (!w.IsValid(&err)) throw n->Error(err);
-  }
-  if (auto n = root.Optional("estimator")) {
-    n->CheckKeys({"loss", "loss_scale", "max_iterations", "estimate_viscous",
-                  "estimate_resistance", "min_speed", "min_moving_fraction", "min_valid_fraction",
-                  "min_position_range", "max_kappa_sigma", "min_direction_fraction",
-                  "prior_resistance", "prior_viscous", "prior_inertia", "power_weight",
-                  "prior_efficiency_drive", "min_sigma_efficiency_drive", "covariance_lag"});
-    WindowEstimatorOptions& e = c.options.estimator;
-    if (auto l = n->Optional("loss")) {
-      const std::string s = l->As<std::string>();
-      if (s == "huber") {
-        e.loss = LossKind::kHuber;
-      } else if (s == "cauchy") {
-        e.loss = LossKind::kCauchy;
-      } else if (s == "none") {
-        e.loss = LossKind::kNone;
-      } else {
-        throw l->Error("unknown loss '" + s + "' (expected huber, cauchy or none)");
-      }
-    }
-    Positive(*n, "loss_scale", &e.loss_scale);
-    if (n->Has("max_iterations")) {
-      e.max_iterations = n->Require<int>("max_iterations");
-      if (e.max_iterations < 1) throw n->Child("max_iterations").Error("must be >= 1");
-    }
-    e.estimate_viscous = n->Get<bool>("estimate_viscous", e.estimate_viscous);
-    e.estimate_resistance = n->Get<bool>("estimate_resistance", e.estimate_resistance);
-    NonNegative(*n, "min_speed", &e.min_speed);
-    Range(*n, "min_moving_fraction", 0.0, 1.0, &e.min_moving_fraction);
-    Range(*n, "min_valid_fraction", 0.0, 1.0, &e.min_valid_fraction);
-    NonNegative(*n, "min_position_range", &e.min_position_range);
-    Positive(*n, "max_kappa_sigma", &e.max_kappa_sigma);
-    Range(*n, "min_direction_fraction", 0.0, 0.5, &e.min_direction_fraction);
-    NonNegative(*n, "prior_resistance", &e.prior_resistance);
-    NonNegative(*n, "prior_viscous", &e.prior_viscous);
-    Positive(*n, "power_weight", &e.power_weight);
-    NonNegative(*n, "prior_inertia", &e.prior_inertia);
-    NonNegative(*n, "prior_efficiency_drive", &e.prior_efficiency_drive);
-    Positive(*n, "min_sigma_efficiency_drive", &e.min_sigma_efficiency_drive);
-    if (n->Has("covariance_lag")) {
-      e.covariance_lag = n->Require<int>("covariance_lag");
-      if (e.covariance_lag < 0) throw n->Child("covariance_lag").Error("must be >= 0");
-    }
-  }
-  if (auto n = root.Optional("efficiency_tracking")) {
-    n->CheckKeys({"time_constant", "min_speed", "min_load_spread", "min_bins",
-                  "correlation_bins", "max_kappa_deviation", "max_friction_deviation",
-                  "max_relative_sigma"});
-    EfficiencyTrackerOptions& t = c.options.efficiency_tracking;
-    NonNegative(*n, "time_constant", &t.time_constant);
-    NonNegative(*n, "min_speed", &t.min_speed);
-    Positive(*n, "min_load_spread", &t.min_load_spread);
-    Positive(*n, "max_kappa_deviation", &t.max_kappa_deviation);
-    Positive(*n, "max_relative_sigma", &t.max_relative_sigma);
-    Positive(*n, "max_friction_deviation", &t.max_friction_deviation);
-    if (n->Has("min_bins")) {
-      t.min_bins = n->Require<double>("min_bins");
-      if (!(t.min_bins >= 3.0)) throw n->Child("min_bins").Error("must be >= 3");
-    }
-    if (n->Has("correlation_bins")) {
-      t.correlation_bins = n->Require<int>("correlation_bins");
-      if (t.correlation_bins < 0) throw n->Child("correlation_bins").Error("must be >= 0");
-    }
-  }
-  if (auto n = root.Optional("recursive")) {
-    n->CheckKeys({"enabled", "forgetting_time", "filter_time_constant", "min_speed",
-                  "noise_scale"});
-    c.options.run_recursive = n->Get<bool>("enabled", true);
-    RecursiveEstimatorOptions& r = c.options.recursive;
-    Positive(*n, "forgetting_time", &r.forgetting_time);
-    Positive(*n, "filter_time_constant", &r.filter_time_constant);
-    NonNegative(*n, "min_speed", &r.min_speed);
-    Positive(*n, "noise_scale", &r.noise_scale);
-  }
-  if (auto n = root.Optional("detection")) {
-    n->CheckKeys({"false_alarm_rate", "persistence", "clear_ratio", "max_margin",
-                  "min_threshold"});
-    DetectionOptions& d = c.options.detection;
-    Positive(*n, "false_alarm_rate", &d.false_alarm_rate);
-    if (n->Has("persistence")) {
-      d.persistence = n->Require<int>("persistence");
-      if (d.persistence < 1) throw n->Child("persistence").Error("must be >= 1");
-    }
-    if (n->Has("clear_ratio")) d.clear_ratio = n->RequireInRange("clear_ratio", 0.01, 1.0);
-    if (n->Has("max_margin")) d.max_margin = n->RequireInRange("max_margin", 1.0, 100.0);
-    if (auto m = n->Optional("min_threshold")) {
-      m->CheckKeys({"winding", "friction", "bias", "gain", "residual"});
-      for (int i = 0; i < kNumIndicators; ++i) NonNegative(*m, IndicatorName(i), &d.min_threshold[i]);
-    }
-  }
-  if (auto n = root.Optional("evaluation")) {
-    n->CheckKeys({"full_scale", "detect_level", "mild_fraction", "steady_tolerance",
-                  "detection_horizon"});
-    EvaluationOptions& e = c.evaluation;
-    static const char* const kModes[3] = {"winding_short", "bearing_wear", "position_sensor"};
-    if (auto f = n->Optional("full_scale")) {
-      f->CheckKeys({"winding_short", "bearing_wear", "position_sensor"});
-      for (int m = 0; m < 3; ++m) Positive(*f, kModes[m], &e.full_scale[m]);
-    }
-    if (auto f = n->Optional("detect_level")) {
-      f->CheckKeys({"winding_short", "bearing_wear", "position_sensor"});
-      for (int m = 0; m < 3; ++m) Positive(*f, kModes[m], &e.detect_level[m]);
-    }
-    if (n->Has("mild_fraction")) e.mild_fraction = n->RequireInRange("mild_fraction", 0.01, 0.99);
-    Positive(*n, "steady_tolerance", &e.steady_tolerance);
-    Positive(*n, "detection_horizon", &e.detection_horizon);
-  }
+  DiagnosisOptions& o = c.options;
+  if (auto n = root.Optional("input")) ParseInput(*n, &o.extract);
+  if (auto n = root.Optional("window")) ParseWindow(*n, &o.window);
+  if (auto n = root.Optional("estimator")) ParseEstimator(*n, &o.estimator);
+  if (auto n = root.Optional("efficiency_tracking")) ParseTracking(*n, &o.efficiency_tracking);
+  if (auto n = root.Optional("recursive")) ParseRecursive(*n, &o);
+  if (auto n = root.Optional("detection")) ParseDetection(*n, &o.detection);
+  if (auto n = root.Optional("evaluation")) ParseEvaluation(*n, &c.evaluation);
+  if (auto n = root.Optional("calibration_solver")) ParseCalibrationSolver(*n, &o.calibration);
   std::string err;
   if (!c.model.IsValid(&err)) throw root.Child("model").Error(err);
   return c;

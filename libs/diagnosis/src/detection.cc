@@ -10,19 +10,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-const char* IndicatorName(int i) {
-  static const char* const k[kNumIndicators] = {"winding", "friction", "bias", "gain",
-                                                "residual"};
-  return k[i];
-}
 const char* IndicatorUnit(int i) {
   static const char* const k[kNumIndicators] = {"1", "1", "m", "1", "1"};
   return k[i];
-}
-const char* ModeName(int m) {
-  static const char* const k[kNumModes] = {"winding_short", "bearing_wear", "position_sensor",
-                                           "unknown"};
-  return k[m];
 }
 bool IndicatorTwoSided(int i) { return i == kIndBias || i == kIndGain; }
 
@@ -85,7 +75,7 @@ bool DetectionOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = m;
     return false;
   };
-  if (!(false_alarm_rate > 0.0)) return fail("false_alarm_rate must be > 0");
+  if (!(false_alarms_per_hour > 0.0)) return fail("false_alarm_rate must be > 0");
   if (persistence < 1) return fail("persistence must be >= 1");
   if (!(clear_ratio > 0.0 && clear_ratio <= 1.0)) return fail("clear_ratio must be in (0, 1]");
   if (!(max_margin >= 1.0)) return fail("max_margin must be >= 1");
@@ -99,7 +89,8 @@ Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,
                          const DetectionOptions& options, double window_step_seconds) {
   Thresholds th;
   const double windows_per_hour = 3600.0 / window_step_seconds;
-  const double q = options.false_alarm_rate / (static_cast<double>(kNumIndicators) * windows_per_hour);
+  const double q =
+      options.false_alarms_per_hour / (static_cast<double>(kNumIndicators) * windows_per_hour);
   th.window_probability = q;
   th.z = NormalQuantile(1.0 - q);
   const double z2 = NormalQuantile(1.0 - 0.5 * q);

@@ -9,11 +9,6 @@ namespace emaphm::diagnosis {
 
 namespace {
 
-constexpr const char* kClassNames[EvaluationTotals::kClasses] = {"healthy", "winding_short",
-                                                                 "bearing_wear", "position_sensor"};
-constexpr const char* kPredNames[EvaluationTotals::kPredicted] = {
-    "healthy", "winding_short", "bearing_wear", "position_sensor", "unknown", "multiple"};
-
 // Truth severity per sample for the three modes (0 when the truth channel is absent).
 std::array<std::vector<double>, 3> TruthSignals(const TimeSeries& ts,
                                                 std::vector<double>* sensor_gain_error) {
@@ -243,88 +238,6 @@ EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
   }
   (void)options;
   return tot;
-}
-
-nlohmann::json EvaluationToJson(const EvaluationTotals& t, const EvaluationOptions& ev) {
-  nlohmann::json j;
-  j["runs"] = t.runs;
-  j["simulated_hours"] = t.seconds / 3600.0;
-  j["healthy_hours"] = t.healthy_seconds / 3600.0;
-  static const char* const kModes[3] = {"winding_short", "bearing_wear", "position_sensor"};
-  auto rmse = [](double ss, int n) { return n > 0 ? nlohmann::json(std::sqrt(ss / n)) : nlohmann::json(); };
-  auto pct = [](double ss, int n, double fs) {
-    return n > 0 ? nlohmann::json(100.0 * std::sqrt(ss / n) / fs) : nlohmann::json();
-  };
-  for (int m = 0; m < 3; ++m) {
-    nlohmann::json s;
-    s["full_scale"] = ev.full_scale[m];
-    s["rmse_moderate_severe"] = rmse(t.sq_err_severe[m], t.n_severe[m]);
-    s["rmse_moderate_severe_pct_fs"] = pct(t.sq_err_severe[m], t.n_severe[m], ev.full_scale[m]);
-    s["max_abs_error_moderate_severe"] = t.max_err_severe[m];
-    s["windows_moderate_severe"] = t.n_severe[m];
-    s["rmse_mild"] = rmse(t.sq_err_mild[m], t.n_mild[m]);
-    s["rmse_mild_pct_fs"] = pct(t.sq_err_mild[m], t.n_mild[m], ev.full_scale[m]);
-    s["max_abs_error_mild"] = t.max_err_mild[m];
-    s["windows_mild"] = t.n_mild[m];
-    s["rmse_nominal"] = rmse(t.sq_err_nominal[m], t.n_nominal[m]);
-    s["rmse_nominal_pct_fs"] = pct(t.sq_err_nominal[m], t.n_nominal[m], ev.full_scale[m]);
-    s["windows_nominal"] = t.n_nominal[m];
-    j["severity"][kModes[m]] = s;
-    nlohmann::json d;
-    auto stats = [](const std::vector<double>& v) {
-      nlohmann::json o;
-      o["count"] = v.size();
-      if (!v.empty()) {
-        double sum = 0.0;
-        for (double x : v) sum += x;
-        o["mean_s"] = sum / static_cast<double>(v.size());
-        o["max_s"] = *std::max_element(v.begin(), v.end());
-      }
-      return o;
-    };
-    d["onsets"] = t.onsets[m];
-    d["missed"] = t.missed[m];
-    d["missed_rate"] = t.onsets[m] > 0 ? nlohmann::json(static_cast<double>(t.missed[m]) / t.onsets[m])
-                                       : nlohmann::json();
-    d["all"] = stats(t.delays[m]);
-    d["moderate"] = stats(t.delays_moderate[m]);
-    j["detection_delay"][kModes[m]] = d;
-    j["false_alarms"][kModes[m]] = {
-        {"count", t.false_alarms[m]},
-        {"fault_free_hours", t.fault_free_seconds[m] / 3600.0},
-        {"per_hour", t.fault_free_seconds[m] > 0
-                         ? nlohmann::json(t.false_alarms[m] / (t.fault_free_seconds[m] / 3600.0))
-                         : nlohmann::json()}};
-  }
-  j["false_alarms"]["unknown"] = {{"count", t.false_alarms[kModeUnknown]}};
-  j["false_alarms"]["any_mode_in_healthy_time"] = {
-      {"count", t.false_alarms_any},
-      {"healthy_hours", t.healthy_seconds / 3600.0},
-      {"per_hour", t.healthy_seconds > 0
-                       ? nlohmann::json(t.false_alarms_any / (t.healthy_seconds / 3600.0))
-                       : nlohmann::json()}};
-  nlohmann::json cm;
-  int correct = 0, detected = 0, single = 0;
-  for (int a = 0; a < EvaluationTotals::kClasses; ++a) {
-    for (int b = 0; b < EvaluationTotals::kPredicted; ++b) {
-      cm[kClassNames[a]][kPredNames[b]] = t.confusion[a][b];
-      if (a > 0) {
-        single += t.confusion[a][b];
-        if (b > 0) detected += t.confusion[a][b];
-        if (b == a) correct += t.confusion[a][b];
-      }
-    }
-  }
-  j["confusion_matrix"] = cm;
-  j["isolation"] = {
-      {"single_fault_windows", single},
-      {"detected_windows", detected},
-      {"correct_windows", correct},
-      {"accuracy_of_detected", detected > 0 ? nlohmann::json(static_cast<double>(correct) / detected)
-                                            : nlohmann::json()},
-      {"accuracy_of_all", single > 0 ? nlohmann::json(static_cast<double>(correct) / single)
-                                     : nlohmann::json()}};
-  return j;
 }
 
 }  // namespace emaphm::diagnosis

@@ -44,19 +44,6 @@ bool ReducedModelParams::IsValid(std::string* error) const {
   return true;
 }
 
-double BackEmfShape(BackEmfKind kind, double theta_e) {
-  if (kind == BackEmfKind::kSinusoidal) return std::sin(theta_e);
-  const double two_pi = 2.0 * units::kPi;
-  double w = std::fmod(theta_e, two_pi);
-  if (w < 0.0) w += two_pi;
-  const double a = units::kPi / 6.0;
-  if (w < a) return w / a;
-  if (w <= 5.0 * a) return 1.0;
-  if (w < 7.0 * a) return 1.0 - (w - 5.0 * a) / a;
-  if (w <= 11.0 * a) return -1.0;
-  return -1.0 + (w - 11.0 * a) / a;
-}
-
 namespace {
 
 // Values of `name` converted to SI, with dimension check against `si_unit`.
@@ -142,11 +129,10 @@ SampleData ExtractSamples(const TimeSeries& ts, const SignalNames& names,
     double i_eq = 0.0;
     if (options.current_method == CurrentMethod::kAngle) {
       const double th = options.pole_pairs * cols[1][k] + options.angle_offset;
-      const double shift = 2.0 * units::kPi / 3.0;
-      const double c = options.back_emf == BackEmfKind::kSinusoidal ? 1.5 : 2.0;
-      i_eq = (BackEmfShape(options.back_emf, th) * ia +
-              BackEmfShape(options.back_emf, th - shift) * ib +
-              BackEmfShape(options.back_emf, th - 2.0 * shift) * ic) /
+      const double c = options.back_emf == BackEmfShape::kSinusoidal ? 1.5 : 2.0;
+      i_eq = (BackEmfShapeValue(options.back_emf, th) * ia +
+              BackEmfShapeValue(options.back_emf, th - kPhaseShift) * ib +
+              BackEmfShapeValue(options.back_emf, th - 2.0 * kPhaseShift) * ic) /
              c;
     } else {
       // Current-vector magnitude sqrt(sum i_k^2 / 2) (not biased by the rectified noise of a

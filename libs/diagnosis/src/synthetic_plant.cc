@@ -45,14 +45,11 @@ TimeSeries GenerateSyntheticRun(const SyntheticPlantOptions& o) {
       limited = true;
     }
     const double temperature = o.temperature_start + o.temperature_rate * tk;
-    // 120-degree block commutation: phase k carries +i / -i where its back-EMF is on the
-    // +1 / -1 flat top (f_k = +-1), zero on the slopes.
+    // 120-degree block (six-step) commutation: phase k carries +i / -i where its back-EMF is
+    // on the +1 / -1 flat top, zero on the slopes.
     double ph[3];
-    for (int p = 0; p < 3; ++p) {
-      const double f = BackEmfShape(BackEmfKind::kTrapezoidal,
-                                    o.pole_pairs * theta - p * 2.0 * pi / 3.0);
-      ph[p] = f >= 1.0 ? i : (f <= -1.0 ? -i : 0.0);
-    }
+    CommutationValues(BackEmfShape::kTrapezoidal, o.pole_pairs * theta, ph);
+    for (double& p : ph) p *= i;
     const double sum_i2 = 2.0 * i * i;
     // The torque actually produced when limited is less than required; the motion stays as
     // prescribed here, so the torque balance does not hold on these samples (as in a real run

@@ -1,6 +1,7 @@
 // Evaluation metrics on a hand-built run: truth channels and per-window results whose delays,
 // errors, false alarms and confusion counts are worked out by hand.
 #include "emaphm/diagnosis/evaluation.h"
+#include "emaphm/diagnosis/diagnosis_json.h"
 
 #include <cmath>
 

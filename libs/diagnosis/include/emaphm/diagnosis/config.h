@@ -8,8 +8,9 @@
 //   window: {length: 1.0, step: 0.25, bin: 0.01, limit_guard: 0.005}
 //   estimator: {loss: huber, loss_scale: 2, ...}
 //   recursive: {enabled: true, forgetting_time: 2, ...}
-//   detection: {false_alarm_rate: 0.1, persistence: 2, ...}
+//   detection: {false_alarm_rate: 0.1, persistence: 2, ...}   # false alarms per hour
 //   evaluation: {full_scale: {...}, detect_level: {...}, mild_fraction: 0.3}
+//   calibration_solver: {max_iterations: 100, loss_scale: 3}   # `diagnose calibrate`'s fit
 //
 // Every key is checked (a misspelt key is an error naming file, line, column and key).
 

@@ -20,18 +20,32 @@
 #include <string>
 #include <vector>
 
+#include "emaphm/core/enum_names.h"
 #include "emaphm/diagnosis/window_estimator.h"
 
 namespace emaphm::diagnosis {
 
 enum Indicator : int { kIndWinding = 0, kIndFriction, kIndBias, kIndGain, kIndResidual,
                        kNumIndicators };
+constexpr auto EnumNames(Indicator) {
+  return std::array{EnumEntry{kIndWinding, "winding"}, EnumEntry{kIndFriction, "friction"},
+                    EnumEntry{kIndBias, "bias"}, EnumEntry{kIndGain, "gain"},
+                    EnumEntry{kIndResidual, "residual"}};
+}
 enum Mode : int { kModeWindingShort = 0, kModeBearingWear, kModePositionSensor, kModeUnknown,
                   kNumModes };
+constexpr auto EnumNames(Mode) {
+  return std::array{EnumEntry{kModeWindingShort, "winding_short"},
+                    EnumEntry{kModeBearingWear, "bearing_wear"},
+                    EnumEntry{kModePositionSensor, "position_sensor"},
+                    EnumEntry{kModeUnknown, "unknown"}};
+}
 
-[[nodiscard]] const char* IndicatorName(int i);  ///< "winding", "friction", ...
-[[nodiscard]] const char* IndicatorUnit(int i);
-[[nodiscard]] const char* ModeName(int m);       ///< "winding_short", "bearing_wear", ...
+/// EnumName of indicator i ("winding", "friction", ...).
+[[nodiscard]] inline const char* IndicatorName(int i) { return EnumName(Indicator(i)); }
+[[nodiscard]] const char* IndicatorUnit(int i);  ///< "1", or "m" for the bias
+/// EnumName of mode m ("winding_short", "bearing_wear", ...).
+[[nodiscard]] inline const char* ModeName(int m) { return EnumName(Mode(m)); }
 [[nodiscard]] bool IndicatorTwoSided(int i);
 
 /// Indicator values and their one-sigma uncertainty for a window (NaN if not identifiable).
@@ -49,7 +63,9 @@ struct HealthyStats {
 };
 
 struct DetectionOptions {
-  double false_alarm_rate = 0.1;   ///< [1/h] target, all indicators together
+  /// [1/h] target false alarms per hour of operation, all indicators together (config key
+  /// detection.false_alarm_rate).
+  double false_alarms_per_hour = 0.1;
   int persistence = 2;             ///< consecutive windows to confirm (and to clear)
   double clear_ratio = 0.7;        ///< [1] clear below clear_ratio * h
   double max_margin = 1.25;        ///< [1] h >= max_margin * max healthy |deviation|
@@ -68,7 +84,8 @@ struct Thresholds {
 };
 
 /// h_i = max(z sigma_i, max_margin max|d_i - mean_i|, min_threshold_i), with z the normal
-/// quantile of the per-window exceedance probability q = rate / (K * windows_per_hour)
+/// quantile of the per-window exceedance probability q = false_alarms_per_hour / (K * windows per
+/// hour)
 /// (halved for two-sided indicators). Persistence is not credited in q because overlapping
 /// windows are strongly correlated; it only removes isolated outliers (conservative).
 [[nodiscard]] Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,

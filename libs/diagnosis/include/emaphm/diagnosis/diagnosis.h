@@ -1,13 +1,13 @@
 #pragma once
 // The model-based diagnosis pipeline: calibration of the reduced model on healthy data, then
 // sliding-window estimation, recursive estimation, detection, isolation and severity on a run.
-// Works on emaphm::TimeSeries (file reading and channel maps are done by the caller).
+// Works on emaphm::TimeSeries (file reading and channel maps are done by the caller); JSON
+// conversion of the results is in diagnosis_json.h.
 
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "emaphm/core/enum_names.h"
 #include "emaphm/core/time_series.h"
 #include "emaphm/diagnosis/detection.h"
 #include "emaphm/diagnosis/recursive_estimator.h"
@@ -24,6 +24,13 @@ struct WindowOptions {
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
+/// Solver settings of Calibrate.
+struct CalibrationOptions {
+  int max_iterations = 100;  ///< per pass of the torque and power fit
+  double loss_scale = 3.0;   ///< [1] Huber scale, in units of the residual scale
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
 struct DiagnosisOptions {
   SignalNames signals;
   ExtractOptions extract;
@@ -33,6 +40,7 @@ struct DiagnosisOptions {
   RecursiveEstimatorOptions recursive;
   bool run_recursive = true;
   DetectionOptions detection;
+  CalibrationOptions calibration;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -54,14 +62,39 @@ struct Calibration {
   double healthy_seconds = 0.0;
 };
 
+/// How the nonlinear fit of Calibrate ended (Ceres' termination types, collapsed).
+enum class CalibrationStatus {
+  kConverged,      ///< both passes met a convergence tolerance
+  kNoConvergence,  ///< a pass stopped at max_iterations (the result is not trustworthy)
+  kFailure,        ///< a pass failed (numerical failure, unusable solution)
+};
+constexpr auto EnumNames(CalibrationStatus) {
+  return std::array{EnumEntry{CalibrationStatus::kConverged, "converged"},
+                    EnumEntry{CalibrationStatus::kNoConvergence, "no_convergence"},
+                    EnumEntry{CalibrationStatus::kFailure, "failure"}};
+}
+
+/// Outcome of Calibrate (Ceres-style summary of its two fit passes).
+struct CalibrationSummary {
+  CalibrationStatus status = CalibrationStatus::kFailure;
+  std::string message;      ///< the solver's message of the worst pass ("" when converged)
+  int iterations = 0;       ///< total over both passes
+  double initial_cost = 0.0, final_cost = 0.0;  ///< of the last pass (Ceres' 1/2 sum rho)
+  [[nodiscard]] bool converged() const { return status == CalibrationStatus::kConverged; }
+  /// One line: "converged after N iterations (cost a -> b)" or the status and message.
+  [[nodiscard]] std::string BriefReport() const;
+};
+
 /// Fits the nominal parameters (k_t, R_ref, P_0, tau_c, b, J, eta_d, eta_b, s, x_0) to healthy
 /// runs by robust least squares of the three equations (kappa = 1, g = 1, bias = 0), sets the
 /// residual scales to the healthy residual RMS, then runs the window estimator over the same
 /// runs to collect the indicator statistics and set the thresholds. `initial` supplies the
-/// geometry, ratings and starting values.
-[[nodiscard]] Calibration Calibrate(const std::vector<SampleData>& healthy_runs,
-                                    const ReducedModelParams& initial,
-                                    const DiagnosisOptions& options);
+/// geometry, ratings and starting values. Throws InputError for too few usable bins; a fit that
+/// does not converge is reported in the summary (and `*calibration` then holds its last iterate).
+[[nodiscard]] CalibrationSummary Calibrate(const std::vector<SampleData>& healthy_runs,
+                                           const ReducedModelParams& initial,
+                                           const DiagnosisOptions& options,
+                                           Calibration* calibration);
 
 /// One window's results.
 struct WindowRecord {
@@ -102,12 +135,5 @@ struct DiagnosisResult {
 
 /// Per-window output as a time series (time = window end), channel names "diag.*" / "rls.*".
 [[nodiscard]] TimeSeries ResultToTimeSeries(const DiagnosisResult& result);
-/// Machine-readable summary (counts, events, final state, thresholds).
-[[nodiscard]] nlohmann::json SummaryToJson(const DiagnosisResult& result,
-                                           const Calibration& calibration);
-
-[[nodiscard]] nlohmann::json CalibrationToJson(const Calibration& c);
-/// Throws InputError naming `source` and the key for a missing or malformed entry.
-[[nodiscard]] Calibration CalibrationFromJson(const nlohmann::json& j, const std::string& source);
 
 }  // namespace emaphm::diagnosis

@@ -8,13 +8,12 @@
 // Metrics (docs/diagnosis.md): severity RMSE per mode over windows where the truth is steady
 // (split mild / moderate-to-severe at mild_fraction of full scale), detection delay per fault
 // onset, false-alarm rate per hour of fault-free operation of that mode, missed detections, and
-// the isolation confusion matrix over steady windows with no or a single fault.
+// the isolation confusion matrix over steady windows with no or a single fault. JSON report:
+// diagnosis_json.h.
 
 #include <array>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "emaphm/core/time_series.h"
 #include "emaphm/diagnosis/diagnosis.h"
@@ -56,9 +55,5 @@ struct EvaluationTotals {
 [[nodiscard]] EvaluationTotals EvaluateRun(const DiagnosisResult& result, const TimeSeries& truth,
                                            const DiagnosisOptions& options,
                                            const EvaluationOptions& eval);
-
-/// Report: RMSE (absolute and % of full scale), delays, rates, confusion matrix, accuracy.
-[[nodiscard]] nlohmann::json EvaluationToJson(const EvaluationTotals& t,
-                                              const EvaluationOptions& eval);
 
 }  // namespace emaphm::diagnosis

@@ -10,7 +10,7 @@
 //   (the simulator's transmission law: eta_d = eta_gear * eta_screw,forward applies only in the
 //   driving power quadrant, eta_b = eta_gear * eta_screw,backward in the back-driven one; the
 //   simulator blends the two over |P| < P_s = 1 W, which a 10 ms bin does not resolve)
-//     sgn(u) = u / sqrt(1 + u^2)   (the simulator's smooth Coulomb friction)
+//     sgn(u) = u / sqrt(1 + u^2)   (SmoothSign, core/waveforms.h: the simulator's Coulomb law)
 //   electrical power balance at the DC bus [W]  (V = R(T) i + k_e w multiplied by i, summed over
 //   the phases; L di/dt averages out over a bin)
 //     V_bus * I_bus = kappa * (R(T) * sum_k i_k^2 + k_t * i_eq * w) + P_0
@@ -24,21 +24,19 @@
 // (trapezoidal, six-step) or 1.5 (sinusoidal), so that the air-gap torque sum_k ke f_k i_k
 // equals k_t i_eq with k_t = c ke. Without a usable angle the magnitude sqrt(sum i_k^2 / 2)
 // with the sign of the drive's current demand is used instead. kappa = k_t,eff / k_t is the
-// torque-constant // ratio; a turn short in one phase with turns fraction n gives kappa = (2 + n) / 3 (both for
+// torque-constant ratio; a turn short in one phase with turns fraction n gives kappa = (2 + n) / 3 (both for
 // trapezoidal and sinusoidal back-EMF), so the single-phase severity is 1 - n = 3 (1 - kappa).
 
 #include <array>
-#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
 
+#include "emaphm/core/enum_names.h"
 #include "emaphm/core/time_series.h"
+#include "emaphm/core/waveforms.h"
 
 namespace emaphm::diagnosis {
-
-/// Smooth sign u / sqrt(1 + u^2) of the friction law.
-[[nodiscard]] inline double SmoothSign(double u) { return u / std::sqrt(1.0 + u * u); }
 
 /// Channel names the diagnosis reads (the simulator's signal-name contract by default).
 struct SignalNames {
@@ -101,17 +99,17 @@ struct SampleData {
   [[nodiscard]] std::size_t size() const { return t.size(); }
 };
 
-/// Options of ExtractSamples.
-enum class BackEmfKind { kTrapezoidal, kSinusoidal };
+/// How ExtractSamples forms i_eq: from the encoder angle and the back-EMF shape (core's
+/// BackEmfShapeValue, waveforms.h), or as sqrt(sum i_k^2 / 2) with the sign of the current demand.
 enum class CurrentMethod { kAngle, kCommandSign };
-
-/// Shape f(theta_e) of the normalised back-EMF (peak 1): trapezoidal +1 on [pi/6, 5pi/6],
-/// -1 on [7pi/6, 11pi/6], linear between; or sin(theta_e).
-[[nodiscard]] double BackEmfShape(BackEmfKind kind, double theta_e);
+constexpr auto EnumNames(CurrentMethod) {
+  return std::array{EnumEntry{CurrentMethod::kAngle, "angle"},
+                    EnumEntry{CurrentMethod::kCommandSign, "command_sign"}};
+}
 
 struct ExtractOptions {
   CurrentMethod current_method = CurrentMethod::kAngle;
-  BackEmfKind back_emf = BackEmfKind::kTrapezoidal;
+  BackEmfShape back_emf = BackEmfShape::kTrapezoidal;
   int pole_pairs = 4;          ///< p
   double angle_offset = 0.0;   ///< [rad] electrical angle phi_0 of phase a's back-EMF zero
   /// Samples with a NaN in any used channel are dropped (and counted) instead of rejected.

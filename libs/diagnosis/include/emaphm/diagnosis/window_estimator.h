@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "emaphm/core/enum_names.h"
 #include "emaphm/diagnosis/efficiency_tracker.h"
 #include "emaphm/diagnosis/reduced_model.h"
 
@@ -37,7 +38,12 @@ struct ResidualScales {
   double position = 1e-4;   ///< [m]
 };
 
+/// Robust loss rho of the window fit.
 enum class LossKind { kNone, kHuber, kCauchy };
+constexpr auto EnumNames(LossKind) {
+  return std::array{EnumEntry{LossKind::kNone, "none"}, EnumEntry{LossKind::kHuber, "huber"},
+                    EnumEntry{LossKind::kCauchy, "cauchy"}};
+}
 
 struct WindowEstimatorOptions {
   LossKind loss = LossKind::kHuber;
@@ -89,9 +95,13 @@ enum WindowFlag : uint32_t {
 /// Index of each unknown in the estimate vectors.
 enum ParamIndex : int { kKappa = 0, kCoulomb, kViscous, kResistance, kGain, kBias, kInertia,
                         kEfficiencyDrive, kNumParams };
-/// Parameter names (dotted names of the simulator where one exists).
+/// Name of each unknown in the diagnosis's own namespace, "diag.estimate.<name>" (the output
+/// channel of its window estimate): lumped quantities of the reduced model, not parameters of
+/// the simulator's table.
 [[nodiscard]] const char* ParamName(int index);
 [[nodiscard]] const char* ParamUnit(int index);
+/// What the unknown is ("torque-constant ratio kappa = k_t,eff / k_t", ...).
+[[nodiscard]] const char* ParamDescription(int index);
 
 struct WindowEstimate {
   double t_start = 0.0, t_end = 0.0;  ///< [s]
@@ -111,8 +121,11 @@ struct WindowEstimate {
   [[nodiscard]] ModelState State() const;
 };
 
-/// Estimates one window of bins. Fully deterministic; allocates only the Ceres problem.
-/// `efficiency` (optional): the tracked driving efficiency, used as the prior of eta_d.
+/// Estimates one window of bins: checks the excitation (which parameter groups are
+/// identifiable), solves the robust MAP problem over the free parameters, then forms the
+/// covariance. Deterministic (single-threaded solver). Allocates per call (the Ceres problem,
+/// residual lists, covariance matrices). `efficiency` (optional): the tracked driving
+/// efficiency, used as the prior of eta_d.
 [[nodiscard]] WindowEstimate EstimateWindow(const ReducedModelParams& model,
                                             const ResidualScales& scales,
                                             const WindowEstimatorOptions& options,

@@ -1,0 +1,1 @@
+emaphm_add_library(NAME validation DEPS emaphm::monitor emaphm::core)

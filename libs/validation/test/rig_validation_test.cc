@@ -1,0 +1,124 @@
+// The rig validation's options, monitors and labels: option checks tolerate a null error
+// pointer, monitor descriptions count the configured features, Cranfield labels parse and sort
+// by fault type and stage, and the protocol on synthetic cycles detects a shifted feature.
+#include "emaphm/validation/rig_validation.h"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "emaphm/core/error.h"
+#include "emaphm/core/random.h"
+#include "emaphm/validation/cranfield_labels.h"
+#include "emaphm/validation/rig_report.h"
+#include "emaphm/validation/validation_json.h"
+
+namespace emaphm::validation {
+namespace {
+
+TEST(ValidationOptions, IsValidAcceptsANullErrorPointer) {
+  ValidationOptions o;
+  EXPECT_TRUE(o.IsValid(nullptr));
+  o.false_alarm_fraction = 0.7;
+  EXPECT_FALSE(o.IsValid(nullptr));
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("false_alarm_fraction"), std::string::npos);
+  o = ValidationOptions{};
+  o.mahalanobis_shrinkage = 0.0;
+  EXPECT_FALSE(o.IsValid(nullptr));
+  o = ValidationOptions{};
+  o.features.smoothing_window = 4;
+  EXPECT_FALSE(o.IsValid(nullptr));
+  o = ValidationOptions{};
+  o.pca.explained_variance = 1.5;
+  EXPECT_FALSE(o.IsValid(nullptr));
+  o = ValidationOptions{};
+  o.classifier.shrinkage = 2.0;
+  EXPECT_FALSE(o.IsValid(nullptr));
+  SegmentationOptions s;
+  s.speed_fraction = 1.5;
+  EXPECT_FALSE(s.IsValid(nullptr));
+}
+
+// Feature counts (features.h): baseline 2 movements x 2 signals x 5 = 20; profile
+// 2 x 2 x (bins + 1) + 4 dwell = 40 with 8 bins, 24 with 4; model 20. So all = 80 or 64.
+TEST(RigMonitors, DescriptionsCountTheConfiguredFeatures) {
+  ValidationOptions o;
+  std::vector<MonitorInfo> m = RigMonitors(o);
+  ASSERT_EQ(m.size(), 6u);
+  EXPECT_EQ(m[0].name, "baseline_T2");
+  EXPECT_EQ(m[0].description, "published baseline: PCA on 20 features, Hotelling T^2");
+  EXPECT_EQ(m[4].name, "conditioned_pca");
+  EXPECT_EQ(m[4].description, "load-conditioned PCA on all 80 features, T^2 or Q");
+  o.features.profile_bins = 4;
+  ASSERT_EQ(CycleFeatureNames(o.features).size(), 64u);
+  m = RigMonitors(o);
+  EXPECT_EQ(m[1].description, "published baseline: PCA on 20 features, Q (SPE)");
+  EXPECT_EQ(m[4].description, "load-conditioned PCA on all 64 features, T^2 or Q");
+}
+
+TEST(CranfieldLabels, ParseAndOrder) {
+  RigFault f{};
+  int stage = -1;
+  EXPECT_TRUE(ParseRigCondition("normal", &f, &stage));
+  EXPECT_EQ(f, RigFault::kNone);
+  EXPECT_EQ(stage, 0);
+  EXPECT_TRUE(ParseRigCondition("lackLubrication2", &f, &stage));
+  EXPECT_EQ(f, RigFault::kLubrication);
+  EXPECT_EQ(stage, 2);
+  EXPECT_TRUE(ParseRigCondition("spalling12", &f, &stage));
+  EXPECT_EQ(f, RigFault::kSpalling);
+  EXPECT_EQ(stage, 12);
+  for (const char* bad : {"spalling", "spalling0", "spalling123", "backlash1x", "Normal"}) {
+    EXPECT_FALSE(ParseRigCondition(bad, &f, &stage)) << bad;
+  }
+  std::vector<std::string> labels = {"spalling2", "backlash1", "spalling10", "lackLubrication1"};
+  std::sort(labels.begin(), labels.end(), RigConditionLess);
+  EXPECT_EQ(labels, (std::vector<std::string>{"lackLubrication1", "backlash1", "spalling2",
+                                              "spalling10"}));
+  EXPECT_STREQ(EnumName(RigFault::kBacklash), "backlash");
+  EXPECT_EQ(RigConditionChoices(), "normal, lackLubrication<N>, backlash<N> or spalling<N>");
+}
+
+// Synthetic records: 3 runs x 20 healthy cycles with standard-normal features, and 3 runs x 10
+// cycles of "spalling4" whose first baseline feature is shifted by 6 sigma. At a 10 % target the
+// baseline T^2 monitor must flag most fault cycles and few healthy ones (leave-one-run-out).
+TEST(RunRigValidation, DetectsAShiftedFeatureOnSyntheticRecords) {
+  const std::size_t d = CycleFeatureNames().size();
+  RandomStream rs(3, "records");
+  std::vector<CycleRecord> records;
+  for (int run = 1; run <= 3; ++run) {
+    for (int k = 0; k < 30; ++k) {
+      CycleRecord r;
+      r.condition = k < 20 ? "normal" : "spalling4";
+      r.fault = k < 20 ? RigFault::kNone : RigFault::kSpalling;
+      r.stage = k < 20 ? 0 : 4;
+      r.run = run;
+      r.cycle = k;
+      r.load = 9.80665 * (k % 2 == 0 ? 20.0 : -20.0);
+      for (std::size_t j = 0; j < d; ++j) r.features.push_back(rs.Normal());
+      if (k >= 20) r.features[0] += 6.0;
+      records.push_back(r);
+    }
+  }
+  const ValidationReport rep = RunRigValidation(records, {});
+  EXPECT_EQ(rep.mode, "leave-one-run-out");
+  EXPECT_EQ(rep.folds, 3);
+  const MonitorResult& t2 = rep.monitors[0];
+  EXPECT_EQ(t2.healthy_cycles, 60);
+  EXPECT_LE(t2.false_alarm_fraction(), 0.25);
+  EXPECT_GE(t2.detection_rate("spalling4"), 0.8);
+  const nlohmann::json j = ValidationReportToJson(rep);
+  EXPECT_EQ(j["detectors"]["baseline_T2"]["healthy_cycles"], 60);
+  EXPECT_EQ(j["detectors"]["baseline_T2"]["isolation_confusion"]["classes"][2], "spalling");
+  EXPECT_NE(FormatValidationReport(rep).find("detected spalling4"), std::string::npos);
+  const std::string csv = FormatFeatureTable(records, {}, FeatureOptions{});
+  EXPECT_EQ(csv.substr(0, csv.find(',', 4)), "set,source");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 90);
+}
+
+}  // namespace
+}  // namespace emaphm::validation

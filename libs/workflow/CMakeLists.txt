@@ -1,0 +1,1 @@
+emaphm_add_library(NAME workflow DEPS emaphm::ema emaphm::diagnosis emaphm::core)

@@ -1,0 +1,162 @@
+#include "emaphm/workflow/campaign.h"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "emaphm/core/error.h"
+#include "emaphm/core/random.h"
+#include "emaphm/ema/parameters.h"
+#include "emaphm/ema/run.h"
+#include "emaphm/ema/scenario.h"
+
+namespace emaphm::workflow {
+
+namespace dx = emaphm::diagnosis;
+
+namespace {
+
+bool SigmaInRange(double s) { return s >= 0.0 && s < 0.5; }
+
+// Diagnoses one run and evaluates it against its truth channels.
+dx::EvaluationTotals DiagnoseAndEvaluate(const TimeSeries& series, const dx::SampleData& samples,
+                                         const DiagnosisSetup& setup, int* detections) {
+  const dx::DiagnosisResult res = dx::Diagnose(samples, setup.calibration, setup.options);
+  if (detections != nullptr) *detections = static_cast<int>(res.events.size());
+  return dx::EvaluateRun(res, series, setup.options, setup.evaluation);
+}
+
+}  // namespace
+
+std::vector<Dispersion> ParseDispersions(const std::vector<std::string>& specs) {
+  std::vector<Dispersion> out;
+  for (const auto& s : specs) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError(fmt::format("--disperse '{}': expected KEY=RELATIVE_SIGMA", s));
+    }
+    Dispersion d;
+    d.key = s.substr(0, eq);
+    try {
+      std::size_t used = 0;
+      d.relative_sigma = std::stod(s.substr(eq + 1), &used);
+      if (used != s.size() - eq - 1) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw InputError(fmt::format("--disperse '{}': '{}' is not a number", s, s.substr(eq + 1)));
+    }
+    if (!SigmaInRange(d.relative_sigma)) {
+      throw InputError(fmt::format("--disperse '{}': relative sigma must be in [0, 0.5)", s));
+    }
+    if (ema::BedParameterTable().Find(d.key) < 0) {
+      throw InputError(fmt::format("--disperse '{}': unknown parameter '{}' (see `emaphm targets`)",
+                                   s, d.key));
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+bool CampaignOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (scenario.empty()) return fail("campaign: no scenario file");
+  if (runs < 1) return fail("campaign: runs must be >= 1");
+  for (const Dispersion& d : dispersions) {
+    if (!SigmaInRange(d.relative_sigma)) {
+      return fail("campaign: relative sigma of '" + d.key + "' must be in [0, 0.5)");
+    }
+    if (ema::BedParameterTable().Find(d.key) < 0) {
+      return fail("campaign: unknown parameter '" + d.key + "'");
+    }
+  }
+  return true;
+}
+
+bool EvaluationPlan::IsValid(std::string* error) const {
+  if (!campaign && recorded.empty()) {
+    if (error != nullptr) *error = "an evaluation needs recorded runs or a campaign";
+    return false;
+  }
+  return !campaign || campaign->IsValid(error);
+}
+
+std::vector<Unit> DrawUnits(const CampaignOptions& o) {
+  const ema::Scenario nominal = ema::LoadScenarioFile(o.scenario, o.overrides);
+  const auto& table = ema::BedParameterTable();
+  std::vector<Unit> units;
+  units.reserve(static_cast<std::size_t>(std::max(o.runs, 0)));
+  for (int r = 0; r < o.runs; ++r) {
+    Unit u;
+    u.index = r;
+    u.seed = o.first_seed + static_cast<uint64_t>(r);
+    for (const Dispersion& d : o.dispersions) {
+      RandomStream rs(u.seed, "dispersion." + d.key);
+      const double v =
+          table.Get(nominal.params, table.Find(d.key)) * (1.0 + d.relative_sigma * rs.Normal());
+      u.parameters.emplace_back(d.key, v);
+    }
+    units.push_back(std::move(u));
+  }
+  return units;
+}
+
+UnitSimulator ScenarioFileSimulator(const CampaignOptions& options) {
+  return [scenario = options.scenario, overrides = options.overrides](const Unit& u) {
+    std::vector<std::string> sets = overrides;
+    sets.push_back(fmt::format("seed={}", u.seed));
+    for (const auto& [key, value] : u.parameters) sets.push_back(fmt::format("{}={:.17g}", key, value));
+    const ema::RunResult run = ema::RunScenario(ema::LoadScenarioFile(scenario, sets));
+    if (!run.summary.sim.ok()) {
+      throw std::runtime_error(fmt::format("{} seed {}: simulation failed: {}", scenario, u.seed,
+                                           run.summary.sim.message));
+    }
+    return run.series;
+  };
+}
+
+EvaluationSummary RunCampaign(const CampaignOptions& options, const DiagnosisSetup& setup,
+                              const ProgressCallback& progress, UnitSimulator simulate) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError(why);
+  if (!simulate) simulate = ScenarioFileSimulator(options);
+  EvaluationSummary out;
+  const std::vector<Unit> units = DrawUnits(options);
+  for (const Unit& u : units) {
+    const TimeSeries series = simulate(u);
+    dx::ExtractOptions eo = setup.options.extract;
+    eo.source_name = fmt::format("{} (seed {})", options.scenario, u.seed);
+    const dx::SampleData samples = dx::ExtractSamples(series, setup.options.signals, eo);
+    UnitResult r;
+    r.unit = u;
+    r.totals = DiagnoseAndEvaluate(series, samples, setup, &r.detections);
+    out.totals.Merge(r.totals);
+    out.units.push_back(std::move(r));
+    if (progress) progress({"simulated", u.index + 1, options.runs});
+  }
+  return out;
+}
+
+EvaluationSummary Evaluate(const EvaluationPlan& plan, const DiagnosisSetup& setup,
+                           const RecordedRunLoader& load, const ProgressCallback& progress,
+                           UnitSimulator simulate) {
+  std::string why;
+  if (!plan.IsValid(&why)) throw InputError(why);
+  EvaluationSummary out;
+  if (plan.campaign) out = RunCampaign(*plan.campaign, setup, progress, std::move(simulate));
+  const int total = static_cast<int>(plan.recorded.size());
+  for (int i = 0; i < total; ++i) {
+    const std::string& name = plan.recorded[static_cast<std::size_t>(i)];
+    const RecordedRun run = load(name);
+    RecordedResult r;
+    r.name = name;
+    r.totals = DiagnoseAndEvaluate(run.series, run.samples, setup, nullptr);
+    out.totals.Merge(r.totals);
+    out.recorded.push_back(std::move(r));
+    if (progress) progress({"recorded", i + 1, total});
+  }
+  return out;
+}
+
+}  // namespace emaphm::workflow

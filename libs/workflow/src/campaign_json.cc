@@ -1,0 +1,27 @@
+#include "emaphm/workflow/campaign_json.h"
+
+#include "emaphm/diagnosis/diagnosis_json.h"
+
+namespace emaphm::workflow {
+
+nlohmann::json EvaluationSummaryToJson(const EvaluationSummary& s,
+                                       const diagnosis::EvaluationOptions& eval) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const UnitResult& u : s.units) {
+    nlohmann::json applied = nlohmann::json::object();
+    for (const auto& [key, value] : u.unit.parameters) applied[key] = value;
+    runs.push_back({{"seed", u.unit.seed}, {"dispersion", applied}, {"detections", u.detections}});
+  }
+  for (const RecordedResult& r : s.recorded) {
+    const nlohmann::json pr = diagnosis::EvaluationToJson(r.totals, eval);
+    runs.push_back({{"file", r.name},
+                    {"severity", pr["severity"]},
+                    {"detection_delay", pr["detection_delay"]},
+                    {"false_alarms", pr["false_alarms"]}});
+  }
+  nlohmann::json j = diagnosis::EvaluationToJson(s.totals, eval);
+  j["runs_detail"] = runs;
+  return j;
+}
+
+}  // namespace emaphm::workflow
