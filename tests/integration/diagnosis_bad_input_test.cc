@@ -163,5 +163,28 @@ TEST_F(DiagnoseBadInput, MissingCalibrationIsAUsageError) {
   EXPECT_THAT(r.err, HasSubstr("no calibration file"));
 }
 
+// A calibration whose fit stops at the iteration limit is a runtime failure (exit code 1) with
+// the solver's status on stderr, and writes no calibration file; the same data with the default
+// limit calibrate.
+TEST_F(DiagnoseBadInput, CalibrationThatDoesNotConvergeWritesNothing) {
+  SyntheticPlantOptions o;
+  o.duration = 6.0;
+  const std::string in = dir_ + "/healthy.csv", out = dir_ + "/cal.json";
+  io::WriteTimeSeriesCsv(in, GenerateSyntheticRun(o));
+  const std::string cfg = dir_ + "/one-iteration.yaml";
+  std::ofstream(cfg) << "calibration_solver: {max_iterations: 1}\n";
+  CliResult r = Cli({"diagnose", "calibrate", cfg, in, "-o", out});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr("calibration did not converge (no_convergence after"));
+  EXPECT_FALSE(fs::exists(out));
+  const std::string ok = dir_ + "/default.yaml";
+  std::ofstream(ok) << "calibration_solver: {max_iterations: 100}\n";
+  ::testing::internal::CaptureStdout();
+  r = Cli({"diagnose", "calibrate", ok, in, "-o", out});
+  ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+}
+
 }  // namespace
 }  // namespace emaphm::diagnosis

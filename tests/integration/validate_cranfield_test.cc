@@ -77,13 +77,18 @@ TEST_F(ValidateCranfield, LeaveOneRunOutOnSubsetWritesSchemaAndIsDeterministic) 
   EXPECT_EQ(j["protocol"]["mode"], "leave-one-run-out");
   EXPECT_EQ(j["protocol"]["folds"], 3);
   EXPECT_EQ(j["protocol"]["test_cycles"], 4 * 45);
-  for (const char* name : {"baseline_T2", "baseline_Q", "rig_model", "conditioned_pca", "fused"}) {
+  ASSERT_EQ(j["detectors"].size(), 6u);
+  for (const char* name :
+       {"baseline_T2", "baseline_Q", "baseline_T2_Q", "rig_model", "conditioned_pca", "fused"}) {
     const auto& d = j["detectors"][name];
     ASSERT_TRUE(d.is_object()) << name;
     EXPECT_EQ(d["healthy_cycles"], 45) << name;
-    const double far = d["false_alarm_rate"];
-    EXPECT_GE(far, 0.0);
-    EXPECT_LE(far, 0.5) << name;
+    // Thresholds target 10 % of healthy cycles: the false alarms among 45 held-out healthy
+    // cycles are at most 11, binomial(45, 0.1)'s 99.9 % quantile (P(X >= 12) = 0.12 %); measured
+    // 0-5. The reported fraction is the count over the healthy cycles.
+    const int false_alarms = d["false_alarms"];
+    EXPECT_LE(false_alarms, 11) << name;
+    EXPECT_DOUBLE_EQ(d["false_alarm_rate"].get<double>(), false_alarms / 45.0) << name;
     const auto& counts = d["detection_counts"]["spalling8"];
     EXPECT_EQ(counts["cycles"], 45);
     // Confusion matrix rows sum to the detected cycles of each fault type.

@@ -58,7 +58,9 @@ TEST(Calibrate, RecoversTheUnitsParametersAndConverges) {
   EXPECT_NEAR(m.efficiency_drive, truth.model.efficiency_drive, 0.005);
   EXPECT_NEAR(m.efficiency_back, truth.model.efficiency_back, 0.005);
   EXPECT_NEAR(m.coulomb, truth.model.coulomb, 0.005);
-  EXPECT_NEAR(m.resistance_ref, truth.model.resistance_ref, 0.02 * truth.model.resistance_ref);
+  // R_ref trades with the fitted standby power P_0 in the power balance: a few %.
+  EXPECT_NEAR(m.resistance_ref, truth.model.resistance_ref, 0.04 * truth.model.resistance_ref);
+  EXPECT_NEAR(m.bus_power_offset, truth.model.bus_power_offset, 1.0);
   // Kinematics by linear least squares: s = lead / (2 pi N), x_0 = 0 (noise 20 um, 1600 bins).
   EXPECT_NEAR(m.Scale(), 0.005 / (2.0 * M_PI * 3.0), 1e-3 * m.Scale());
   EXPECT_GT(cal.fit.r2_torque, 0.99);

@@ -1,11 +1,12 @@
 // Evaluation metrics on a hand-built run: truth channels and per-window results whose delays,
 // errors, false alarms and confusion counts are worked out by hand.
 #include "emaphm/diagnosis/evaluation.h"
-#include "emaphm/diagnosis/diagnosis_json.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
+
+#include "emaphm/diagnosis/diagnosis_json.h"
 
 namespace emaphm::diagnosis {
 namespace {

@@ -86,8 +86,10 @@ TEST(Threshold, LeaveOneGroupOutHoldsFarOnNewGroups) {
   auto det = proto.Clone();
   det->Fit(x, load);
   const Eigen::MatrixXd in_sample = det->Evaluate(x, load);
-  const double t_loro = ThresholdForFalseAlarmFraction({held.col(0).begin(), held.col(0).end()}, 0.1);
-  const double t_in = ThresholdForFalseAlarmFraction({in_sample.col(0).begin(), in_sample.col(0).end()}, 0.1);
+  const double t_loro =
+      ThresholdForFalseAlarmFraction({held.col(0).begin(), held.col(0).end()}, 0.1);
+  const double t_in =
+      ThresholdForFalseAlarmFraction({in_sample.col(0).begin(), in_sample.col(0).end()}, 0.1);
   EXPECT_GT(t_loro, t_in);
   // 400 new groups.
   int alarms_loro = 0, alarms_in = 0, n = 0;
@@ -108,6 +110,20 @@ TEST(Threshold, LeaveOneGroupOutHoldsFarOnNewGroups) {
   const double far_loro = double(alarms_loro) / n, far_in = double(alarms_in) / n;
   EXPECT_NEAR(far_loro, 0.10, 0.04);
   EXPECT_GT(far_in, far_loro);
+}
+
+// f = max_j s_j / tau_j by hand: s = (2, 3), tau = (4, 2) -> max(0.5, 1.5) = 1.5; the fused
+// statistic exceeds 1 exactly when some component exceeds its own threshold.
+TEST(FusedStatistic, MaxOfNormalizedStatistics) {
+  const std::vector<double> tau = {4.0, 2.0};
+  EXPECT_DOUBLE_EQ(FusedStatistic(std::vector<double>{2.0, 3.0}, tau), 1.5);
+  EXPECT_DOUBLE_EQ(FusedStatistic(std::vector<double>{2.0, 1.0}, tau), 0.5);
+  EXPECT_DOUBLE_EQ(FusedStatistic(std::vector<double>{6.0}, std::vector<double>{4.0}), 1.5);
+  RandomStream rng(5, "fused");
+  for (int i = 0; i < 1000; ++i) {
+    const std::vector<double> s = {5.0 * rng.Uniform(), 3.0 * rng.Uniform()};
+    EXPECT_EQ(FusedStatistic(s, tau) > 1.0, s[0] > tau[0] || s[1] > tau[1]);
+  }
 }
 
 }  // namespace

@@ -83,41 +83,52 @@ TEST(CranfieldLabels, ParseAndOrder) {
   EXPECT_EQ(RigConditionChoices(), "normal, lackLubrication<N>, backlash<N> or spalling<N>");
 }
 
-// Synthetic records: 3 runs x 20 healthy cycles with standard-normal features, and 3 runs x 10
-// cycles of "spalling4" whose first baseline feature is shifted by 6 sigma. At a 10 % target the
-// baseline T^2 monitor must flag most fault cycles and few healthy ones (leave-one-run-out).
+// Synthetic records: 4 runs x 50 healthy cycles with independent standard-normal features, and
+// 4 runs x 10 cycles of "spalling4" whose first baseline feature is shifted by 6 sigma. At a
+// 10 % target the baseline monitors (PCA on the 20 baseline features) must flag nearly all fault
+// cycles, the rig-model monitor (which does not see that feature) few. The fused T^2-or-Q
+// monitor's held-out false-alarm fraction on 200 healthy cycles has a binomial sd of 2.1 % around
+// the target, plus the KDE quantile's error on 150 statistics per fold. (T^2 and Q alone are
+// biased in opposite directions here: with 150 cycles of 20 independent features the sample
+// eigenvalues spread, so the retained components over- and the residual ones under-state the
+// variance on new cycles.)
 TEST(RunRigValidation, DetectsAShiftedFeatureOnSyntheticRecords) {
   const std::size_t d = CycleFeatureNames().size();
   RandomStream rs(3, "records");
   std::vector<CycleRecord> records;
-  for (int run = 1; run <= 3; ++run) {
-    for (int k = 0; k < 30; ++k) {
+  for (int run = 1; run <= 4; ++run) {
+    for (int k = 0; k < 60; ++k) {
       CycleRecord r;
-      r.condition = k < 20 ? "normal" : "spalling4";
-      r.fault = k < 20 ? RigFault::kNone : RigFault::kSpalling;
-      r.stage = k < 20 ? 0 : 4;
+      const bool healthy = k < 50;
+      r.condition = healthy ? "normal" : "spalling4";
+      r.fault = healthy ? RigFault::kNone : RigFault::kSpalling;
+      r.stage = healthy ? 0 : 4;
       r.run = run;
       r.cycle = k;
       r.load = 9.80665 * (k % 2 == 0 ? 20.0 : -20.0);
       for (std::size_t j = 0; j < d; ++j) r.features.push_back(rs.Normal());
-      if (k >= 20) r.features[0] += 6.0;
+      if (!healthy) r.features[0] += 6.0;
       records.push_back(r);
     }
   }
   const ValidationReport rep = RunRigValidation(records, {});
   EXPECT_EQ(rep.mode, "leave-one-run-out");
-  EXPECT_EQ(rep.folds, 3);
+  EXPECT_EQ(rep.folds, 4);
   const MonitorResult& t2 = rep.monitors[0];
-  EXPECT_EQ(t2.healthy_cycles, 60);
-  EXPECT_LE(t2.false_alarm_fraction(), 0.25);
-  EXPECT_GE(t2.detection_rate("spalling4"), 0.8);
+  const MonitorResult& t2q = rep.monitors[2];
+  ASSERT_EQ(t2q.name, "baseline_T2_Q");
+  EXPECT_EQ(t2.healthy_cycles, 200);
+  EXPECT_NEAR(t2q.false_alarm_fraction(), 0.10, 0.05);
+  EXPECT_GE(t2q.detection_rate("spalling4"), 0.95);
+  EXPECT_GE(t2.detection_rate("spalling4"), 0.9);
+  EXPECT_LE(rep.monitors[3].detection_rate("spalling4"), 0.3);
   const nlohmann::json j = ValidationReportToJson(rep);
-  EXPECT_EQ(j["detectors"]["baseline_T2"]["healthy_cycles"], 60);
+  EXPECT_EQ(j["detectors"]["baseline_T2"]["healthy_cycles"], 200);
   EXPECT_EQ(j["detectors"]["baseline_T2"]["isolation_confusion"]["classes"][2], "spalling");
   EXPECT_NE(FormatValidationReport(rep).find("detected spalling4"), std::string::npos);
   const std::string csv = FormatFeatureTable(records, {}, FeatureOptions{});
   EXPECT_EQ(csv.substr(0, csv.find(',', 4)), "set,source");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 90);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 240);
 }
 
 }  // namespace

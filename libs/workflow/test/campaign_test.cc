@@ -36,7 +36,7 @@ CampaignOptions Options(int runs) {
 }
 
 // A setup whose thresholds nothing healthy exceeds, for the synthetic plant's parameters.
-DiagnosisSetup Setup() {
+DiagnosisSetup QuietSetup() {
   DiagnosisSetup s;
   s.calibration.model = dx::SyntheticPlantOptions{}.model;
   s.calibration.scales = {0.01, 3.0, 1e-5};
@@ -85,7 +85,7 @@ TEST(Campaign, UsesTheGivenStepAndMergesRunsInOrder) {
   };
   int calls = 0;
   const EvaluationSummary s =
-      RunCampaign(o, Setup(), [&](const Progress& p) {
+      RunCampaign(o, QuietSetup(), [&](const Progress& p) {
         ++calls;
         EXPECT_EQ(p.stage, "simulated");
         EXPECT_EQ(p.done, calls);
@@ -128,7 +128,7 @@ TEST(Campaign, RecordedRunsFollowTheSimulatedOnes) {
     r.samples = dx::ExtractSamples(r.series, dx::SignalNames{}, {});
     return r;
   };
-  const EvaluationSummary s = Evaluate(plan, Setup(), load, {}, SyntheticUnit);
+  const EvaluationSummary s = Evaluate(plan, QuietSetup(), load, {}, SyntheticUnit);
   EXPECT_EQ(loaded, (std::vector<std::string>{"a", "b"}));
   ASSERT_EQ(s.recorded.size(), 2u);
   EXPECT_EQ(s.recorded[0].name, "a");
@@ -143,7 +143,7 @@ TEST(Campaign, RecordedRunsFollowTheSimulatedOnes) {
   std::string why;
   EXPECT_FALSE(empty.IsValid(&why));
   EXPECT_FALSE(empty.IsValid(nullptr));
-  EXPECT_THROW((void)Evaluate(empty, Setup(), load), InputError);
+  EXPECT_THROW((void)Evaluate(empty, QuietSetup(), load), InputError);
 }
 
 TEST(Campaign, ScenarioStepSimulatesTheUnit) {
