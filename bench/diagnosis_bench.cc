@@ -99,8 +99,8 @@ void BM_DiagnoseRun60s(benchmark::State& state) {
     benchmark::DoNotOptimize(r.windows.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(d.size()));
-  state.counters["real_time_factor"] =
-      benchmark::Counter(60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] = benchmark::Counter(
+      60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DiagnoseRun60s)->Unit(benchmark::kMillisecond);
 

@@ -1,12 +1,12 @@
 // emaphm diagnose calibrate|run|evaluate: model-based diagnosis (libs/diagnosis) on time-series
 // files; evaluation campaigns in libs/workflow. This file only parses options, reads and writes
 // files, and prints.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "cli_util.h"
 #include "commands.h"
@@ -101,7 +101,8 @@ int RunCalibrate(const DiagnoseArgs& a) {
   std::vector<dx::SampleData> runs;
   for (const auto& p : a.data) runs.push_back(LoadRun(l, p, nullptr));
   dx::Calibration cal;
-  const dx::CalibrationSummary summary = dx::Calibrate(runs, l.config.model, l.config.options, &cal);
+  const dx::CalibrationSummary summary =
+      dx::Calibrate(runs, l.config.model, l.config.options, &cal);
   if (!summary.converged()) {
     std::fprintf(stderr, "emaphm: error: calibration did not converge (%s); nothing written\n",
                  summary.BriefReport().c_str());
@@ -172,7 +173,8 @@ int RunEvaluate(const DiagnoseArgs& a) {
   setup.options = l.config.options;
   setup.evaluation = l.config.evaluation;
   std::string err;
-  if (!setup.evaluation.IsValid(&err)) throw InputError(SourceMark{a.config, 0, 0}, "evaluation", err);
+  if (!setup.evaluation.IsValid(&err))
+    throw InputError(SourceMark{a.config, 0, 0}, "evaluation", err);
   workflow::EvaluationPlan plan;
   if (!a.scenario.empty()) {
     workflow::CampaignOptions co;
@@ -217,15 +219,24 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
 
   auto* cal = diag->add_subcommand(
       "calibrate", "fit the reduced model's nominal parameters and thresholds to healthy runs");
-  cal->add_option("config", args->config, "diagnosis config (YAML)")->required()->check(CLI::ExistingFile);
-  cal->add_option("data", args->data, "healthy runs (HDF5 or CSV)")->required()->check(CLI::ExistingFile);
+  cal->add_option("config", args->config, "diagnosis config (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cal->add_option("data", args->data, "healthy runs (HDF5 or CSV)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cal->add_option("-o,--output", args->output, "calibration file to write (JSON)")->required();
   cal->callback([args, &exit_code] { exit_code = RunCalibrate(*args); });
 
-  auto* run = diag->add_subcommand("run", "diagnose one run: per-window estimates, detections, "
-                                          "isolated mode and severity");
-  run->add_option("config", args->config, "diagnosis config (YAML)")->required()->check(CLI::ExistingFile);
-  run->add_option("data", args->data, "run to diagnose (HDF5 or CSV)")->required()->check(CLI::ExistingFile);
+  auto* run = diag->add_subcommand("run",
+                                   "diagnose one run: per-window estimates, detections, "
+                                   "isolated mode and severity");
+  run->add_option("config", args->config, "diagnosis config (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("data", args->data, "run to diagnose (HDF5 or CSV)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("-o,--output", args->output, "per-window results (.h5 or .csv)")->required();
   run->add_option("--format", args->format, "output format: h5 or csv (default: from -o)");
   run->add_option("--summary-json", args->summary_json, "write the summary as JSON");
@@ -233,14 +244,18 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
   run->callback([args, &exit_code] { exit_code = RunRun(*args); });
 
   auto* ev = diag->add_subcommand(
-      "evaluate", "run the diagnosis over runs with fault-truth channels and report severity "
-                  "RMSE, detection delay, false-alarm and missed-detection rates, confusion matrix");
-  ev->add_option("config", args->config, "diagnosis config (YAML)")->required()->check(CLI::ExistingFile);
+      "evaluate",
+      "run the diagnosis over runs with fault-truth channels and report severity "
+      "RMSE, detection delay, false-alarm and missed-detection rates, confusion matrix");
+  ev->add_option("config", args->config, "diagnosis config (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   ev->add_option("data", args->data, "runs with truth (HDF5 or CSV)")->check(CLI::ExistingFile);
   ev->add_option("--scenario", args->scenario,
                  "also simulate this scenario in memory for --runs seeds and evaluate each run")
       ->check(CLI::ExistingFile);
-  ev->add_option("--runs", args->runs, "number of seeded runs of --scenario")->check(CLI::Range(1, 1000000));
+  ev->add_option("--runs", args->runs, "number of seeded runs of --scenario")
+      ->check(CLI::Range(1, 1000000));
   ev->add_option("--first-seed", args->first_seed, "seed of the first run of --scenario");
   ev->add_option("--set", args->sets, "scenario override key=value (repeatable)");
   ev->add_option("--disperse", args->disperse,

@@ -1,11 +1,11 @@
 // emaphm validate cranfield: train rig detectors on healthy recorded cycles, set thresholds on
 // held-out runs, and report false alarms, detection and isolation side by side
 // (docs/validation-cranfield.md).
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "commands.h"
 #include "emaphm/core/atomic_file.h"
@@ -38,8 +38,9 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
                                  args.false_alarm_rate));
   }
   if (!(args.explained_variance > 0.0 && args.explained_variance <= 1.0)) {
-    throw InputError(fmt::format("option --explained-variance: expected a fraction in (0, 1], got {}",
-                                 args.explained_variance));
+    throw InputError(
+        fmt::format("option --explained-variance: expected a fraction in (0, 1], got {}",
+                    args.explained_variance));
   }
   validation::ValidationOptions options;
   options.false_alarm_fraction = args.false_alarm_rate;
@@ -53,8 +54,8 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
     map = io::ChannelMap::FromYaml(root.Has("channel_map") ? root.Child("channel_map") : root);
     map_ptr = &map;
   }
-  LoadedRigCycles train = LoadRigCycleDirectory(args.train_dir, map_ptr, args.skip_bad_cycles,
-                                                options.features);
+  LoadedRigCycles train =
+      LoadRigCycleDirectory(args.train_dir, map_ptr, args.skip_bad_cycles, options.features);
   LoadedRigCycles test;
   if (!args.test_dir.empty()) {
     test = LoadRigCycleDirectory(args.test_dir, map_ptr, args.skip_bad_cycles, options.features);
@@ -64,8 +65,8 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
                  train.skipped + test.skipped, (train.skip_log + test.skip_log).c_str());
   }
   if (!args.features_csv.empty()) {
-    WriteFileAtomically(args.features_csv,
-                        validation::FormatFeatureTable(train.records, test.records, options.features));
+    WriteFileAtomically(args.features_csv, validation::FormatFeatureTable(
+                                               train.records, test.records, options.features));
   }
   const validation::ValidationReport report =
       validation::RunRigValidation(train.records, test.records, options);

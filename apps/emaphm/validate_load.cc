@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include "emaphm/core/error.h"
-#include "emaphm/validation/cycle.h"
 #include "emaphm/io/cranfield_import.h"
+#include "emaphm/validation/cycle.h"
 
 namespace emaphm::cli {
 

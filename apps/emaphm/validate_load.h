@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "emaphm/validation/rig_validation.h"
 #include "emaphm/io/channel_map.h"
+#include "emaphm/validation/rig_validation.h"
 
 namespace emaphm::cli {
 

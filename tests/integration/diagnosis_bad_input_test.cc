@@ -1,16 +1,16 @@
 // Bad input to `emaphm diagnose`: a clear message naming the file and channel (or row), exit
 // code 2, and no output file. NaN rows may instead be skipped with a warning when the config
 // says input.skip_nan: true.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "commands.h"
 #include "emaphm/core/error.h"
@@ -25,7 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kConfig = std::string(EMAPHM_SOURCE_DIR) + "/examples/diagnosis/landing-gear.yaml";
+const std::string kConfig =
+    std::string(EMAPHM_SOURCE_DIR) + "/examples/diagnosis/landing-gear.yaml";
 
 struct CliResult {
   int code;

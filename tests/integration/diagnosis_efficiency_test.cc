@@ -2,8 +2,11 @@
 // alarms of the 10-hour campaign, docs/diagnosis.md section 9) on the full simulator: the
 // quadrant tracker (efficiency_tracker.h) measures its efficiency, no winding-short alarm is
 // raised, kappa stays where a nominal unit's is, a moderate winding short on the same unit is
-// still detected and sized within 5 % of full scale; and the window sigma of kappa is honest (normalised
-// error of roughly unit spread on runs that were not used for calibration).
+// still detected and sized within 5 % of full scale; and the window sigma of kappa is honest
+// (normalised error of roughly unit spread on runs that were not used for calibration).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -12,15 +15,12 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include "commands.h"
+#include "emaphm/core/json.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/diagnosis_json.h"
 #include "emaphm/io/hdf5.h"
-#include "emaphm/core/json.h"
 
 namespace emaphm::diagnosis {
 namespace {
@@ -52,9 +52,9 @@ class DiagnosisEfficiency : public ::testing::Test {
                      "seed=" + std::to_string(seed)}),
                 0);
     }
-    ASSERT_EQ(Cli({"diagnose", "calibrate", kConfig, Path("h1"), Path("h2"), "-o",
-                   *dir_ + "/cal.json"}),
-              0);
+    ASSERT_EQ(
+        Cli({"diagnose", "calibrate", kConfig, Path("h1"), Path("h2"), "-o", *dir_ + "/cal.json"}),
+        0);
     // The healthy scenario plus a moderate winding short (30 % of phase a's turns) at 30 s.
     std::ifstream in(kHealthy);
     std::stringstream text;
@@ -68,8 +68,8 @@ class DiagnosisEfficiency : public ::testing::Test {
     ASSERT_EQ(Cli({"simulate", kHealthy, "-o", Path("low"), "--set", "seed=21", "--set", dur,
                    "--set", low}),
               0);
-    ASSERT_EQ(Cli({"simulate", *dir_ + "/short.yaml", "-o", Path("low_short"), "--set",
-                   "seed=22", "--set", dur, "--set", low}),
+    ASSERT_EQ(Cli({"simulate", *dir_ + "/short.yaml", "-o", Path("low_short"), "--set", "seed=22",
+                   "--set", dur, "--set", low}),
               0);
   }
   static void TearDownTestSuite() {
@@ -188,8 +188,8 @@ TEST_F(DiagnosisEfficiency, KappaSigmaIsHonestOnHealthyRuns) {
     const double rms = std::sqrt(s2 / n);
     ::testing::Test::RecordProperty(std::string(stem) + "_z_sd", std::to_string(sd));
     ::testing::Test::RecordProperty(std::string(stem) + "_z_rms", std::to_string(rms));
-    EXPECT_GT(sd, 0.5) << stem;  // not grossly conservative
-    EXPECT_LT(sd, 1.5) << stem;  // not grossly optimistic (the white covariance gave ~2)
+    EXPECT_GT(sd, 0.5) << stem;   // not grossly conservative
+    EXPECT_LT(sd, 1.5) << stem;   // not grossly optimistic (the white covariance gave ~2)
     EXPECT_LT(rms, 2.5) << stem;  // including the calibration's mean offset
   }
 }

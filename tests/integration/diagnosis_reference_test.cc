@@ -2,21 +2,21 @@
 // bundled scenarios in examples/diagnosis/scenarios/ are simulated with `emaphm simulate`, the
 // bundled config is calibrated on two healthy runs with `emaphm diagnose calibrate`, and the
 // per-window results are checked against the injected fault truth.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include "commands.h"
+#include "emaphm/core/json.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/diagnosis_json.h"
 #include "emaphm/io/hdf5.h"
-#include "emaphm/core/json.h"
 
 namespace emaphm::diagnosis {
 namespace {
@@ -37,18 +37,17 @@ int Cli(std::vector<std::string> args) {
 class DiagnosisReference : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::string((fs::temp_directory_path() /
-                            ("emaphm_diag_ref_" + std::to_string(::getpid())))
-                               .string());
+    dir_ = new std::string(
+        (fs::temp_directory_path() / ("emaphm_diag_ref_" + std::to_string(::getpid()))).string());
     fs::create_directories(*dir_);
     for (int seed : {1, 2}) {
-      ASSERT_EQ(Cli({"simulate", kScenarios + "healthy.yaml", "-o", Path("h" + std::to_string(seed)),
-                     "--set", "seed=" + std::to_string(seed)}),
+      ASSERT_EQ(Cli({"simulate", kScenarios + "healthy.yaml", "-o",
+                     Path("h" + std::to_string(seed)), "--set", "seed=" + std::to_string(seed)}),
                 0);
     }
-    ASSERT_EQ(Cli({"diagnose", "calibrate", kConfig, Path("h1"), Path("h2"), "-o",
-                   *dir_ + "/cal.json"}),
-              0);
+    ASSERT_EQ(
+        Cli({"diagnose", "calibrate", kConfig, Path("h1"), Path("h2"), "-o", *dir_ + "/cal.json"}),
+        0);
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);

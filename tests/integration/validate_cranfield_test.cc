@@ -1,15 +1,14 @@
 // `emaphm validate cranfield` end to end on a small subset of the shipped data (runs 1-3 of four
 // files), determinism, and bad input (exit code 2, message naming file and row, no output).
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "commands.h"
 
@@ -66,11 +65,15 @@ fs::path ValidateCranfield::dir_;
 TEST_F(ValidateCranfield, LeaveOneRunOutOnSubsetWritesSchemaAndIsDeterministic) {
   const std::string json1 = (dir_ / "a.json").string(), json2 = (dir_ / "b.json").string();
   testing::internal::CaptureStdout();
-  ASSERT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(), "--json", json1}), 0);
+  ASSERT_EQ(
+      RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(), "--json", json1}),
+      0);
   const std::string table = testing::internal::GetCapturedStdout();
   EXPECT_NE(table.find("baseline_Q"), std::string::npos);
   EXPECT_NE(table.find("rig_model"), std::string::npos);
-  ASSERT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(), "--json", json2, "-q"}), 0);
+  ASSERT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(), "--json",
+                       json2, "-q"}),
+            0);
   EXPECT_EQ(ReadText(json1), ReadText(json2));
   const nlohmann::json j = nlohmann::json::parse(ReadText(json1));
   EXPECT_EQ(j["schema"], "emaphm.validation.rig/1");
@@ -93,8 +96,10 @@ TEST_F(ValidateCranfield, LeaveOneRunOutOnSubsetWritesSchemaAndIsDeterministic) 
     EXPECT_EQ(counts["cycles"], 45);
     // Confusion matrix rows sum to the detected cycles of each fault type.
     int detected = 0, in_matrix = 0;
-    for (const char* c : {"lackLubrication1", "backlash2", "spalling8"}) detected += d["detection_counts"][c]["detected"].get<int>();
-    for (const auto& row : d["isolation_confusion"]["matrix"]) for (int v : row) in_matrix += v;
+    for (const char* c : {"lackLubrication1", "backlash2", "spalling8"})
+      detected += d["detection_counts"][c]["detected"].get<int>();
+    for (const auto& row : d["isolation_confusion"]["matrix"])
+      for (int v : row) in_matrix += v;
     EXPECT_EQ(in_matrix, detected) << name;
   }
   // Lack of lubrication raises the drive current by ~0.1 A at +20/+40 kgf (15 sigma of the
@@ -108,7 +113,8 @@ TEST_F(ValidateCranfield, TrainTestModeUsesSeparateDirectories) {
                 fs::copy_options::overwrite_existing);
   const std::string json = (dir_ / "tt.json").string();
   ASSERT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(), "--test",
-                 (dir_ / "test").string(), "--json", json, "-q", "--far", "0.05"}), 0);
+                       (dir_ / "test").string(), "--json", json, "-q", "--far", "0.05"}),
+            0);
   const nlohmann::json j = nlohmann::json::parse(ReadText(json));
   EXPECT_EQ(j["protocol"]["mode"], "train-test");
   EXPECT_EQ(j["protocol"]["false_alarm_target"], 0.05);
@@ -125,11 +131,14 @@ TEST_F(ValidateCranfield, BadInputExitsWithCode2AndNoOutput) {
     out << ReadText(dir_ / "subset" / "normal.csv").substr(0, 200) << "x,y\n";
   }
   testing::internal::CaptureStderr();
-  EXPECT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "bad").string(), "--json", json}), 2);
+  EXPECT_EQ(
+      RunEmaphm({"validate", "cranfield", "--train", (dir_ / "bad").string(), "--json", json}), 2);
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find("normal.csv:"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(json));
-  EXPECT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(), "--far", "0.7"}), 2);
+  EXPECT_EQ(
+      RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(), "--far", "0.7"}),
+      2);
 }
 
 TEST_F(ValidateCranfield, CycleTooShortFailsUnlessSkipped) {
@@ -149,14 +158,17 @@ TEST_F(ValidateCranfield, CycleTooShortFailsUnlessSkipped) {
   }
   const std::string json = (dir_ / "short.json").string();
   testing::internal::CaptureStderr();
-  EXPECT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "short").string(), "--json", json}), 2);
+  EXPECT_EQ(
+      RunEmaphm({"validate", "cranfield", "--train", (dir_ / "short").string(), "--json", json}),
+      2);
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find("normal.csv:2"), std::string::npos) << err;
   EXPECT_NE(err.find("too short to segment"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(json));
   testing::internal::CaptureStderr();
-  EXPECT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "short").string(), "--json", json, "-q",
-                 "--skip-bad-cycles"}), 0);
+  EXPECT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "short").string(), "--json",
+                       json, "-q", "--skip-bad-cycles"}),
+            0);
   const std::string log = testing::internal::GetCapturedStderr();
   EXPECT_NE(log.find("skipped 1 unusable cycle"), std::string::npos) << log;
   const nlohmann::json j = nlohmann::json::parse(ReadText(json));

@@ -1,10 +1,10 @@
 // Calibrate (diagnosis.h): the nominal parameters, residual scales, efficiency-tracker reference
 // and detection thresholds from healthy runs.
-#include <algorithm>
-#include <cmath>
-
 #include <ceres/ceres.h>
 #include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include "emaphm/core/error.h"
 #include "emaphm/diagnosis/diagnosis.h"
@@ -93,9 +93,9 @@ CalibrationSummary FitTorqueAndPower(const std::vector<const Bin*>& valid,
   ReducedModelParams& m = *mp;
   CalibrationSummary summary;
   summary.status = CalibrationStatus::kConverged;
-  double q[kCalibParams] = {m.torque_constant, m.resistance_ref, m.bus_power_offset, m.coulomb,
-                            m.viscous,         m.inertia,        m.efficiency_drive,
-                            m.efficiency_back};
+  double q[kCalibParams] = {m.torque_constant,  m.resistance_ref, m.bus_power_offset,
+                            m.coulomb,          m.viscous,        m.inertia,
+                            m.efficiency_drive, m.efficiency_back};
   double sig_t = 0.05 * m.TorqueCapacity(), sig_p = 10.0;
   for (int pass = 0; pass < 2; ++pass) {
     ceres::Problem problem;
@@ -177,8 +177,8 @@ FitQuality Quality(const ReducedModelParams& m, const std::vector<Bin>& all,
 
 // Reference of the efficiency tracker: its final identified value on each healthy run,
 // information-weighted (0 when no run identifies it).
-double TrackedEfficiencyReference(const std::vector<SampleData>& runs,
-                                  const ReducedModelParams& m, const DiagnosisOptions& options) {
+double TrackedEfficiencyReference(const std::vector<SampleData>& runs, const ReducedModelParams& m,
+                                  const DiagnosisOptions& options) {
   double info = 0.0, sum = 0.0;
   for (const SampleData& d : runs) {
     const Layout l = MakeLayout(d, options.window);
@@ -262,9 +262,10 @@ CalibrationSummary Calibrate(const std::vector<SampleData>& runs, const ReducedM
     if (b.electrical_valid) valid.push_back(&b);
   }
   if (valid.size() < 50) {
-    throw InputError(fmt::format("calibration: only {} usable bins (not current-limited) in the "
-                                 "healthy runs; at least 50 are needed",
-                                 valid.size()));
+    throw InputError(
+        fmt::format("calibration: only {} usable bins (not current-limited) in the "
+                    "healthy runs; at least 50 are needed",
+                    valid.size()));
   }
   FitKinematics(all, &m);
   const CalibrationSummary summary = FitTorqueAndPower(valid, options.calibration, &m);

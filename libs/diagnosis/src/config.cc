@@ -1,10 +1,10 @@
 #include "emaphm/diagnosis/config.h"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 namespace emaphm::diagnosis {
 
@@ -35,9 +35,9 @@ void AtLeast(const yaml::Node& n, const char* key, int lo, int* v) {
 
 void ParseModel(const yaml::Node& n, ReducedModelParams* m) {
   n.CheckKeys({"lead", "gear_ratio", "current_limit", "temp_coefficient", "temp_ref",
-               "friction_smoothing_speed", "torque_constant", "resistance_ref",
-               "bus_power_offset", "coulomb", "viscous", "inertia", "efficiency_drive",
-               "efficiency_back", "position_scale", "position_offset"});
+               "friction_smoothing_speed", "torque_constant", "resistance_ref", "bus_power_offset",
+               "coulomb", "viscous", "inertia", "efficiency_drive", "efficiency_back",
+               "position_scale", "position_offset"});
   Positive(n, "lead", &m->lead);
   Positive(n, "gear_ratio", &m->gear_ratio);
   Positive(n, "current_limit", &m->current_limit);
@@ -59,7 +59,6 @@ void ParseModel(const yaml::Node& n, ReducedModelParams* m) {
   Number(n, "position_scale", &m->position_scale);
   Number(n, "position_offset", &m->position_offset);
 }
-
 
 void ParseInput(const yaml::Node& n, ExtractOptions* x) {
   n.CheckKeys({"skip_nan", "current_method", "back_emf", "pole_pairs", "angle_offset"});
@@ -150,8 +149,8 @@ void ParseDetection(const yaml::Node& n, DetectionOptions* d) {
 }
 
 void ParseEvaluation(const yaml::Node& n, EvaluationOptions* e) {
-  n.CheckKeys({"full_scale", "detect_level", "mild_fraction", "steady_tolerance",
-               "detection_horizon"});
+  n.CheckKeys(
+      {"full_scale", "detect_level", "mild_fraction", "steady_tolerance", "detection_horizon"});
   // One entry per evaluated mode (the first three modes; "unknown" has no truth).
   const std::vector<std::string> modes = {ModeName(0), ModeName(1), ModeName(2)};
   if (auto f = n.Optional("full_scale")) {

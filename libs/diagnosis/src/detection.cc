@@ -20,17 +20,14 @@ double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
 double NormalQuantile(double p) {
   // P. J. Acklam's algorithm: rational approximations in the central and tail regions.
-  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
-                             -2.759285104469687e+02, 1.383577518672690e+02,
-                             -3.066479806614716e+01, 2.506628277459239e+00};
-  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
-                             -1.556989798598866e+02, 6.680131188771972e+01,
-                             -1.328068155288572e+01};
-  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
-                             -2.400758277161838e+00, -2.549732539343734e+00,
-                             4.374664141464968e+00,  2.938163982698783e+00};
-  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
-                             2.445134137142996e+00, 3.754408661907416e+00};
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
+                             1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                             6.680131188771972e+01, -1.328068155288572e+01};
+  static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                             -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                             3.754408661907416e+00};
   if (!(p > 0.0 && p < 1.0)) return p <= 0.0 ? -INFINITY : INFINITY;
   const double lo = 0.02425;
   if (p < lo) {
@@ -100,7 +97,8 @@ Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,
     th.mean[i] = i == kIndResidual ? 0.0 : s.mean;
     th.stddev[i] = s.stddev;
     double h = std::max(z * s.stddev, options.max_margin * s.max_abs_deviation);
-    if (i == kIndResidual) h = std::max(s.mean + z * s.stddev, options.max_margin * s.max_abs_deviation);
+    if (i == kIndResidual)
+      h = std::max(s.mean + z * s.stddev, options.max_margin * s.max_abs_deviation);
     th.h[i] = std::max(h, options.min_threshold[i]);
   }
   return th;
@@ -130,8 +128,8 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
   out.mode_active[kModeWindingShort] = out.alarm[kIndWinding];
   out.mode_active[kModeBearingWear] = out.alarm[kIndFriction];
   out.mode_active[kModePositionSensor] = out.alarm[kIndBias] || out.alarm[kIndGain];
-  out.mode_active[kModeUnknown] = out.alarm[kIndResidual] && !out.mode_active[0] &&
-                                  !out.mode_active[1] && !out.mode_active[2];
+  out.mode_active[kModeUnknown] =
+      out.alarm[kIndResidual] && !out.mode_active[0] && !out.mode_active[1] && !out.mode_active[2];
   auto conf = [&](int i) {
     const double v = out.indicators.value[i];
     if (!std::isfinite(v)) return kNaN;

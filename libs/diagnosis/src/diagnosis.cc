@@ -28,13 +28,11 @@ bool WindowOptions::IsValid(std::string* error) const {
 }
 
 bool DiagnosisOptions::IsValid(std::string* error) const {
-  return window.IsValid(error) && estimator.IsValid(error) &&
-         efficiency_tracking.IsValid(error) && recursive.IsValid(error) &&
-         detection.IsValid(error) && calibration.IsValid(error);
+  return window.IsValid(error) && estimator.IsValid(error) && efficiency_tracking.IsValid(error) &&
+         recursive.IsValid(error) && detection.IsValid(error) && calibration.IsValid(error);
 }
 
-std::vector<WindowEstimate> EstimateWindows(const SampleData& data,
-                                            const ReducedModelParams& model,
+std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const ReducedModelParams& model,
                                             const ResidualScales& scales,
                                             const DiagnosisOptions& options) {
   const Layout l = MakeLayout(data, options.window);
@@ -51,8 +49,8 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data,
     wbins.assign(bins.begin() + static_cast<std::ptrdiff_t>(j0),
                  bins.begin() + static_cast<std::ptrdiff_t>(j0 + l.window_bins));
     const std::size_t s0 = j0 * l.bin_samples, s1 = (j0 + l.window_bins) * l.bin_samples;
-    const double lf = static_cast<double>(lim_prefix[s1] - lim_prefix[s0]) /
-                      static_cast<double>(s1 - s0);
+    const double lf =
+        static_cast<double>(lim_prefix[s1] - lim_prefix[s0]) / static_cast<double>(s1 - s0);
     // eta_d from the tracker state at the window end (causal), its bins corrected with the
     // latest window's kappa, tau_c, b and J.
     for (; tracked_bins < j0 + l.window_bins; ++tracked_bins) {
@@ -104,9 +102,9 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& cal,
     }
     const WindowDiagnosis& wd = rec.diagnosis;
     // Episode bookkeeping per mode.
-    const std::array<bool, kNumModes> exceed = {
-        wd.exceed[kIndWinding], wd.exceed[kIndFriction], wd.exceed[kIndBias] || wd.exceed[kIndGain],
-        wd.exceed[kIndResidual]};
+    const std::array<bool, kNumModes> exceed = {wd.exceed[kIndWinding], wd.exceed[kIndFriction],
+                                                wd.exceed[kIndBias] || wd.exceed[kIndGain],
+                                                wd.exceed[kIndResidual]};
     for (int m = 0; m < kNumModes; ++m) {
       if (open_event[m] < 0) {
         if (exceed[m] && !std::isfinite(first_exceed[m])) first_exceed[m] = e.t_end;

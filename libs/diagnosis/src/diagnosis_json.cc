@@ -31,14 +31,15 @@ nlohmann::json SummaryToJson(const DiagnosisResult& r, const Calibration& cal) {
                           {"insufficient_data", insuf}};
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : r.events) {
-    events.push_back({{"mode", ModeName(e.mode)},
-                      {"first_exceed_time_s", e.first_exceed_time},
-                      {"confirmed_time_s", e.confirmed_time},
-                      {"cleared_time_s", e.cleared_time < 0 ? nlohmann::json() : JsonNumber(e.cleared_time)},
-                      {"max_severity", JsonNumber(e.max_severity)},
-                      {"last_severity", JsonNumber(e.last_severity)},
-                      {"last_severity_sigma", JsonNumber(e.last_severity_sigma)},
-                      {"max_confidence", JsonNumber(e.max_confidence)}});
+    events.push_back(
+        {{"mode", ModeName(e.mode)},
+         {"first_exceed_time_s", e.first_exceed_time},
+         {"confirmed_time_s", e.confirmed_time},
+         {"cleared_time_s", e.cleared_time < 0 ? nlohmann::json() : JsonNumber(e.cleared_time)},
+         {"max_severity", JsonNumber(e.max_severity)},
+         {"last_severity", JsonNumber(e.last_severity)},
+         {"last_severity_sigma", JsonNumber(e.last_severity_sigma)},
+         {"max_confidence", JsonNumber(e.max_confidence)}});
   }
   j["detections"] = events;
   nlohmann::json fin;
@@ -91,9 +92,8 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
                 {"efficiency_drive_tracked_ref", m.efficiency_drive_tracked_ref},
                 {"position_scale", m.position_scale},
                 {"position_offset", m.position_offset}};
-  j["residual_scales"] = {{"torque", c.scales.torque},
-                          {"power", c.scales.power},
-                          {"position", c.scales.position}};
+  j["residual_scales"] = {
+      {"torque", c.scales.torque}, {"power", c.scales.power}, {"position", c.scales.position}};
   j["fit"] = {{"bins", c.fit.bins},
               {"r2_torque", c.fit.r2_torque},
               {"r2_power", c.fit.r2_power},
@@ -197,7 +197,9 @@ namespace {
 
 // Severity error per mode (absolute and % of full scale).
 nlohmann::json SeverityJson(const EvaluationTotals& t, const EvaluationOptions& ev, int m) {
-  auto rmse = [](double ss, int n) { return n > 0 ? nlohmann::json(std::sqrt(ss / n)) : nlohmann::json(); };
+  auto rmse = [](double ss, int n) {
+    return n > 0 ? nlohmann::json(std::sqrt(ss / n)) : nlohmann::json();
+  };
   auto pct = [](double ss, int n, double fs) {
     return n > 0 ? nlohmann::json(100.0 * std::sqrt(ss / n) / fs) : nlohmann::json();
   };
@@ -233,8 +235,9 @@ nlohmann::json DelayJson(const EvaluationTotals& t, int m) {
   nlohmann::json d;
   d["onsets"] = t.onsets[m];
   d["missed"] = t.missed[m];
-  d["missed_rate"] = t.onsets[m] > 0 ? nlohmann::json(static_cast<double>(t.missed[m]) / t.onsets[m])
-                                     : nlohmann::json();
+  d["missed_rate"] = t.onsets[m] > 0
+                         ? nlohmann::json(static_cast<double>(t.missed[m]) / t.onsets[m])
+                         : nlohmann::json();
   d["all"] = stats(t.delays[m]);
   d["moderate"] = stats(t.delays_moderate[m]);
   return d;
@@ -289,10 +292,10 @@ nlohmann::json EvaluationToJson(const EvaluationTotals& t, const EvaluationOptio
       {"single_fault_windows", single},
       {"detected_windows", detected},
       {"correct_windows", correct},
-      {"accuracy_of_detected", detected > 0 ? nlohmann::json(static_cast<double>(correct) / detected)
-                                            : nlohmann::json()},
-      {"accuracy_of_all", single > 0 ? nlohmann::json(static_cast<double>(correct) / single)
-                                     : nlohmann::json()}};
+      {"accuracy_of_detected",
+       detected > 0 ? nlohmann::json(static_cast<double>(correct) / detected) : nlohmann::json()},
+      {"accuracy_of_all",
+       single > 0 ? nlohmann::json(static_cast<double>(correct) / single) : nlohmann::json()}};
   return j;
 }
 

@@ -14,8 +14,10 @@ bool EfficiencyTrackerOptions::IsValid(std::string* error) const {
   if (!(min_load_spread > 0.0)) return fail("efficiency tracking min_load_spread must be > 0");
   if (!(min_bins >= 3.0)) return fail("efficiency tracking min_bins must be >= 3");
   if (correlation_bins < 0) return fail("efficiency tracking correlation_bins must be >= 0");
-  if (!(max_kappa_deviation > 0.0)) return fail("efficiency tracking max_kappa_deviation must be > 0");
-  if (!(max_relative_sigma > 0.0)) return fail("efficiency tracking max_relative_sigma must be > 0");
+  if (!(max_kappa_deviation > 0.0))
+    return fail("efficiency tracking max_kappa_deviation must be > 0");
+  if (!(max_relative_sigma > 0.0))
+    return fail("efficiency tracking max_relative_sigma must be > 0");
   if (!(max_friction_deviation > 0.0)) {
     return fail("efficiency tracking max_friction_deviation must be > 0");
   }

@@ -1,9 +1,9 @@
 #include "emaphm/diagnosis/evaluation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 namespace emaphm::diagnosis {
 
@@ -18,9 +18,9 @@ std::array<std::vector<double>, 3> TruthSignals(const TimeSeries& ts,
   sensor_gain_error->assign(n, 0.0);
   // A name repeated by several faults on one target gets a ".<index>" suffix (simulator).
   auto matches = [](const std::string& name, const std::string& base) {
-    return name == base || (name.size() > base.size() + 1 && name.compare(0, base.size(), base) == 0 &&
-                            name[base.size()] == '.' &&
-                            name.find('.', base.size() + 1) == std::string::npos);
+    return name == base ||
+           (name.size() > base.size() + 1 && name.compare(0, base.size(), base) == 0 &&
+            name[base.size()] == '.' && name.find('.', base.size() + 1) == std::string::npos);
   };
   for (const char* ph : {"a", "b", "c"}) {
     const std::string base = fmt::format("fault.test.motor.phase_{}.turns_fraction", ph);
@@ -97,146 +97,185 @@ void EvaluationTotals::Merge(const EvaluationTotals& o) {
   seconds += o.seconds;
 }
 
+namespace {
+
+// Truth of a run per sample: severity of the three modes and the sensor gain error.
+struct Truth {
+  std::array<std::vector<double>, 3> severity;
+  std::vector<double> gain_error;
+  const EvaluationOptions* ev = nullptr;
+  // The fault of mode m counts as a fault (at or above its detect level) at sample k.
+  [[nodiscard]] bool Active(int m, std::size_t k) const {
+    if (m == 2) {
+      return std::abs(severity[2][k]) >= ev->detect_level[2] || std::abs(gain_error[k]) > 1e-3;
+    }
+    return severity[m][k] >= ev->detect_level[m];
+  }
+  // Any fault of mode m at all at sample k.
+  [[nodiscard]] bool Present(int m, std::size_t k) const {
+    if (m == 2) return severity[2][k] != 0.0 || gain_error[k] != 0.0;
+    return severity[m][k] != 0.0;
+  }
+};
+
+// The truth over the samples [k0, k1) of one window.
+struct WindowTruth {
+  std::array<double, 3> mean{}, lo{}, hi{};
+  std::array<bool, 3> any_present{}, all_active{};
+  [[nodiscard]] bool AnyFault() const { return any_present[0] || any_present[1] || any_present[2]; }
+};
+
+WindowTruth TruthOver(const Truth& truth, std::size_t k0, std::size_t k1) {
+  WindowTruth w;
+  for (int m = 0; m < 3; ++m) {
+    const std::vector<double>& v = truth.severity[m];
+    w.lo[m] = w.hi[m] = v[k0];
+    w.all_active[m] = true;
+    double s = 0.0;
+    for (std::size_t k = k0; k < k1; ++k) {
+      s += v[k];
+      w.lo[m] = std::min(w.lo[m], v[k]);
+      w.hi[m] = std::max(w.hi[m], v[k]);
+      w.any_present[m] = w.any_present[m] || truth.Present(m, k);
+      w.all_active[m] = w.all_active[m] && truth.Active(m, k);
+    }
+    w.mean[m] = s / static_cast<double>(k1 - k0);
+  }
+  return w;
+}
+
+// Severity error of a window whose truth is steady, by level class.
+void AddSeverityErrors(const WindowTruth& w, const WindowDiagnosis& d, const EvaluationOptions& ev,
+                       EvaluationTotals* tot) {
+  for (int m = 0; m < 3; ++m) {
+    const bool steady = w.hi[m] - w.lo[m] <= ev.steady_tolerance * ev.full_scale[m];
+    const double est = d.severity[m];
+    if (!steady || !std::isfinite(est)) continue;
+    const double err = est - w.mean[m];
+    const double level = std::abs(w.mean[m]);
+    if (!w.any_present[m]) {
+      tot->sq_err_nominal[m] += err * err;
+      ++tot->n_nominal[m];
+    } else if (level < ev.mild_fraction * ev.full_scale[m]) {
+      if (level >= ev.detect_level[m]) {
+        tot->sq_err_mild[m] += err * err;
+        ++tot->n_mild[m];
+        tot->max_err_mild[m] = std::max(tot->max_err_mild[m], std::abs(err));
+      }
+    } else {
+      tot->sq_err_severe[m] += err * err;
+      ++tot->n_severe[m];
+      tot->max_err_severe[m] = std::max(tot->max_err_severe[m], std::abs(err));
+    }
+  }
+}
+
+// Confusion matrix over steady windows with no or exactly one (fully active) fault.
+void AddConfusion(const WindowTruth& w, const WindowDiagnosis& d, EvaluationTotals* tot) {
+  int truth_class = -1;
+  int n_active = 0, n_present = 0;
+  for (int m = 0; m < 3; ++m) {
+    n_active += w.all_active[m] ? 1 : 0;
+    n_present += w.any_present[m] ? 1 : 0;
+  }
+  if (n_present == 0) {
+    truth_class = 0;
+  } else if (n_present == 1 && n_active == 1) {
+    for (int m = 0; m < 3; ++m) {
+      if (w.all_active[m]) truth_class = m + 1;
+    }
+  }
+  if (truth_class < 0) return;
+  int nm = 0, which = -1;
+  for (int m = 0; m < kNumModes; ++m) {
+    if (d.mode_active[m]) {
+      ++nm;
+      which = m;
+    }
+  }
+  const int pred = nm == 0 ? 0 : nm > 1 ? 5 : which == kModeUnknown ? 4 : which + 1;
+  ++tot->confusion[truth_class][pred];
+}
+
+// Detection delay per onset (truth of mode m crossing its detect level).
+void AddDelays(const DiagnosisResult& r, const Truth& truth, const std::vector<double>& t,
+               const EvaluationOptions& ev, int m, EvaluationTotals* tot) {
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    if (!(truth.Active(m, k) && !truth.Active(m, k - 1))) continue;
+    ++tot->onsets[m];
+    const double onset = t[k];
+    // Does the fault reach moderate level within the horizon?
+    bool moderate = false;
+    const std::size_t kh = IndexAtOrAfter(t, onset + std::min(ev.detection_horizon, 2.0));
+    for (std::size_t j = k; j < std::min(kh, t.size()); ++j) {
+      if (std::abs(truth.severity[m][j]) >= ev.mild_fraction * ev.full_scale[m]) moderate = true;
+    }
+    double delay = -1.0;
+    for (const WindowRecord& w : r.windows) {
+      if (w.estimate.t_end < onset) continue;
+      if (w.estimate.t_end > onset + ev.detection_horizon) break;
+      if (w.diagnosis.mode_active[m]) {
+        delay = w.estimate.t_end - onset;
+        break;
+      }
+    }
+    if (delay < 0.0) {
+      ++tot->missed[m];
+    } else {
+      tot->delays[m].push_back(delay);
+      if (moderate) tot->delays_moderate[m].push_back(delay);
+    }
+  }
+}
+
+}  // namespace
+
 EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
                              const DiagnosisOptions& options, const EvaluationOptions& ev) {
+  (void)options;
   EvaluationTotals tot;
   tot.runs = 1;
   if (ts.size() < 2) return tot;
-  std::vector<double> gain_err;
-  const auto truth = TruthSignals(ts, &gain_err);
+  Truth truth;
+  truth.severity = TruthSignals(ts, &truth.gain_error);
+  truth.ev = &ev;
   const std::vector<double>& t = ts.time();
   tot.seconds = t.back() - t.front();
   const double dt = tot.seconds / static_cast<double>(ts.size() - 1);
-  auto active = [&](int m, std::size_t k) {
-    if (m == 2) return std::abs(truth[2][k]) >= ev.detect_level[2] || std::abs(gain_err[k]) > 1e-3;
-    return truth[m][k] >= ev.detect_level[m];
-  };
-  auto present = [&](int m, std::size_t k) {  // any fault of the mode at all
-    if (m == 2) return truth[2][k] != 0.0 || gain_err[k] != 0.0;
-    return truth[m][k] != 0.0;
-  };
   // Fault-free time per mode and overall.
   for (std::size_t k = 0; k < ts.size(); ++k) {
     bool any = false;
     for (int m = 0; m < 3; ++m) {
-      if (!present(m, k)) tot.fault_free_seconds[m] += dt;
-      any = any || present(m, k);
+      if (!truth.Present(m, k)) tot.fault_free_seconds[m] += dt;
+      any = any || truth.Present(m, k);
     }
     if (!any) tot.healthy_seconds += dt;
   }
-  // Per-window severity error, false alarms and confusion.
+  // Per-window severity error, false alarms (rising edge of a mode while no fault of that mode
+  // is in the window) and confusion.
   std::array<bool, kNumModes> prev_active{};
   bool prev_any = false;
   for (const WindowRecord& w : r.windows) {
     const std::size_t k0 = IndexAtOrAfter(t, w.estimate.t_start);
     const std::size_t k1 = std::min(IndexAtOrAfter(t, w.estimate.t_end) + 1, ts.size());
     if (k1 <= k0) continue;
-    std::array<double, 3> mean{}, lo{}, hi{};
-    std::array<bool, 3> any_present{}, all_active{};
-    for (int m = 0; m < 3; ++m) {
-      lo[m] = hi[m] = truth[m][k0];
-      all_active[m] = true;
-      double s = 0.0;
-      for (std::size_t k = k0; k < k1; ++k) {
-        s += truth[m][k];
-        lo[m] = std::min(lo[m], truth[m][k]);
-        hi[m] = std::max(hi[m], truth[m][k]);
-        any_present[m] = any_present[m] || present(m, k);
-        all_active[m] = all_active[m] && active(m, k);
-      }
-      mean[m] = s / static_cast<double>(k1 - k0);
-    }
+    const WindowTruth wt = TruthOver(truth, k0, k1);
     const WindowDiagnosis& d = w.diagnosis;
-    for (int m = 0; m < 3; ++m) {
-      const bool steady = hi[m] - lo[m] <= ev.steady_tolerance * ev.full_scale[m];
-      const double est = d.severity[m];
-      if (!steady || !std::isfinite(est)) continue;
-      const double err = est - mean[m];
-      const double level = std::abs(mean[m]);
-      if (!any_present[m]) {
-        tot.sq_err_nominal[m] += err * err;
-        ++tot.n_nominal[m];
-      } else if (level < ev.mild_fraction * ev.full_scale[m]) {
-        if (level >= ev.detect_level[m]) {
-          tot.sq_err_mild[m] += err * err;
-          ++tot.n_mild[m];
-          tot.max_err_mild[m] = std::max(tot.max_err_mild[m], std::abs(err));
-        }
-      } else {
-        tot.sq_err_severe[m] += err * err;
-        ++tot.n_severe[m];
-        tot.max_err_severe[m] = std::max(tot.max_err_severe[m], std::abs(err));
-      }
-    }
-    // False alarms: rising edge of a mode while no fault of that mode is in the window.
-    bool any_fault = false;
-    for (int m = 0; m < 3; ++m) any_fault = any_fault || any_present[m];
+    AddSeverityErrors(wt, d, ev, &tot);
+    const bool any_fault = wt.AnyFault();
     bool any_alarm = false;
     for (int m = 0; m < kNumModes; ++m) {
       const bool rising = d.mode_active[m] && !prev_active[m];
-      const bool fault_of_mode = m < 3 ? any_present[m] : any_fault;
+      const bool fault_of_mode = m < 3 ? wt.any_present[m] : any_fault;
       if (rising && !fault_of_mode) ++tot.false_alarms[m];
       prev_active[m] = d.mode_active[m];
       any_alarm = any_alarm || d.mode_active[m];
     }
     if (any_alarm && !prev_any && !any_fault) ++tot.false_alarms_any;
     prev_any = any_alarm;
-    // Confusion matrix over steady windows with no or exactly one (fully active) fault.
-    int truth_class = -1;
-    int n_active = 0, n_present = 0;
-    for (int m = 0; m < 3; ++m) {
-      n_active += all_active[m] ? 1 : 0;
-      n_present += any_present[m] ? 1 : 0;
-    }
-    if (n_present == 0) {
-      truth_class = 0;
-    } else if (n_present == 1 && n_active == 1) {
-      for (int m = 0; m < 3; ++m) {
-        if (all_active[m]) truth_class = m + 1;
-      }
-    }
-    if (truth_class >= 0) {
-      int nm = 0, which = -1;
-      for (int m = 0; m < kNumModes; ++m) {
-        if (d.mode_active[m]) {
-          ++nm;
-          which = m;
-        }
-      }
-      const int pred = nm == 0 ? 0 : nm > 1 ? 5 : which == kModeUnknown ? 4 : which + 1;
-      ++tot.confusion[truth_class][pred];
-    }
+    AddConfusion(wt, d, &tot);
   }
-  // Detection delay per onset.
-  for (int m = 0; m < 3; ++m) {
-    for (std::size_t k = 1; k < ts.size(); ++k) {
-      if (!(active(m, k) && !active(m, k - 1))) continue;
-      ++tot.onsets[m];
-      const double onset = t[k];
-      // Does the fault reach moderate level within the horizon?
-      bool moderate = false;
-      const std::size_t kh = IndexAtOrAfter(t, onset + std::min(ev.detection_horizon, 2.0));
-      for (std::size_t j = k; j < std::min(kh, ts.size()); ++j) {
-        if (std::abs(truth[m][j]) >= ev.mild_fraction * ev.full_scale[m]) moderate = true;
-      }
-      double delay = -1.0;
-      for (const WindowRecord& w : r.windows) {
-        if (w.estimate.t_end < onset) continue;
-        if (w.estimate.t_end > onset + ev.detection_horizon) break;
-        if (w.diagnosis.mode_active[m]) {
-          delay = w.estimate.t_end - onset;
-          break;
-        }
-      }
-      if (delay < 0.0) {
-        ++tot.missed[m];
-      } else {
-        tot.delays[m].push_back(delay);
-        if (moderate) tot.delays_moderate[m].push_back(delay);
-      }
-    }
-  }
-  (void)options;
+  for (int m = 0; m < 3; ++m) AddDelays(r, truth, t, ev, m, &tot);
   return tot;
 }
 

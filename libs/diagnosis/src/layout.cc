@@ -24,7 +24,8 @@ Layout MakeLayout(const SampleData& d, const WindowOptions& w) {
   l.dt = MedianStep(d);
   l.bin_samples = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(w.bin / l.dt)));
   const double bin_s = static_cast<double>(l.bin_samples) * l.dt;
-  l.window_bins = std::max<std::size_t>(4, static_cast<std::size_t>(std::llround(w.length / bin_s)));
+  l.window_bins =
+      std::max<std::size_t>(4, static_cast<std::size_t>(std::llround(w.length / bin_s)));
   l.step_bins = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(w.step / bin_s)));
   l.guard_samples = static_cast<std::size_t>(std::ceil(w.limit_guard / l.dt - 1e-9));
   return l;

@@ -113,9 +113,10 @@ void RecursiveEstimator::Update(const SampleData& d, std::size_t k) {
   }
   const bool limited = d.limited[k] != 0;
   if (!limited && std::abs(f_w_) > options_.min_speed) {
-    const double y = model_.inertia * f_dw_ + model_.coulomb * f_sgn_ + model_.viscous * f_w_ +
-                     f_tl_;
-    Measure({model_.torque_constant * f_i_, -f_sgn_, 0.0, 0.0}, y, options_.noise_scale * scales_.torque);
+    const double y =
+        model_.inertia * f_dw_ + model_.coulomb * f_sgn_ + model_.viscous * f_w_ + f_tl_;
+    Measure({model_.torque_constant * f_i_, -f_sgn_, 0.0, 0.0}, y,
+            options_.noise_scale * scales_.torque);
   }
   if (!limited) {
     const double r = model_.Resistance(f_temp_);

@@ -1,9 +1,9 @@
 #include "emaphm/diagnosis/reduced_model.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/units.h"
@@ -11,11 +11,10 @@
 namespace emaphm::diagnosis {
 
 std::vector<std::pair<std::string, std::string>> SignalNames::Required() const {
-  return {{ram_position, "m"},          {motor_angle, "rad"},
-          {phase_current[0], "A"},      {phase_current[1], "A"},
-          {phase_current[2], "A"},      {bus_voltage, "V"},
-          {bus_current, "A"},           {winding_temperature, "K"},
-          {load_force, "N"},            {current_command, "A"}};
+  return {{ram_position, "m"},     {motor_angle, "rad"},       {phase_current[0], "A"},
+          {phase_current[1], "A"}, {phase_current[2], "A"},    {bus_voltage, "V"},
+          {bus_current, "A"},      {winding_temperature, "K"}, {load_force, "N"},
+          {current_command, "A"}};
 }
 
 double ReducedModelParams::Scale() const {
@@ -66,9 +65,9 @@ std::vector<double> ChannelSi(const TimeSeries& ts, const std::string& name,
                                  c->unit, si_unit));
   }
   if (c->values.size() != ts.size()) {
-    throw InputError(SourceMark{source, 0, 0}, name,
-                     fmt::format("channel has {} samples but time has {}", c->values.size(),
-                                 ts.size()));
+    throw InputError(
+        SourceMark{source, 0, 0}, name,
+        fmt::format("channel has {} samples but time has {}", c->values.size(), ts.size()));
   }
   std::vector<double> v(c->values.size());
   for (std::size_t k = 0; k < v.size(); ++k) v[k] = info->scale * c->values[k] + info->offset;
@@ -89,8 +88,8 @@ SampleData ExtractSamples(const TimeSeries& ts, const SignalNames& names,
     }
     if (k > 0 && !(ts.time()[k] > ts.time()[k - 1])) {
       throw InputError(SourceMark{src, 0, 0}, "time",
-                       fmt::format("time is not strictly increasing at row {} (t = {} after {})",
-                                   k, ts.time()[k], ts.time()[k - 1]));
+                       fmt::format("time is not strictly increasing at row {} (t = {} after {})", k,
+                                   ts.time()[k], ts.time()[k - 1]));
     }
   }
   std::vector<std::vector<double>> cols;
@@ -243,8 +242,8 @@ double TorqueResidual(const ReducedModelParams& p, const ModelState& s, const Bi
 
 double PowerResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b) {
   const double r = s.resistance_ref * (1.0 + p.temp_coefficient * (b.temperature - p.temp_ref));
-  return b.power - (s.kappa * (r * b.sum_i2 + p.torque_constant * b.i_eq * b.w) +
-                    p.bus_power_offset);
+  return b.power -
+         (s.kappa * (r * b.sum_i2 + p.torque_constant * b.i_eq * b.w) + p.bus_power_offset);
 }
 
 double PositionResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b) {

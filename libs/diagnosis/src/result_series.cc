@@ -1,9 +1,9 @@
 // ResultToTimeSeries (diagnosis.h): the per-window results as named channels.
+#include <fmt/format.h>
+
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "emaphm/diagnosis/diagnosis.h"
 
@@ -21,9 +21,8 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
     for (const auto& w : r.windows) v.push_back(get(w));
     ts.Add(name, unit, desc, std::move(v));
   };
-  add("diag.window_start", "s", "window start time", [](const WindowRecord& w) {
-    return w.estimate.t_start;
-  });
+  add("diag.window_start", "s", "window start time",
+      [](const WindowRecord& w) { return w.estimate.t_start; });
   for (int p = 0; p < kNumParams; ++p) {
     add(ParamName(p), ParamUnit(p), fmt::format("window estimate of the {}", ParamDescription(p)),
         [p](const WindowRecord& w) { return w.estimate.value[p]; });
@@ -60,15 +59,12 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
       [](const WindowRecord& w) { return static_cast<double>(w.estimate.flags); });
   add("diag.limited_fraction", "1", "fraction of samples current-limited (excluded)",
       [](const WindowRecord& w) { return w.estimate.limited_fraction; });
-  add("diag.rms.torque", "1", "normalised residual RMS", [](const WindowRecord& w) {
-    return w.estimate.rms_torque;
-  });
-  add("diag.rms.power", "1", "normalised residual RMS", [](const WindowRecord& w) {
-    return w.estimate.rms_power;
-  });
-  add("diag.rms.position", "1", "normalised residual RMS", [](const WindowRecord& w) {
-    return w.estimate.rms_position;
-  });
+  add("diag.rms.torque", "1", "normalised residual RMS",
+      [](const WindowRecord& w) { return w.estimate.rms_torque; });
+  add("diag.rms.power", "1", "normalised residual RMS",
+      [](const WindowRecord& w) { return w.estimate.rms_power; });
+  add("diag.rms.position", "1", "normalised residual RMS",
+      [](const WindowRecord& w) { return w.estimate.rms_position; });
   static const char* const kRls[kRlsNumParams] = {"kappa", "coulomb_excess", "sensor_gain",
                                                   "sensor_bias"};
   static const char* const kRlsUnit[kRlsNumParams] = {"1", "N*m", "1", "m"};

@@ -54,8 +54,7 @@ TimeSeries GenerateSyntheticRun(const SyntheticPlantOptions& o) {
     // The torque actually produced when limited is less than required; the motion stays as
     // prescribed here, so the torque balance does not hold on these samples (as in a real run
     // where the estimate must exclude them).
-    const double power = kappa * (m.Resistance(temperature) * sum_i2 +
-                                  m.torque_constant * i * w) +
+    const double power = kappa * (m.Resistance(temperature) * sum_i2 + m.torque_constant * i * w) +
                          m.bus_power_offset;
     const double vb = o.bus_voltage + o.voltage_noise * r_v.Normal();
     ia[k] = ph[0] + o.current_noise * r_i.Normal();

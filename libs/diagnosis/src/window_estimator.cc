@@ -1,14 +1,14 @@
 #include "emaphm/diagnosis/window_estimator.h"
 
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
 #include <memory>
-
-#include <ceres/ceres.h>
-#include <Eigen/Dense>
 
 namespace emaphm::diagnosis {
 
@@ -36,10 +36,8 @@ constexpr std::array<ParamInfo, kNumParams> kParams = {{
 
 enum class Equation { kTorque, kPower, kPosition };
 
-// Normalised residual of one equation for one bin and its gradient with respect to the
-// unknowns (analytic; used by the Ceres cost functions and by the covariance).
-double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& sc, const Bin& b,
-                const double* p, double* grad) {
+// The unknowns p (ParamIndex order) as a model state.
+ModelState ToState(const double* p) {
   ModelState s;
   s.kappa = p[kKappa];
   s.coulomb = p[kCoulomb];
@@ -49,6 +47,14 @@ double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& 
   s.bias = p[kBias];
   s.inertia = p[kInertia];
   s.efficiency_drive = p[kEfficiencyDrive];
+  return s;
+}
+
+// Normalised residual of one equation for one bin and its gradient with respect to the
+// unknowns (analytic; used by the Ceres cost functions and by the covariance).
+double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& sc, const Bin& b,
+                const double* p, double* grad) {
+  const ModelState s = ToState(p);
   if (grad != nullptr) std::fill(grad, grad + kNumParams, 0.0);
   switch (eq) {
     case Equation::kTorque: {
@@ -154,7 +160,6 @@ double LossWeight(const WindowEstimatorOptions& o, double s) {
   return 1.0;
 }
 
-
 // Which parameter groups the window can identify (header of window_estimator.h).
 struct Excitation {
   bool electrical = true;
@@ -188,8 +193,8 @@ Excitation CheckExcitation(const ReducedModelParams& model, const WindowEstimato
     x.electrical = false;
     x.flags |= kFlagLowExcitation;
   }
-  x.position = std::abs(model.Scale()) * (th_max - th_min) >= options.min_position_range &&
-               bins.size() >= 4;
+  x.position =
+      std::abs(model.Scale()) * (th_max - th_min) >= options.min_position_range && bins.size() >= 4;
   if (!x.position) x.flags |= kFlagPositionLowExcitation;
   return x;
 }
@@ -214,7 +219,8 @@ EfficiencyPrior MakeEfficiencyPrior(const ReducedModelParams& model,
                                 : 1.0;
     e.mean = std::min(efficiency->value * to_model, 1.0);
     e.sigma = 0.0;
-    e.held_sigma = std::max(efficiency->sigma * to_model, options.min_sigma_efficiency_drive * e.mean);
+    e.held_sigma =
+        std::max(efficiency->sigma * to_model, options.min_sigma_efficiency_drive * e.mean);
   }
   return e;
 }
@@ -236,9 +242,9 @@ WindowProblem SetUpProblem(const ReducedModelParams& model, const WindowEstimato
                            const EfficiencyPrior& eta) {
   WindowProblem w;
   const ModelState nominal = NominalState(model);
-  const double start[kNumParams] = {nominal.kappa, nominal.coulomb, nominal.viscous,
-                                    nominal.resistance_ref, nominal.gain, nominal.bias,
-                                    nominal.inertia, eta.mean};
+  const double start[kNumParams] = {nominal.kappa,          nominal.coulomb, nominal.viscous,
+                                    nominal.resistance_ref, nominal.gain,    nominal.bias,
+                                    nominal.inertia,        eta.mean};
   std::copy(start, start + kNumParams, w.p);
   std::vector<int>& constant = w.constant;
   if (!x.electrical || !options.estimate_viscous) constant.push_back(kViscous);
@@ -300,8 +306,10 @@ void Solve(const ReducedModelParams& model, const ResidualScales& scales,
   po.enable_fast_removal = false;
   ceres::Problem problem(po);
   std::unique_ptr<ceres::LossFunction> loss;
-  if (options.loss == LossKind::kHuber) loss = std::make_unique<ceres::HuberLoss>(options.loss_scale);
-  if (options.loss == LossKind::kCauchy) loss = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
+  if (options.loss == LossKind::kHuber)
+    loss = std::make_unique<ceres::HuberLoss>(options.loss_scale);
+  if (options.loss == LossKind::kCauchy)
+    loss = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
   std::deque<BinCost> costs;
   for (std::size_t k = 0; k < w->eqs.size(); ++k) {
     costs.emplace_back(w->eqs[k], &model, &scales, w->eq_bins[k]);
@@ -310,7 +318,8 @@ void Solve(const ReducedModelParams& model, const ResidualScales& scales,
   PriorCost prior_r(kResistance, model.resistance_ref,
                     options.prior_resistance * model.resistance_ref);
   PriorCost prior_b(kViscous, model.viscous, options.prior_viscous);
-  PriorCost prior_j(kInertia, model.inertia, std::max(options.prior_inertia * model.inertia, 1e-12));
+  PriorCost prior_j(kInertia, model.inertia,
+                    std::max(options.prior_inertia * model.inertia, 1e-12));
   if (!w->IsConstant(kInertia)) problem.AddResidualBlock(&prior_j, nullptr, p);
   PriorCost prior_eta(kEfficiencyDrive, eta.mean, std::max(eta.sigma, 1e-12));
   if (!w->IsConstant(kEfficiencyDrive)) problem.AddResidualBlock(&prior_eta, nullptr, p);
@@ -488,18 +497,7 @@ bool WindowEstimatorOptions::IsValid(std::string* error) const {
   return true;
 }
 
-ModelState WindowEstimate::State() const {
-  ModelState s;
-  s.kappa = value[kKappa];
-  s.coulomb = value[kCoulomb];
-  s.viscous = value[kViscous];
-  s.resistance_ref = value[kResistance];
-  s.gain = value[kGain];
-  s.bias = value[kBias];
-  s.inertia = value[kInertia];
-  s.efficiency_drive = value[kEfficiencyDrive];
-  return s;
-}
+ModelState WindowEstimate::State() const { return ToState(value.data()); }
 
 WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualScales& scales_in,
                               const WindowEstimatorOptions& options, const std::vector<Bin>& bins,

@@ -2,9 +2,9 @@
 // confidence on constructed window estimates.
 #include "emaphm/diagnosis/detection.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace emaphm::diagnosis {
 namespace {
@@ -63,7 +63,7 @@ TEST(Detection, PersistenceConfirmsClearsAndHoldsThroughUnidentifiableWindows) {
   Detector det(th, o);
   // kappa 0.97 -> winding indicator 3 * 0.03 = 0.09 > 0.05.
   EXPECT_FALSE(det.Step(m, Window(0.97, 0.02, 0.0)).alarm[kIndWinding]);  // 1st exceedance
-  const WindowDiagnosis d2 = det.Step(m, Window(0.97, 0.02, 0.0));      // 2nd: confirmed
+  const WindowDiagnosis d2 = det.Step(m, Window(0.97, 0.02, 0.0));        // 2nd: confirmed
   EXPECT_TRUE(d2.alarm[kIndWinding]);
   EXPECT_TRUE(d2.mode_active[kModeWindingShort]);
   EXPECT_FALSE(d2.mode_active[kModeBearingWear]);

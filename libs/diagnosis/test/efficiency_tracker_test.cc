@@ -4,9 +4,9 @@
 // bias a low-efficiency unit otherwise puts on kappa (the confusion with a winding short).
 #include "emaphm/diagnosis/efficiency_tracker.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/synthetic_plant.h"

@@ -2,9 +2,9 @@
 // errors, false alarms and confusion counts are worked out by hand.
 #include "emaphm/diagnosis/evaluation.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "emaphm/diagnosis/diagnosis_json.h"
 

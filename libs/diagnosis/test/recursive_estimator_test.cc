@@ -3,9 +3,9 @@
 // current-limited samples.
 #include "emaphm/diagnosis/recursive_estimator.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "emaphm/diagnosis/synthetic_plant.h"
 

@@ -1,9 +1,9 @@
 // The per-window output's channel names and the diagnosis's name tables: every estimated
 // quantity is a "diag.estimate.*" channel with its unit and meaning, every enum spelling exists
 // once (printing and parsing from the same table), and the spellings are the file formats'.
-#include <string>
-
 #include <gtest/gtest.h>
+
+#include <string>
 
 #include "emaphm/core/yaml.h"
 #include "emaphm/diagnosis/config.h"

@@ -3,10 +3,10 @@
 // current-limited and low-excitation windows are handled as specified.
 #include "emaphm/diagnosis/window_estimator.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "emaphm/diagnosis/synthetic_plant.h"
 

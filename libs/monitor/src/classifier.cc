@@ -46,8 +46,8 @@ void DirectionClassifier::Fit(const Eigen::MatrixXd& r, const std::vector<int>& 
   w /= double(std::max<Eigen::Index>(1, r.rows() - Eigen::Index(classes_.size())));
   double trace = w.trace() / double(d);
   if (!(trace > 0.0)) trace = 1.0 / double(d);
-  const Eigen::MatrixXd s = (1.0 - options.shrinkage) * w +
-                            options.shrinkage * trace * Eigen::MatrixXd::Identity(d, d);
+  const Eigen::MatrixXd s =
+      (1.0 - options.shrinkage) * w + options.shrinkage * trace * Eigen::MatrixXd::Identity(d, d);
   const Eigen::LLT<Eigen::MatrixXd> llt(s);
   EMAPHM_CHECK(llt.info() == Eigen::Success, "classifier covariance not positive definite");
   weights_ = llt.solve(means);

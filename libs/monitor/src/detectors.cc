@@ -22,7 +22,7 @@ void PcaDetector::Fit(const Eigen::MatrixXd& x, const std::vector<double>& load)
 }
 
 Eigen::MatrixXd PcaDetector::Evaluate(const Eigen::MatrixXd& x,
-                                         const std::vector<double>& load) const {
+                                      const std::vector<double>& load) const {
   Eigen::MatrixXd xs = SelectColumns(x, columns_);
   if (conditioned_) xs = conditioning_.Residuals(xs, load);
   Eigen::MatrixXd out(x.rows(), 2);
@@ -47,7 +47,7 @@ void MahalanobisDetector::Fit(const Eigen::MatrixXd& x, const std::vector<double
 }
 
 Eigen::MatrixXd MahalanobisDetector::Evaluate(const Eigen::MatrixXd& x,
-                                                 const std::vector<double>& load) const {
+                                              const std::vector<double>& load) const {
   const Eigen::MatrixXd r = conditioning_.Residuals(SelectColumns(x, columns_), load);
   Eigen::MatrixXd out(x.rows(), 1);
   for (Eigen::Index i = 0; i < x.rows(); ++i) {

@@ -21,7 +21,9 @@ void LoadConditioning::Fit(const Eigen::MatrixXd& x, const std::vector<double>& 
   std::set<double> distinct(load.begin(), load.end());
   std::set<double> distinct_abs;
   for (double f : load) distinct_abs.insert(std::abs(f));
-  basis_size_ = !conditioned_ ? 1 : distinct.size() >= 3 && distinct_abs.size() >= 2 ? 3 : (distinct.size() >= 2 ? 2 : 1);
+  basis_size_ = !conditioned_                                      ? 1
+                : distinct.size() >= 3 && distinct_abs.size() >= 2 ? 3
+                                                                   : (distinct.size() >= 2 ? 2 : 1);
   const Eigen::Index n = x.rows();
   EMAPHM_CHECK(n > basis_size_, "too few healthy cycles for load conditioning");
   Eigen::MatrixXd a(n, basis_size_);

@@ -39,7 +39,8 @@ PcaMonitor PcaMonitor::Fit(const Eigen::MatrixXd& x, const PcaOptions& options) 
   const double total = m.eigenvalues_.sum();
   Eigen::Index k = 0;
   double cum = 0.0;
-  const Eigen::Index kmax = options.max_components > 0 ? std::min<Eigen::Index>(d, options.max_components) : d;
+  const Eigen::Index kmax =
+      options.max_components > 0 ? std::min<Eigen::Index>(d, options.max_components) : d;
   while (k < kmax && m.eigenvalues_(k) > 1e-12 * total) {
     cum += m.eigenvalues_(k);
     ++k;

@@ -9,7 +9,8 @@
 
 namespace emaphm::monitor {
 
-Eigen::MatrixXd LeaveOneGroupOutStatistics(const FeatureDetector& prototype, const Eigen::MatrixXd& x,
+Eigen::MatrixXd LeaveOneGroupOutStatistics(const FeatureDetector& prototype,
+                                           const Eigen::MatrixXd& x,
                                            const std::vector<double>& load,
                                            const std::vector<int>& group) {
   EMAPHM_CHECK(std::size_t(x.rows()) == group.size() && group.size() == load.size(),
@@ -19,14 +20,16 @@ Eigen::MatrixXd LeaveOneGroupOutStatistics(const FeatureDetector& prototype, con
   Eigen::MatrixXd out(x.rows(), Eigen::Index(prototype.statistic_names().size()));
   for (int g : groups) {
     std::vector<int> train_rows, test_rows;
-    for (std::size_t i = 0; i < group.size(); ++i) (group[i] == g ? test_rows : train_rows).push_back(int(i));
+    for (std::size_t i = 0; i < group.size(); ++i)
+      (group[i] == g ? test_rows : train_rows).push_back(int(i));
     std::vector<double> train_load, test_load;
     for (int i : train_rows) train_load.push_back(load[std::size_t(i)]);
     for (int i : test_rows) test_load.push_back(load[std::size_t(i)]);
     auto det = prototype.Clone();
     det->Fit(x(train_rows, Eigen::all), train_load);
     const Eigen::MatrixXd s = det->Evaluate(x(test_rows, Eigen::all), test_load);
-    for (std::size_t r = 0; r < test_rows.size(); ++r) out.row(test_rows[r]) = s.row(Eigen::Index(r));
+    for (std::size_t r = 0; r < test_rows.size(); ++r)
+      out.row(test_rows[r]) = s.row(Eigen::Index(r));
   }
   return out;
 }

@@ -1,9 +1,9 @@
 // PcaMonitor against a case worked by hand and against an independent SVD formulation.
 #include "emaphm/monitor/pca_monitor.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "emaphm/core/random.h"
 
@@ -81,8 +81,10 @@ TEST(PcaMonitor, AgreesWithSvdFormulation) {
     const Eigen::VectorXd t = svd.matrixV().transpose() * zp;
     double t2 = 0.0, q = 0.0, t2_all = 0.0;
     for (int i = 0; i < d; ++i) {
-      if (i < k) t2 += t(i) * t(i) / lambda(i);
-      else q += t(i) * t(i);
+      if (i < k)
+        t2 += t(i) * t(i) / lambda(i);
+      else
+        q += t(i) * t(i);
       t2_all += t(i) * t(i) / lambda(i);
     }
     const auto s = pca.Evaluate(xp);

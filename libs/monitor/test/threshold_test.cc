@@ -2,9 +2,9 @@
 // distribution.
 #include "emaphm/monitor/threshold.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "emaphm/core/random.h"
 #include "emaphm/monitor/kde.h"
@@ -19,8 +19,8 @@ TEST(GaussianKde, TwoPointCdfAndQuantileByHand) {
   const GaussianKde kde({0.0, 1.0}, 1.0);
   for (double x : {-2.0, 0.0, 0.5, 1.7, 3.0}) {
     EXPECT_NEAR(kde.Cdf(x), 0.5 * (Phi(x) + Phi(x - 1.0)), 1e-14);
-    const double pdf = 0.5 * (std::exp(-0.5 * x * x) + std::exp(-0.5 * (x - 1) * (x - 1))) /
-                       std::sqrt(2.0 * M_PI);
+    const double pdf =
+        0.5 * (std::exp(-0.5 * x * x) + std::exp(-0.5 * (x - 1) * (x - 1))) / std::sqrt(2.0 * M_PI);
     EXPECT_NEAR(kde.Pdf(x), pdf, 1e-14);
   }
   EXPECT_NEAR(kde.Quantile(0.5), 0.5, 1e-9);  // symmetric about 0.5

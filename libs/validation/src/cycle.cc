@@ -1,10 +1,10 @@
 #include "emaphm/validation/cycle.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/error.h"
 
@@ -89,8 +89,9 @@ CycleSegments SegmentCycle(const RigCycle& cycle, const SegmentationOptions& opt
   if (n < 5) throw too_short("fewer than 5 samples");
   for (std::size_t k = 1; k < n; ++k) {
     if (!(cycle.time[k] > cycle.time[k - 1])) {
-      throw InputError(SourceMark{cycle.source, cycle.first_line > 0 ? cycle.first_line + int(k) : 0, 0},
-                       "time", "time is not increasing");
+      throw InputError(
+          SourceMark{cycle.source, cycle.first_line > 0 ? cycle.first_line + int(k) : 0, 0}, "time",
+          "time is not increasing");
     }
   }
   // Central-difference set-point velocity.
@@ -120,7 +121,8 @@ CycleSegments SegmentCycle(const RigCycle& cycle, const SegmentationOptions& opt
     return e > b ? cycle.time[e - 1] - cycle.time[b] + (cycle.time[1] - cycle.time[0]) : 0.0;
   };
   if (duration(s.extension_begin, s.extension_end) < options.min_movement_duration) {
-    throw too_short("no extension of at least " + fmt::format("{} s", options.min_movement_duration));
+    throw too_short("no extension of at least " +
+                    fmt::format("{} s", options.min_movement_duration));
   }
   if (duration(s.dwell_begin, s.dwell_end) < options.min_dwell_duration) {
     throw too_short("no dwell of at least " + fmt::format("{} s", options.min_dwell_duration));

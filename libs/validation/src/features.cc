@@ -80,12 +80,13 @@ std::vector<FeatureGroup> CycleFeatureGroups(const FeatureOptions& options) {
   return groups;
 }
 
-std::vector<double> MovingAverage(const std::vector<double>& x, std::size_t begin,
-                                  std::size_t end, int window) {
+std::vector<double> MovingAverage(const std::vector<double>& x, std::size_t begin, std::size_t end,
+                                  int window) {
   const std::ptrdiff_t h = window / 2;
   std::vector<double> y(end - begin);
   for (std::size_t k = begin; k < end; ++k) {
-    const std::size_t a = std::size_t(std::max<std::ptrdiff_t>(std::ptrdiff_t(begin), std::ptrdiff_t(k) - h));
+    const std::size_t a =
+        std::size_t(std::max<std::ptrdiff_t>(std::ptrdiff_t(begin), std::ptrdiff_t(k) - h));
     const std::size_t b = std::min(end, k + std::size_t(h) + 1);
     y[k - begin] = Mean(x, a, b);
   }
@@ -113,7 +114,8 @@ MovementFeatures BaselineMovementFeatures(const std::vector<double>& x, std::siz
   if (settle >= n) settle = n - 1;
   f.settling_time = double(settle) * dt;
   double max_dev = 0.0;
-  for (std::size_t k = begin + settle; k < end; ++k) max_dev = std::max(max_dev, std::abs(x[k] - f.steady));
+  for (std::size_t k = begin + settle; k < end; ++k)
+    max_dev = std::max(max_dev, std::abs(x[k] - f.steady));
   f.max_deviation = max_dev;
   f.std = StdDev(x, begin + settle, end);
   return f;
@@ -152,10 +154,12 @@ std::vector<double> ComputeCycleFeatures(const RigCycle& cycle, const CycleSegme
         sum[std::size_t(b)] += (*s)[k];
         cnt[std::size_t(b)] += 1.0;
       }
-      for (std::size_t b = 0; b < sum.size(); ++b) out.push_back(cnt[b] > 0 ? sum[b] / cnt[b] : 0.0);
+      for (std::size_t b = 0; b < sum.size(); ++b)
+        out.push_back(cnt[b] > 0 ? sum[b] / cnt[b] : 0.0);
       const std::vector<double> xs = MovingAverage(*s, r[0], r[1], options.smoothing_window);
       double rr = 0.0;
-      for (std::size_t k = r[0]; k < r[1]; ++k) rr += ((*s)[k] - xs[k - r[0]]) * ((*s)[k] - xs[k - r[0]]);
+      for (std::size_t k = r[0]; k < r[1]; ++k)
+        rr += ((*s)[k] - xs[k - r[0]]) * ((*s)[k] - xs[k - r[0]]);
       out.push_back(std::sqrt(rr / double(r[1] - r[0])));
     }
   }

@@ -1,10 +1,10 @@
 #include "protocol.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <set>
 #include <span>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/units.h"
@@ -36,17 +36,29 @@ std::vector<MonitorSpec> MonitorSpecs(
   const std::size_t nb = baseline.size(), na = all.size();
   return {
       {{"baseline_T2", fmt::format("published baseline: PCA on {} features, Hotelling T^2", nb)},
-       {{0, 0}}, baseline, false},
+       {{0, 0}},
+       baseline,
+       false},
       {{"baseline_Q", fmt::format("published baseline: PCA on {} features, Q (SPE)", nb)},
-       {{0, 1}}, baseline, false},
-      {{"baseline_T2_Q", "published baseline, alarm on T^2 or Q"}, {{0, 0}, {0, 1}}, baseline,
+       {{0, 1}},
+       baseline,
+       false},
+      {{"baseline_T2_Q", "published baseline, alarm on T^2 or Q"},
+       {{0, 0}, {0, 1}},
+       baseline,
        false},
       {{"rig_model", "reduced-order rig model parameters, load-conditioned Mahalanobis"},
-       {{1, 0}}, all, true},
+       {{1, 0}},
+       all,
+       true},
       {{"conditioned_pca", fmt::format("load-conditioned PCA on all {} features, T^2 or Q", na)},
-       {{2, 0}, {2, 1}}, all, true},
+       {{2, 0}, {2, 1}},
+       all,
+       true},
       {{"fused", "rig_model and conditioned_pca fused (max of normalized statistics)"},
-       {{1, 0}, {2, 0}, {2, 1}}, all, true},
+       {{1, 0}, {2, 0}, {2, 1}},
+       all,
+       true},
   };
 }
 
@@ -64,7 +76,8 @@ Protocol::Matrices Protocol::Assemble(const std::vector<const CycleRecord*>& row
   m.x.resize(Eigen::Index(rows.size()), d);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     EMAPHM_CHECK(Eigen::Index(rows[i]->features.size()) == d, "feature count differs");
-    for (Eigen::Index j = 0; j < d; ++j) m.x(Eigen::Index(i), j) = rows[i]->features[std::size_t(j)];
+    for (Eigen::Index j = 0; j < d; ++j)
+      m.x(Eigen::Index(i), j) = rows[i]->features[std::size_t(j)];
     m.load.push_back(rows[i]->load);
     m.run.push_back(rows[i]->run);
   }
@@ -79,7 +92,8 @@ void Protocol::Train(const std::vector<const CycleRecord*>& train) {
   if (runs.size() < 2) {
     throw InputError(fmt::format(
         "training data need healthy ('normal') cycles from at least 2 runs to set thresholds "
-        "on held-out runs; found {} run(s)", runs.size()));
+        "on held-out runs; found {} run(s)",
+        runs.size()));
   }
   const Matrices h = Assemble(healthy);
   fitted_.clear();
@@ -144,7 +158,7 @@ void Protocol::TrainClassifiers(std::size_t m, const std::vector<const CycleReco
     }
     if (rows.empty()) continue;
     classifiers_[m][std::size_t(part)].Fit(residuals(rows, Eigen::all), labels,
-                                          options_.classifier);
+                                           options_.classifier);
   }
 }
 

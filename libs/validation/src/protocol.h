@@ -1,13 +1,12 @@
 #pragma once
 // The training and evaluation of one fold of the rig validation protocol (rig_validation.h).
 
+#include <Eigen/Dense>
 #include <array>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "emaphm/monitor/classifier.h"
 #include "emaphm/monitor/detectors.h"

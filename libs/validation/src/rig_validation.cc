@@ -1,10 +1,10 @@
 #include "emaphm/validation/rig_validation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/error.h"
 #include "protocol.h"
@@ -33,7 +33,8 @@ CycleRecord MakeCycleRecord(const RigCycle& cycle, const SegmentationOptions& se
   r.features = ComputeCycleFeatures(cycle, seg, features);
   for (std::size_t j = 0; j < r.features.size(); ++j) {
     if (!std::isfinite(r.features[j])) {
-      throw InputError(SourceMark{cycle.source, cycle.first_line, 0}, "cycle " + std::to_string(cycle.cycle),
+      throw InputError(SourceMark{cycle.source, cycle.first_line, 0},
+                       "cycle " + std::to_string(cycle.cycle),
                        fmt::format("feature '{}' is not finite (NaN in the data?)",
                                    CycleFeatureNames(features)[j]));
     }
@@ -137,9 +138,10 @@ ValidationReport RunRigValidation(const std::vector<CycleRecord>& train,
   }
   report.mode = "leave-one-run-out";
   if (train_runs.size() < 3) {
-    throw InputError(fmt::format("leave-one-run-out evaluation needs at least 3 runs in the training "
-                                 "data (2 to train and set thresholds, 1 to test); found {}",
-                                 train_runs.size()));
+    throw InputError(
+        fmt::format("leave-one-run-out evaluation needs at least 3 runs in the training "
+                    "data (2 to train and set thresholds, 1 to test); found {}",
+                    train_runs.size()));
   }
   for (int run : train_runs) {
     protocol.Train(pointers(train, [run](const CycleRecord& r) { return r.run != run; }));

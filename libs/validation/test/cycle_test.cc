@@ -2,9 +2,9 @@
 // recovering known parameters.
 #include "emaphm/validation/cycle.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/random.h"
@@ -25,9 +25,12 @@ RigCycle Trapezoid(int dwell = 75) {
   c.condition = "normal";
   for (int k = 0; k < 125 + dwell + 124; ++k) {
     double sp;
-    if (k < 125) sp = 0.02096 + 0.00096 * k;
-    else if (k < 125 + dwell) sp = 0.140;
-    else sp = 0.140 - 0.00096 * (k - 125 - dwell + 1) * 1.0;
+    if (k < 125)
+      sp = 0.02096 + 0.00096 * k;
+    else if (k < 125 + dwell)
+      sp = 0.140;
+    else
+      sp = 0.140 - 0.00096 * (k - 125 - dwell + 1) * 1.0;
     c.time.push_back(kDt * k);
     c.set_point.push_back(std::min(sp, 0.140));
     c.position.push_back(c.set_point.back());
@@ -115,7 +118,8 @@ TEST(RigModel, RecoversKnownParameters) {
   for (std::size_t k = 0; k < n; ++k) {
     const bool ext = k >= s.extension_begin && k < s.extension_end;
     const bool ret = k >= s.retraction_begin && k < s.retraction_end;
-    const double u = (k >= 1 && k + 1 < n) ? c.set_point[k + 1] - 2 * c.set_point[k] + c.set_point[k - 1] : 0.0;
+    const double u =
+        (k >= 1 && k + 1 < n) ? c.set_point[k + 1] - 2 * c.set_point[k] + c.set_point[k - 1] : 0.0;
     const double acc = u / (kDt * kDt);
     c.current[k] = (ext ? ce : ret ? cr : h) + m * acc;
     if (k >= 2) {

@@ -3,11 +3,11 @@
 // by fault type and stage, and the protocol on synthetic cycles detects a shifted feature.
 #include "emaphm/validation/rig_validation.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/random.h"
@@ -77,8 +77,8 @@ TEST(CranfieldLabels, ParseAndOrder) {
   }
   std::vector<std::string> labels = {"spalling2", "backlash1", "spalling10", "lackLubrication1"};
   std::sort(labels.begin(), labels.end(), RigConditionLess);
-  EXPECT_EQ(labels, (std::vector<std::string>{"lackLubrication1", "backlash1", "spalling2",
-                                              "spalling10"}));
+  EXPECT_EQ(labels,
+            (std::vector<std::string>{"lackLubrication1", "backlash1", "spalling2", "spalling10"}));
   EXPECT_STREQ(EnumName(RigFault::kBacklash), "backlash");
   EXPECT_EQ(RigConditionChoices(), "normal, lackLubrication<N>, backlash<N> or spalling<N>");
 }

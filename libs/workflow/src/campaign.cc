@@ -1,8 +1,8 @@
 #include "emaphm/workflow/campaign.h"
 
-#include <stdexcept>
-
 #include <fmt/format.h>
+
+#include <stdexcept>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/random.h"
@@ -48,8 +48,8 @@ std::vector<Dispersion> ParseDispersions(const std::vector<std::string>& specs) 
       throw InputError(fmt::format("--disperse '{}': relative sigma must be in [0, 0.5)", s));
     }
     if (ema::BedParameterTable().Find(d.key) < 0) {
-      throw InputError(fmt::format("--disperse '{}': unknown parameter '{}' (see `emaphm targets`)",
-                                   s, d.key));
+      throw InputError(
+          fmt::format("--disperse '{}': unknown parameter '{}' (see `emaphm targets`)", s, d.key));
     }
     out.push_back(d);
   }
@@ -106,7 +106,8 @@ UnitSimulator ScenarioFileSimulator(const CampaignOptions& options) {
   return [scenario = options.scenario, overrides = options.overrides](const Unit& u) {
     std::vector<std::string> sets = overrides;
     sets.push_back(fmt::format("seed={}", u.seed));
-    for (const auto& [key, value] : u.parameters) sets.push_back(fmt::format("{}={:.17g}", key, value));
+    for (const auto& [key, value] : u.parameters)
+      sets.push_back(fmt::format("{}={:.17g}", key, value));
     const ema::RunResult run = ema::RunScenario(ema::LoadScenarioFile(scenario, sets));
     if (!run.summary.sim.ok()) {
       throw std::runtime_error(fmt::format("{} seed {}: simulation failed: {}", scenario, u.seed,

@@ -4,11 +4,11 @@
 // simulator with the unit's seed and values.
 #include "emaphm/workflow/campaign.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/random.h"
@@ -84,13 +84,15 @@ TEST(Campaign, UsesTheGivenStepAndMergesRunsInOrder) {
     return SyntheticUnit(u);
   };
   int calls = 0;
-  const EvaluationSummary s =
-      RunCampaign(o, QuietSetup(), [&](const Progress& p) {
+  const EvaluationSummary s = RunCampaign(
+      o, QuietSetup(),
+      [&](const Progress& p) {
         ++calls;
         EXPECT_EQ(p.stage, "simulated");
         EXPECT_EQ(p.done, calls);
         EXPECT_EQ(p.total, 4);
-      }, step);
+      },
+      step);
   EXPECT_EQ(seen, (std::vector<uint64_t>{7, 8, 9, 10}));
   EXPECT_EQ(calls, 4);
   ASSERT_EQ(s.units.size(), 4u);

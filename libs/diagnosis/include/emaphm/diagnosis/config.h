@@ -24,9 +24,9 @@
 namespace emaphm::diagnosis {
 
 struct DiagnosisConfig {
-  std::string source;                     ///< config file path
-  ReducedModelParams model;               ///< geometry, ratings, calibration start values
-  std::string calibration_path;           ///< resolved against the config's directory ("" = none)
+  std::string source;            ///< config file path
+  ReducedModelParams model;      ///< geometry, ratings, calibration start values
+  std::string calibration_path;  ///< resolved against the config's directory ("" = none)
   SourceMark calibration_mark;
   std::optional<yaml::Node> channel_map;  ///< parsed by the caller (libs/io)
   DiagnosisOptions options;

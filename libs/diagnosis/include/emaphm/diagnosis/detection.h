@@ -25,20 +25,30 @@
 
 namespace emaphm::diagnosis {
 
-enum Indicator : int { kIndWinding = 0, kIndFriction, kIndBias, kIndGain, kIndResidual,
-                       kNumIndicators };
+enum Indicator : int {
+  kIndWinding = 0,
+  kIndFriction,
+  kIndBias,
+  kIndGain,
+  kIndResidual,
+  kNumIndicators
+};
 constexpr auto EnumNames(Indicator) {
   return std::array{EnumEntry{kIndWinding, "winding"}, EnumEntry{kIndFriction, "friction"},
                     EnumEntry{kIndBias, "bias"}, EnumEntry{kIndGain, "gain"},
                     EnumEntry{kIndResidual, "residual"}};
 }
-enum Mode : int { kModeWindingShort = 0, kModeBearingWear, kModePositionSensor, kModeUnknown,
-                  kNumModes };
+enum Mode : int {
+  kModeWindingShort = 0,
+  kModeBearingWear,
+  kModePositionSensor,
+  kModeUnknown,
+  kNumModes
+};
 constexpr auto EnumNames(Mode) {
-  return std::array{EnumEntry{kModeWindingShort, "winding_short"},
-                    EnumEntry{kModeBearingWear, "bearing_wear"},
-                    EnumEntry{kModePositionSensor, "position_sensor"},
-                    EnumEntry{kModeUnknown, "unknown"}};
+  return std::array{
+      EnumEntry{kModeWindingShort, "winding_short"}, EnumEntry{kModeBearingWear, "bearing_wear"},
+      EnumEntry{kModePositionSensor, "position_sensor"}, EnumEntry{kModeUnknown, "unknown"}};
 }
 
 /// EnumName of indicator i ("winding", "friction", ...).
@@ -66,9 +76,9 @@ struct DetectionOptions {
   /// [1/h] target false alarms per hour of operation, all indicators together (config key
   /// detection.false_alarm_rate).
   double false_alarms_per_hour = 0.1;
-  int persistence = 2;             ///< consecutive windows to confirm (and to clear)
-  double clear_ratio = 0.7;        ///< [1] clear below clear_ratio * h
-  double max_margin = 1.25;        ///< [1] h >= max_margin * max healthy |deviation|
+  int persistence = 2;       ///< consecutive windows to confirm (and to clear)
+  double clear_ratio = 0.7;  ///< [1] clear below clear_ratio * h
+  double max_margin = 1.25;  ///< [1] h >= max_margin * max healthy |deviation|
   /// Floors of h per indicator (engineering resolution): winding, friction, bias [m], gain,
   /// residual.
   std::array<double, kNumIndicators> min_threshold = {0.02, 0.005, 2e-4, 0.005, 3.0};
@@ -79,8 +89,8 @@ struct Thresholds {
   std::array<double, kNumIndicators> h{};       ///< thresholds (on the deviation from mean)
   std::array<double, kNumIndicators> mean{};    ///< healthy mean, subtracted before testing
   std::array<double, kNumIndicators> stddev{};  ///< healthy spread
-  double z = 0.0;                ///< Gaussian quantile used
-  double window_probability = 0.0;  ///< per-window exceedance probability per indicator
+  double z = 0.0;                               ///< Gaussian quantile used
+  double window_probability = 0.0;              ///< per-window exceedance probability per indicator
 };
 
 /// h_i = max(z sigma_i, max_margin max|d_i - mean_i|, min_threshold_i), with z the normal
@@ -89,8 +99,7 @@ struct Thresholds {
 /// (halved for two-sided indicators). Persistence is not credited in q because overlapping
 /// windows are strongly correlated; it only removes isolated outliers (conservative).
 [[nodiscard]] Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,
-                                       const DetectionOptions& options,
-                                       double window_step_seconds);
+                                       const DetectionOptions& options, double window_step_seconds);
 
 /// Per-window detection result.
 struct WindowDiagnosis {
@@ -99,7 +108,7 @@ struct WindowDiagnosis {
   std::array<bool, kNumIndicators> alarm{};
   std::array<bool, kNumModes> mode_active{};
   std::array<double, kNumModes> confidence{};
-  std::array<double, kNumModes> severity{};        ///< winding: 1-n; bearing: fraction; sensor: m
+  std::array<double, kNumModes> severity{};  ///< winding: 1-n; bearing: fraction; sensor: m
   std::array<double, kNumModes> severity_sigma{};
   int mode_mask = 0;  ///< bit m set if mode m active
 };

@@ -17,10 +17,10 @@
 namespace emaphm::diagnosis {
 
 struct WindowOptions {
-  double length = 1.0;        ///< [s] window length
-  double step = 0.25;         ///< [s] hop between window starts (overlap = length - step)
-  double bin = 0.01;          ///< [s] averaging bin of the reduced model
-  double limit_guard = 0.005; ///< [s] samples this close to a current-limited one are excluded
+  double length = 1.0;         ///< [s] window length
+  double step = 0.25;          ///< [s] hop between window starts (overlap = length - step)
+  double bin = 0.01;           ///< [s] averaging bin of the reduced model
+  double limit_guard = 0.005;  ///< [s] samples this close to a current-limited one are excluded
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -47,7 +47,7 @@ struct DiagnosisOptions {
 /// Fit quality of the calibrated model on the healthy data.
 struct FitQuality {
   int bins = 0;
-  double r2_torque = 0.0, r2_power = 0.0, r2_position = 0.0;  ///< coefficient of determination
+  double r2_torque = 0.0, r2_power = 0.0, r2_position = 0.0;     ///< coefficient of determination
   double rms_torque = 0.0, rms_power = 0.0, rms_position = 0.0;  ///< [N m], [W], [m]
 };
 
@@ -77,8 +77,8 @@ constexpr auto EnumNames(CalibrationStatus) {
 /// Outcome of Calibrate (Ceres-style summary of its two fit passes).
 struct CalibrationSummary {
   CalibrationStatus status = CalibrationStatus::kFailure;
-  std::string message;      ///< the solver's message of the worst pass ("" when converged)
-  int iterations = 0;       ///< total over both passes
+  std::string message;  ///< the solver's message of the worst pass ("" when converged)
+  int iterations = 0;   ///< total over both passes
   double initial_cost = 0.0, final_cost = 0.0;  ///< of the last pass (Ceres' 1/2 sum rho)
   [[nodiscard]] bool converged() const { return status == CalibrationStatus::kConverged; }
   /// One line: "converged after N iterations (cost a -> b)" or the status and message.
@@ -100,7 +100,7 @@ struct CalibrationSummary {
 struct WindowRecord {
   WindowEstimate estimate;
   WindowDiagnosis diagnosis;
-  std::array<double, kRlsNumParams> recursive{};        ///< RLS state at the window end
+  std::array<double, kRlsNumParams> recursive{};  ///< RLS state at the window end
   std::array<double, kRlsNumParams> recursive_sigma{};
 };
 
@@ -119,7 +119,7 @@ struct DiagnosisResult {
   std::vector<WindowRecord> windows;
   std::vector<DetectionEvent> events;
   std::size_t samples = 0, nan_skipped = 0;
-  double duration = 0.0;  ///< [s]
+  double duration = 0.0;     ///< [s]
   double sample_rate = 0.0;  ///< [Hz] median
 };
 

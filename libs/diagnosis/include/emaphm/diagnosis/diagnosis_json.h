@@ -3,9 +3,8 @@
 // (format "emaphm-diagnosis-calibration", docs/diagnosis.md) and the evaluation report.
 // Non-finite numbers are written as null.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/evaluation.h"

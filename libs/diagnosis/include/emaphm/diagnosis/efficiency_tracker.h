@@ -30,11 +30,11 @@
 namespace emaphm::diagnosis {
 
 struct EfficiencyTrackerOptions {
-  double time_constant = 60.0;    ///< [s] T of the exponential weighting; 0 = tracking off
-  double min_speed = 5.0;         ///< [rad/s] bins slower than this are not used
-  double min_load_spread = 0.2;   ///< [N m] weighted standard deviation of s F within a cell
-  double min_bins = 200.0;        ///< effective number of bins per cell
-  int correlation_bins = 1;       ///< L of the variance inflation
+  double time_constant = 60.0;   ///< [s] T of the exponential weighting; 0 = tracking off
+  double min_speed = 5.0;        ///< [rad/s] bins slower than this are not used
+  double min_load_spread = 0.2;  ///< [N m] weighted standard deviation of s F within a cell
+  double min_bins = 200.0;       ///< effective number of bins per cell
+  int correlation_bins = 1;      ///< L of the variance inflation
   /// [1] the tracked value is used only once its relative sigma is below this (an imprecise
   /// early value would otherwise be held through a fault that starts soon after).
   double max_relative_sigma = 0.006;
@@ -76,6 +76,5 @@ class EfficiencyTracker {
   EfficiencyTrackerOptions options_;
   std::array<Cell, 4> cells_{};  ///< [driving?][forward?]
 };
-
 
 }  // namespace emaphm::diagnosis

@@ -25,7 +25,7 @@ struct EvaluationOptions {
   std::array<double, 3> full_scale = {0.5, 0.2, 0.005};
   /// Truth level counted as a fault (onset of an episode, confusion-matrix class).
   std::array<double, 3> detect_level = {0.05, 0.01, 0.0005};
-  double mild_fraction = 0.3;   ///< truth < mild_fraction * full scale is "mild"
+  double mild_fraction = 0.3;      ///< truth < mild_fraction * full scale is "mild"
   double steady_tolerance = 0.02;  ///< [1 of full scale] truth range within a steady window
   double detection_horizon = 5.0;  ///< [s] an onset not detected within this is missed
   [[nodiscard]] bool IsValid(std::string* error) const;
@@ -33,8 +33,8 @@ struct EvaluationOptions {
 
 /// Accumulated metrics (sums, so runs can be merged).
 struct EvaluationTotals {
-  static constexpr int kClasses = 4;     ///< healthy, winding, bearing, sensor
-  static constexpr int kPredicted = 6;   ///< healthy, winding, bearing, sensor, unknown, multiple
+  static constexpr int kClasses = 4;    ///< healthy, winding, bearing, sensor
+  static constexpr int kPredicted = 6;  ///< healthy, winding, bearing, sensor, unknown, multiple
   std::array<double, 3> sq_err_mild{}, sq_err_severe{}, sq_err_nominal{};
   std::array<int, 3> n_mild{}, n_severe{}, n_nominal{};
   std::array<double, 3> max_err_mild{}, max_err_severe{};

@@ -21,13 +21,13 @@
 namespace emaphm::diagnosis {
 
 struct RecursiveEstimatorOptions {
-  double forgetting_time = 2.0;         ///< [s] T_forget
-  double filter_time_constant = 0.01;   ///< [s] tau_f
-  double min_speed = 5.0;               ///< [rad/s]
-  double initial_sigma_kappa = 0.2;     ///< [1] prior standard deviations of theta
-  double initial_sigma_coulomb = 0.5;   ///< [N m]
-  double initial_sigma_gain = 0.05;     ///< [1]
-  double initial_sigma_bias = 0.005;    ///< [m]
+  double forgetting_time = 2.0;        ///< [s] T_forget
+  double filter_time_constant = 0.01;  ///< [s] tau_f
+  double min_speed = 5.0;              ///< [rad/s]
+  double initial_sigma_kappa = 0.2;    ///< [1] prior standard deviations of theta
+  double initial_sigma_coulomb = 0.5;  ///< [N m]
+  double initial_sigma_gain = 0.05;    ///< [1]
+  double initial_sigma_bias = 0.005;   ///< [m]
   /// Per-sample measurement sigma = noise_scale * residual scale (the scales are for 10-sample
   /// bin means, so sqrt(10) turns them back into per-sample noise).
   double noise_scale = 3.1623;

@@ -24,8 +24,9 @@
 // (trapezoidal, six-step) or 1.5 (sinusoidal), so that the air-gap torque sum_k ke f_k i_k
 // equals k_t i_eq with k_t = c ke. Without a usable angle the magnitude sqrt(sum i_k^2 / 2)
 // with the sign of the drive's current demand is used instead. kappa = k_t,eff / k_t is the
-// torque-constant ratio; a turn short in one phase with turns fraction n gives kappa = (2 + n) / 3 (both for
-// trapezoidal and sinusoidal back-EMF), so the single-phase severity is 1 - n = 3 (1 - kappa).
+// torque-constant ratio; a turn short in one phase with turns fraction n gives kappa = (2 + n) / 3
+// (both for trapezoidal and sinusoidal back-EMF), so the single-phase severity is 1 - n = 3 (1 -
+// kappa).
 
 #include <array>
 #include <cstddef>
@@ -40,17 +41,17 @@ namespace emaphm::diagnosis {
 
 /// Channel names the diagnosis reads (the simulator's signal-name contract by default).
 struct SignalNames {
-  std::string ram_position = "test.sensor.ram_position";      ///< [m] LVDT
-  std::string motor_angle = "test.sensor.motor_angle";        ///< [rad] encoder
+  std::string ram_position = "test.sensor.ram_position";  ///< [m] LVDT
+  std::string motor_angle = "test.sensor.motor_angle";    ///< [rad] encoder
   std::array<std::string, 3> phase_current = {"test.sensor.phase_a_current",
                                               "test.sensor.phase_b_current",
                                               "test.sensor.phase_c_current"};  ///< [A]
-  std::string bus_voltage = "test.sensor.bus_voltage";          ///< [V]
-  std::string bus_current = "test.sensor.bus_current";          ///< [A]
-  std::string winding_temperature = "test.sensor.winding_temperature";  ///< [K]
-  std::string load_force = "bed.sensor.load_cell";              ///< [N], + opposes extension
-  std::string current_command = "test.drive.current_command";   ///< [A] sign of i_eq
-  std::string current_limited = "test.drive.current_limited";   ///< [1], optional
+  std::string bus_voltage = "test.sensor.bus_voltage";                         ///< [V]
+  std::string bus_current = "test.sensor.bus_current";                         ///< [A]
+  std::string winding_temperature = "test.sensor.winding_temperature";         ///< [K]
+  std::string load_force = "bed.sensor.load_cell";             ///< [N], + opposes extension
+  std::string current_command = "test.drive.current_command";  ///< [A] sign of i_eq
+  std::string current_limited = "test.drive.current_limited";  ///< [1], optional
 
   /// (name, expected SI unit) of every required channel.
   [[nodiscard]] std::vector<std::pair<std::string, std::string>> Required() const;
@@ -60,27 +61,27 @@ struct SignalNames {
 /// geometry and ratings come from the configuration.
 struct ReducedModelParams {
   // Geometry and ratings (configuration).
-  double lead = 0.005;                 ///< [m/rev] leadscrew lead
-  double gear_ratio = 3.0;             ///< [1] motor turns per screw turn
-  double current_limit = 7.0;          ///< [A] DC-equivalent drive current limit
-  double temp_coefficient = 0.00393;   ///< [1/K] copper resistance coefficient
-  double temp_ref = 293.15;            ///< [K] reference temperature of resistance_ref
+  double lead = 0.005;                    ///< [m/rev] leadscrew lead
+  double gear_ratio = 3.0;                ///< [1] motor turns per screw turn
+  double current_limit = 7.0;             ///< [A] DC-equivalent drive current limit
+  double temp_coefficient = 0.00393;      ///< [1/K] copper resistance coefficient
+  double temp_ref = 293.15;               ///< [K] reference temperature of resistance_ref
   double friction_smoothing_speed = 0.5;  ///< [rad/s] w_s of sgn(w / w_s)
   // Calibrated.
-  double torque_constant = 0.5;        ///< [N m/A] k_t for the DC-equivalent current
-  double resistance_ref = 1.2;         ///< [ohm] per phase at temp_ref
-  double bus_power_offset = 0.0;       ///< [W] P_0, drive and sensor standby losses
-  double coulomb = 0.02;               ///< [N m] tau_c at the motor shaft
-  double viscous = 3e-5;               ///< [N m s/rad] b
-  double inertia = 2.5e-4;             ///< [kg m^2] J, rotor + reflected gearbox, screw, ram
-  double efficiency_drive = 0.855;     ///< [1] eta_d, motor drives the load
-  double efficiency_back = 0.76;       ///< [1] eta_b, load back-drives the motor
+  double torque_constant = 0.5;     ///< [N m/A] k_t for the DC-equivalent current
+  double resistance_ref = 1.2;      ///< [ohm] per phase at temp_ref
+  double bus_power_offset = 0.0;    ///< [W] P_0, drive and sensor standby losses
+  double coulomb = 0.02;            ///< [N m] tau_c at the motor shaft
+  double viscous = 3e-5;            ///< [N m s/rad] b
+  double inertia = 2.5e-4;          ///< [kg m^2] J, rotor + reflected gearbox, screw, ram
+  double efficiency_drive = 0.855;  ///< [1] eta_d, motor drives the load
+  double efficiency_back = 0.76;    ///< [1] eta_b, load back-drives the motor
   /// [1] the efficiency tracker's eta_d on the calibration data (efficiency_tracker.h); tracked
   /// values enter the window as eta_d * tracked / this, so that the tracker measures the change
   /// from the calibrated unit (0 = none: tracked values are used as they are).
   double efficiency_drive_tracked_ref = 0.0;
-  double position_scale = 0.0;         ///< [m/rad] s; 0 = derive from lead and gear_ratio
-  double position_offset = 0.0;        ///< [m] x_0
+  double position_scale = 0.0;   ///< [m/rad] s; 0 = derive from lead and gear_ratio
+  double position_offset = 0.0;  ///< [m] x_0
 
   /// s = position_scale, or lead / (2 pi gear_ratio) when position_scale is 0.
   [[nodiscard]] double Scale() const;
@@ -110,8 +111,8 @@ constexpr auto EnumNames(CurrentMethod) {
 struct ExtractOptions {
   CurrentMethod current_method = CurrentMethod::kAngle;
   BackEmfShape back_emf = BackEmfShape::kTrapezoidal;
-  int pole_pairs = 4;          ///< p
-  double angle_offset = 0.0;   ///< [rad] electrical angle phi_0 of phase a's back-EMF zero
+  int pole_pairs = 4;         ///< p
+  double angle_offset = 0.0;  ///< [rad] electrical angle phi_0 of phase a's back-EMF zero
   /// Samples with a NaN in any used channel are dropped (and counted) instead of rejected.
   bool skip_nan = false;
   /// File name used in error messages.
@@ -127,25 +128,24 @@ struct ExtractOptions {
 
 /// Bin-averaged quantities entering the reduced model's equations.
 struct Bin {
-  double t = 0.0;            ///< [s] bin centre
-  double w = 0.0;            ///< [rad/s] mean speed (angle difference over the bin)
-  double dw = 0.0;           ///< [rad/s^2] acceleration from neighbouring bins
-  double i_eq = 0.0;         ///< [A]
-  double sum_i2 = 0.0;       ///< [A^2]
-  double power = 0.0;        ///< [W]
-  double temperature = 0.0;  ///< [K]
-  double force = 0.0;        ///< [N]
-  double theta = 0.0;        ///< [rad] mean angle
-  double x_meas = 0.0;       ///< [m] mean measured position
+  double t = 0.0;                ///< [s] bin centre
+  double w = 0.0;                ///< [rad/s] mean speed (angle difference over the bin)
+  double dw = 0.0;               ///< [rad/s^2] acceleration from neighbouring bins
+  double i_eq = 0.0;             ///< [A]
+  double sum_i2 = 0.0;           ///< [A^2]
+  double power = 0.0;            ///< [W]
+  double temperature = 0.0;      ///< [K]
+  double force = 0.0;            ///< [N]
+  double theta = 0.0;            ///< [rad] mean angle
+  double x_meas = 0.0;           ///< [m] mean measured position
   bool electrical_valid = true;  ///< false if a current-limited sample lies within the bin
 };
 
 /// Averages samples [begin, end) into bins of `bin_samples` samples. A bin whose span (with
 /// `guard_samples` either side) contains a current-limited sample is marked invalid for the
 /// torque and power equations.
-[[nodiscard]] std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin,
-                                        std::size_t end, std::size_t bin_samples,
-                                        std::size_t guard_samples);
+[[nodiscard]] std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t end,
+                                        std::size_t bin_samples, std::size_t guard_samples);
 
 /// Load torque reflected to the motor shaft [N m], with the efficiency of the power direction:
 /// s F / eta_d if s F w > 0 (driving quadrant), s F eta_b otherwise; eta_d = p.efficiency_drive.
@@ -161,21 +161,19 @@ struct Bin {
 /// Residuals of the three equations for one bin (measured minus modelled), for the given
 /// fault-sensitive parameters.
 struct ModelState {
-  double kappa = 1.0;          ///< [1] torque-constant ratio
-  double coulomb = 0.0;        ///< [N m]
-  double viscous = 0.0;        ///< [N m s/rad]
-  double resistance_ref = 0.0; ///< [ohm]
-  double gain = 1.0;           ///< [1] position-sensor gain
-  double bias = 0.0;           ///< [m] position-sensor bias
-  double inertia = 0.0;        ///< [kg m^2] J (units differ by a few %; estimated with a prior)
+  double kappa = 1.0;           ///< [1] torque-constant ratio
+  double coulomb = 0.0;         ///< [N m]
+  double viscous = 0.0;         ///< [N m s/rad]
+  double resistance_ref = 0.0;  ///< [ohm]
+  double gain = 1.0;            ///< [1] position-sensor gain
+  double bias = 0.0;            ///< [m] position-sensor bias
+  double inertia = 0.0;         ///< [kg m^2] J (units differ by a few %; estimated with a prior)
   /// [1] eta_d, driving-quadrant transmission efficiency (units differ; a nuisance parameter
   /// estimated with a prior so that a low-efficiency unit is not taken for a winding short)
   double efficiency_drive = 1.0;
 };
-[[nodiscard]] double TorqueResidual(const ReducedModelParams& p, const ModelState& s,
-                                    const Bin& b);
-[[nodiscard]] double PowerResidual(const ReducedModelParams& p, const ModelState& s,
-                                   const Bin& b);
+[[nodiscard]] double TorqueResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b);
+[[nodiscard]] double PowerResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b);
 [[nodiscard]] double PositionResidual(const ReducedModelParams& p, const ModelState& s,
                                       const Bin& b);
 /// The nominal state (kappa 1, calibrated friction, resistance, inertia and eta_d, gain 1,

@@ -17,21 +17,21 @@
 namespace emaphm::diagnosis {
 
 struct SyntheticPlantOptions {
-  ReducedModelParams model;   ///< true nominal parameters
-  double duration = 10.0;     ///< [s]
-  double sample_rate = 1000.0;  ///< [Hz]
-  double x_mid = 0.05, amplitude = 0.03, frequency = 0.5;  ///< [m], [m], [Hz]
+  ReducedModelParams model;                                             ///< true nominal parameters
+  double duration = 10.0;                                               ///< [s]
+  double sample_rate = 1000.0;                                          ///< [Hz]
+  double x_mid = 0.05, amplitude = 0.03, frequency = 0.5;               ///< [m], [m], [Hz]
   double load_mean = 3000.0, load_step = 1500.0, load_frequency = 0.2;  ///< [N], [N], [Hz]
-  double temperature_start = 300.0, temperature_rate = 0.2;  ///< [K], [K/s]
+  double temperature_start = 300.0, temperature_rate = 0.2;             ///< [K], [K/s]
   int pole_pairs = 4;
   double bus_voltage = 270.0;  ///< [V]
   // Noise (standard deviations) and resolution.
-  double current_noise = 0.05;   ///< [A]
-  double voltage_noise = 0.5;    ///< [V]
-  double force_noise = 10.0;     ///< [N]
-  double position_noise = 2e-5;  ///< [m]
+  double current_noise = 0.05;     ///< [A]
+  double voltage_noise = 0.5;      ///< [V]
+  double force_noise = 10.0;       ///< [N]
+  double position_noise = 2e-5;    ///< [m]
   double temperature_noise = 0.1;  ///< [K]
-  double encoder_counts = 4096;  ///< per revolution
+  double encoder_counts = 4096;    ///< per revolution
   uint64_t seed = 1;
   // Fault schedules (functions of time): torque-constant ratio, extra Coulomb friction as a
   // fraction of the torque capacity, position-sensor bias [m] and gain.

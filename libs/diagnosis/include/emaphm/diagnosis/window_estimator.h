@@ -6,19 +6,20 @@
 // (reduced_model.h):
 //   r_tau,j / sigma_tau,  r_P,j / sigma_P,  r_x,j / sigma_x
 // minimised as sum rho(r^2) with a Huber (or Cauchy) loss rho, p inside box bounds, plus
-// Gaussian prior terms ((R_ref - R_0) / (p_R R_0))^2, ((b - b_0) / p_b)^2, ((J - J_0) / (p_J J_0))^2
-// and ((eta_d - eta_d0) / (p_eta eta_d0))^2 (MAP). eta_d enters only the driving-quadrant bins
-// (s F w > 0) while kappa scales every bin, so a unit with a low driving efficiency is told
+// Gaussian prior terms ((R_ref - R_0) / (p_R R_0))^2, ((b - b_0) / p_b)^2, ((J - J_0) / (p_J
+// J_0))^2 and ((eta_d - eta_d0) / (p_eta eta_d0))^2 (MAP). eta_d enters only the driving-quadrant
+// bins (s F w > 0) while kappa scales every bin, so a unit with a low driving efficiency is told
 // apart from a winding short by the back-driven half of the motion.
 // Covariance: heteroskedasticity- and autocorrelation-consistent (Newey-West) sandwich
 //   C = H^-1 S H^-1,  H = sum_k c_e(k) g_k g_k^T + P,
-//   S = m/(m-n) [sum_j u_j u_j^T + sum_{l=1..L} (1 - l/(L+1)) sum_j (u_j u_{j+l}^T + u_{j+l} u_j^T)]
+//   S = m/(m-n) [sum_j u_j u_j^T + sum_{l=1..L} (1 - l/(L+1)) sum_j (u_j u_{j+l}^T + u_{j+l}
+//   u_j^T)]
 //       + P
 // with g_k the gradient of residual k, c_e the mean of psi'(r) over the residuals of its
 // equation (Huber's M-estimator curvature, floored at 0.1), psi(r) = rho'(r^2) r,
-// u_j = sum_{k in bin j} psi(r_k) g_k the score of bin j, P the prior information and L = `covariance_lag` bins: the bin residuals
-// are correlated over tens of ms (model error follows the motion), which the white-noise
-// s^2 (J^T J)^-1 ignored (it was optimistic by ~2x).
+// u_j = sum_{k in bin j} psi(r_k) g_k the score of bin j, P the prior information and L =
+// `covariance_lag` bins: the bin residuals are correlated over tens of ms (model error follows the
+// motion), which the white-noise s^2 (J^T J)^-1 ignored (it was optimistic by ~2x).
 
 #include <array>
 #include <cstdint>
@@ -33,9 +34,9 @@ namespace emaphm::diagnosis {
 
 /// Standard deviations of the healthy residuals of each equation (from calibration).
 struct ResidualScales {
-  double torque = 0.01;     ///< [N m]
-  double power = 5.0;       ///< [W]
-  double position = 1e-4;   ///< [m]
+  double torque = 0.01;    ///< [N m]
+  double power = 5.0;      ///< [W]
+  double position = 1e-4;  ///< [m]
 };
 
 /// Robust loss rho of the window fit.
@@ -47,15 +48,15 @@ constexpr auto EnumNames(LossKind) {
 
 struct WindowEstimatorOptions {
   LossKind loss = LossKind::kHuber;
-  double loss_scale = 2.0;           ///< [1] in units of the residual scale
+  double loss_scale = 2.0;  ///< [1] in units of the residual scale
   int max_iterations = 30;
   bool estimate_viscous = true;
   bool estimate_resistance = true;
-  double min_speed = 5.0;            ///< [rad/s] a bin "moves" above this mean speed
-  double min_moving_fraction = 0.3;  ///< [1] of the electrically valid bins
-  double min_valid_fraction = 0.5;   ///< [1] electrically valid bins (not current-limited)
-  double min_position_range = 0.002; ///< [m] of the encoder-derived position in the window
-  double max_kappa_sigma = 0.05;     ///< [1] beyond this the window is not identifiable
+  double min_speed = 5.0;             ///< [rad/s] a bin "moves" above this mean speed
+  double min_moving_fraction = 0.3;   ///< [1] of the electrically valid bins
+  double min_valid_fraction = 0.5;    ///< [1] electrically valid bins (not current-limited)
+  double min_position_range = 0.002;  ///< [m] of the encoder-derived position in the window
+  double max_kappa_sigma = 0.05;      ///< [1] beyond this the window is not identifiable
   /// Both directions of motion are needed to separate Coulomb friction from the load: each
   /// direction must hold at least this fraction of the moving bins.
   double min_direction_fraction = 0.15;
@@ -85,16 +86,25 @@ struct WindowEstimatorOptions {
 
 /// Window flags (bit mask).
 enum WindowFlag : uint32_t {
-  kFlagCurrentLimited = 1u << 0,     ///< some samples current-limited (excluded)
-  kFlagLowExcitation = 1u << 1,      ///< motor/torque parameters not identifiable
+  kFlagCurrentLimited = 1u << 0,         ///< some samples current-limited (excluded)
+  kFlagLowExcitation = 1u << 1,          ///< motor/torque parameters not identifiable
   kFlagPositionLowExcitation = 1u << 2,  ///< sensor gain/bias not identifiable
-  kFlagNotConverged = 1u << 3,       ///< solver did not converge
-  kFlagInsufficientData = 1u << 4,   ///< too few valid bins (e.g. mostly current-limited)
+  kFlagNotConverged = 1u << 3,           ///< solver did not converge
+  kFlagInsufficientData = 1u << 4,       ///< too few valid bins (e.g. mostly current-limited)
 };
 
 /// Index of each unknown in the estimate vectors.
-enum ParamIndex : int { kKappa = 0, kCoulomb, kViscous, kResistance, kGain, kBias, kInertia,
-                        kEfficiencyDrive, kNumParams };
+enum ParamIndex : int {
+  kKappa = 0,
+  kCoulomb,
+  kViscous,
+  kResistance,
+  kGain,
+  kBias,
+  kInertia,
+  kEfficiencyDrive,
+  kNumParams
+};
 /// Name of each unknown in the diagnosis's own namespace, "diag.estimate.<name>" (the output
 /// channel of its window estimate): lumped quantities of the reduced model, not parameters of
 /// the simulator's table.
@@ -106,7 +116,7 @@ enum ParamIndex : int { kKappa = 0, kCoulomb, kViscous, kResistance, kGain, kBia
 struct WindowEstimate {
   double t_start = 0.0, t_end = 0.0;  ///< [s]
   int bins = 0, electrical_bins = 0;
-  double limited_fraction = 0.0;      ///< [1] of samples current-limited
+  double limited_fraction = 0.0;  ///< [1] of samples current-limited
   uint32_t flags = 0;
   bool electrical_identifiable = false;
   bool position_identifiable = false;
@@ -129,8 +139,7 @@ struct WindowEstimate {
 [[nodiscard]] WindowEstimate EstimateWindow(const ReducedModelParams& model,
                                             const ResidualScales& scales,
                                             const WindowEstimatorOptions& options,
-                                            const std::vector<Bin>& bins,
-                                            double limited_fraction,
+                                            const std::vector<Bin>& bins, double limited_fraction,
                                             const EfficiencyEstimate* efficiency = nullptr);
 
 }  // namespace emaphm::diagnosis

@@ -8,10 +8,9 @@
 //   S = (1 - a) W + a (tr(W)/d) I   (W = pooled within-class covariance of u),
 //   class(u) = argmax_c  u^T S^{-1} mu_c - mu_c^T S^{-1} mu_c / 2.
 
+#include <Eigen/Dense>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace emaphm::monitor {
 
@@ -34,8 +33,8 @@ class DirectionClassifier {
 
  private:
   std::vector<int> classes_;
-  Eigen::MatrixXd weights_;   // d x classes: S^{-1} mu_c
-  Eigen::VectorXd offsets_;   // classes: -mu_c^T S^{-1} mu_c / 2
+  Eigen::MatrixXd weights_;  // d x classes: S^{-1} mu_c
+  Eigen::VectorXd offsets_;  // classes: -mu_c^T S^{-1} mu_c / 2
 };
 
 }  // namespace emaphm::monitor

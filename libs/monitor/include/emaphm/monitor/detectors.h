@@ -5,11 +5,10 @@
 // A FeatureDetector maps feature vectors to one or more non-negative statistics that grow with
 // the departure from the healthy reference; every detector is fitted on healthy rows only.
 
+#include <Eigen/Dense>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "emaphm/monitor/load_conditioning.h"
 #include "emaphm/monitor/pca_monitor.h"
@@ -74,6 +73,7 @@ class MahalanobisDetector final : public FeatureDetector {
 };
 
 /// The selected columns of `x`.
-[[nodiscard]] Eigen::MatrixXd SelectColumns(const Eigen::MatrixXd& x, const std::vector<int>& columns);
+[[nodiscard]] Eigen::MatrixXd SelectColumns(const Eigen::MatrixXd& x,
+                                            const std::vector<int>& columns);
 
 }  // namespace emaphm::monitor

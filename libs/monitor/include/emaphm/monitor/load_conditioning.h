@@ -9,9 +9,8 @@
 // standard deviation instead (heteroscedastic conditioning); a load that matches no level falls
 // back to the regression.
 
-#include <vector>
-
 #include <Eigen/Dense>
+#include <vector>
 
 namespace emaphm::monitor {
 

@@ -12,9 +12,8 @@
 // Contributions (each sums to its statistic):
 //   c_T2_j = z_j * sum_{i<=k} p_ji t_i / lambda_i     c_Q_j = (z_j - (P t)_j)^2
 
-#include <string>
-
 #include <Eigen/Dense>
+#include <string>
 
 namespace emaphm::monitor {
 

@@ -11,10 +11,9 @@
 // which exceeds 1 exactly when some s_j exceeds its tau_j (and is itself thresholded on held-out
 // healthy values to hold the false-alarm fraction of the combination).
 
+#include <Eigen/Dense>
 #include <span>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "emaphm/monitor/detectors.h"
 

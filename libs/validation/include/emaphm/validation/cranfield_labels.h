@@ -13,10 +13,9 @@ namespace emaphm::validation {
 /// Seeded fault type of a rig condition (the isolation classes are the three faults).
 enum class RigFault { kNone = -1, kLubrication = 0, kBacklash = 1, kSpalling = 2 };
 constexpr auto EnumNames(RigFault) {
-  return std::array{EnumEntry{RigFault::kNone, "none"},
-                    EnumEntry{RigFault::kLubrication, "lubrication"},
-                    EnumEntry{RigFault::kBacklash, "backlash"},
-                    EnumEntry{RigFault::kSpalling, "spalling"}};
+  return std::array{
+      EnumEntry{RigFault::kNone, "none"}, EnumEntry{RigFault::kLubrication, "lubrication"},
+      EnumEntry{RigFault::kBacklash, "backlash"}, EnumEntry{RigFault::kSpalling, "spalling"}};
 }
 inline constexpr int kRigFaultClasses = 3;
 

@@ -20,12 +20,12 @@
 namespace emaphm::validation {
 
 struct RigCycle {
-  std::string source;     ///< file the cycle came from (for messages)
-  int first_line = 0;     ///< 1-based file line of the cycle's first sample (0 = unknown)
-  std::string condition;  ///< health condition label ("normal", "lackLubrication1", ...)
-  int run = 0;            ///< test repetition
-  int cycle = 0;          ///< cycle id within the source
-  double load = 0.0;      ///< external load [N] (sign as recorded)
+  std::string source;             ///< file the cycle came from (for messages)
+  int first_line = 0;             ///< 1-based file line of the cycle's first sample (0 = unknown)
+  std::string condition;          ///< health condition label ("normal", "lackLubrication1", ...)
+  int run = 0;                    ///< test repetition
+  int cycle = 0;                  ///< cycle id within the source
+  double load = 0.0;              ///< external load [N] (sign as recorded)
   std::vector<double> time;       ///< [s]
   std::vector<double> set_point;  ///< commanded position [m]
   std::vector<double> position;   ///< measured position [m]

@@ -24,10 +24,10 @@
 namespace emaphm::validation {
 
 struct FeatureOptions {
-  int smoothing_window = 5;      ///< samples of the centred moving average (odd)
-  double steady_window = 3.2;    ///< [s] end-of-movement window for the steady value
-  double settle_sigmas = 3.0;    ///< settling band in standard deviations of xs
-  int profile_bins = 8;          ///< stroke bins per movement for the profile features
+  int smoothing_window = 5;    ///< samples of the centred moving average (odd)
+  double steady_window = 3.2;  ///< [s] end-of-movement window for the steady value
+  double settle_sigmas = 3.0;  ///< settling band in standard deviations of xs
+  int profile_bins = 8;        ///< stroke bins per movement for the profile features
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 

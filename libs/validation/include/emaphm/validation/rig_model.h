@@ -27,21 +27,21 @@
 namespace emaphm::validation {
 
 struct RigModelFit {
-  double hold_current = 0.0;      ///< h [A]
-  double friction_current = 0.0;  ///< i_f [A]
-  double load_current = 0.0;      ///< i_L [A]
-  double inertia = 0.0;           ///< m [A s^2/m]
-  double friction_slope = 0.0;      ///< (p_E1 + p_R1)/2 [A]
-  double friction_curvature = 0.0;  ///< (p_E2 + p_R2)/2 [A]
-  double load_slope = 0.0;          ///< (p_R1 - p_E1)/2 [A]
-  double load_curvature = 0.0;      ///< (p_R2 - p_E2)/2 [A]
+  double hold_current = 0.0;           ///< h [A]
+  double friction_current = 0.0;       ///< i_f [A]
+  double load_current = 0.0;           ///< i_L [A]
+  double inertia = 0.0;                ///< m [A s^2/m]
+  double friction_slope = 0.0;         ///< (p_E1 + p_R1)/2 [A]
+  double friction_curvature = 0.0;     ///< (p_E2 + p_R2)/2 [A]
+  double load_slope = 0.0;             ///< (p_R1 - p_E1)/2 [A]
+  double load_curvature = 0.0;         ///< (p_R2 - p_E2)/2 [A]
   double current_rms[3] = {0, 0, 0};   ///< residual RMS of the current model: E, D, R [A]
-  double a1 = 0.0, a2 = 0.0;      ///< tracking ARX autoregressive coefficients [1]
-  double b0 = 0.0, b1 = 0.0;      ///< tracking ARX input coefficients [1]
-  double lag_extension = 0.0;     ///< g_E [m]
-  double lag_retraction = 0.0;    ///< g_R [m]
+  double a1 = 0.0, a2 = 0.0;           ///< tracking ARX autoregressive coefficients [1]
+  double b0 = 0.0, b1 = 0.0;           ///< tracking ARX input coefficients [1]
+  double lag_extension = 0.0;          ///< g_E [m]
+  double lag_retraction = 0.0;         ///< g_R [m]
   double tracking_rms[3] = {0, 0, 0};  ///< residual RMS of the tracking model: E, D, R [m]
-  bool ok = false;                ///< false if a least-squares system was rank deficient
+  bool ok = false;                     ///< false if a least-squares system was rank deficient
 };
 
 /// Number and names of the model features (the fields above, in declaration order).

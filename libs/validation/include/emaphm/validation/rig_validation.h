@@ -48,7 +48,7 @@ struct ValidationOptions {
   /// [1] target fraction of healthy cycles above every monitor's threshold (per cycle, not per
   /// hour), in (0, 0.5).
   double false_alarm_fraction = 0.10;
-  monitor::PcaOptions pca;            ///< explained variance >= 80 % by default
+  monitor::PcaOptions pca;  ///< explained variance >= 80 % by default
   double mahalanobis_shrinkage = 0.1;
   monitor::DirectionClassifierOptions classifier;
   FeatureOptions features;
