@@ -25,8 +25,8 @@
 // equals k_t i_eq with k_t = c ke. Without a usable angle the magnitude sqrt(sum i_k^2 / 2)
 // with the sign of the drive's current demand is used instead. kappa = k_t,eff / k_t is the
 // torque-constant ratio; a turn short in one phase with turns fraction n gives kappa = (2 + n) / 3
-// (both for trapezoidal and sinusoidal back-EMF), so the single-phase severity is 1 - n = 3 (1 -
-// kappa).
+// (both for trapezoidal and sinusoidal back-EMF), so the single-phase severity is
+// 1 - n = 3 (1 - kappa).
 
 #include <array>
 #include <cstddef>

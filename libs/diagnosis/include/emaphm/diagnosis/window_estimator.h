@@ -6,20 +6,21 @@
 // (reduced_model.h):
 //   r_tau,j / sigma_tau,  r_P,j / sigma_P,  r_x,j / sigma_x
 // minimised as sum rho(r^2) with a Huber (or Cauchy) loss rho, p inside box bounds, plus
-// Gaussian prior terms ((R_ref - R_0) / (p_R R_0))^2, ((b - b_0) / p_b)^2, ((J - J_0) / (p_J
-// J_0))^2 and ((eta_d - eta_d0) / (p_eta eta_d0))^2 (MAP). eta_d enters only the driving-quadrant
-// bins (s F w > 0) while kappa scales every bin, so a unit with a low driving efficiency is told
-// apart from a winding short by the back-driven half of the motion.
+// Gaussian prior terms
+//   ((R_ref - R_0) / (p_R R_0))^2, ((b - b_0) / p_b)^2, ((J - J_0) / (p_J J_0))^2,
+//   ((eta_d - eta_d0) / (p_eta eta_d0))^2   (MAP).
+// eta_d enters only the driving-quadrant bins (s F w > 0) while kappa scales every bin, so a unit
+// with a low driving efficiency is told apart from a winding short by the back-driven half of
+// the motion.
 // Covariance: heteroskedasticity- and autocorrelation-consistent (Newey-West) sandwich
 //   C = H^-1 S H^-1,  H = sum_k c_e(k) g_k g_k^T + P,
-//   S = m/(m-n) [sum_j u_j u_j^T + sum_{l=1..L} (1 - l/(L+1)) sum_j (u_j u_{j+l}^T + u_{j+l}
-//   u_j^T)]
-//       + P
+//   S = m/(m-n) [sum_j u_j u_j^T
+//                + sum_{l=1..L} (1 - l/(L+1)) sum_j (u_j u_{j+l}^T + u_{j+l} u_j^T)] + P
 // with g_k the gradient of residual k, c_e the mean of psi'(r) over the residuals of its
 // equation (Huber's M-estimator curvature, floored at 0.1), psi(r) = rho'(r^2) r,
-// u_j = sum_{k in bin j} psi(r_k) g_k the score of bin j, P the prior information and L =
-// `covariance_lag` bins: the bin residuals are correlated over tens of ms (model error follows the
-// motion), which the white-noise s^2 (J^T J)^-1 ignored (it was optimistic by ~2x).
+// u_j = sum_{k in bin j} psi(r_k) g_k the score of bin j, P the prior information and
+// L = `covariance_lag` bins: the bin residuals are correlated over tens of ms (model error
+// follows the motion), which the white-noise s^2 (J^T J)^-1 ignored (it was optimistic by ~2x).
 
 #include <array>
 #include <cstdint>

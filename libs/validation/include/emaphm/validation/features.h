@@ -9,9 +9,9 @@
 //      settling = time from the movement start after which |xs - steady| <= band for good,
 //                 band = settle_sigmas * std(xs over the steady window)
 //      max_dev  = max |x - steady| after settling;  std = standard deviation after settling
-//  * "profile" (40): per movement and signal, means in `profile_bins` equal bins of the
-//    commanded stroke; RMS of x - xs (ripple) per movement and signal; dwell mean and standard
-//    deviation of current and position error.
+//  * "profile" (4 (profile_bins + 1) + 4; 40 by default): per movement and signal, means in
+//    `profile_bins` equal bins of the commanded stroke; RMS of x - xs (ripple) per movement and
+//    signal; dwell mean and standard deviation of current and position error.
 //  * "model" (20): parameters and residuals of the reduced-order rig model fitted to the cycle
 //    alone (rig_model.h).
 
