@@ -70,3 +70,6 @@ evaluation:
   full_scale: {winding_short: 1.0, bearing_wear: 0.2, position_sensor: 0.005}
   detect_level: {winding_short: 0.05, bearing_wear: 0.01, position_sensor: 0.0005}
   mild_fraction: 0.3
+calibration_solver:          # `diagnose calibrate`'s torque and power fit (Ceres, two passes)
+  max_iterations: 100        # per pass; a pass that stops here is reported, nothing is written
+  loss_scale: 3.0            # Huber scale in units of the residual scale
