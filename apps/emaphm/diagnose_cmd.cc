@@ -1,23 +1,25 @@
 // emaphm diagnose calibrate|run|evaluate: model-based diagnosis (libs/diagnosis) on time-series
-// files. This file only parses options, reads and writes files, and prints.
+// files; evaluation campaigns in libs/workflow. This file only parses options, reads and writes
+// files, and prints.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-
 #include "cli_util.h"
 #include "commands.h"
-#include "diagnose_campaign.h"
 #include "emaphm/core/error.h"
+#include "emaphm/core/json.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
-#include "emaphm/diagnosis/evaluation.h"
+#include "emaphm/diagnosis/diagnosis_json.h"
 #include "emaphm/io/channel_map.h"
 #include "emaphm/io/csv.h"
 #include "emaphm/io/hdf5.h"
-#include "emaphm/core/json.h"
+#include "emaphm/workflow/campaign.h"
+#include "emaphm/workflow/campaign_json.h"
 
 namespace emaphm::cli {
 
@@ -98,7 +100,14 @@ int RunCalibrate(const DiagnoseArgs& a) {
   const Loaded l = LoadConfig(a.config);
   std::vector<dx::SampleData> runs;
   for (const auto& p : a.data) runs.push_back(LoadRun(l, p, nullptr));
-  const dx::Calibration cal = dx::Calibrate(runs, l.config.model, l.config.options);
+  dx::Calibration cal;
+  const dx::CalibrationSummary summary =
+      dx::Calibrate(runs, l.config.model, l.config.options, &cal);
+  if (!summary.converged()) {
+    std::fprintf(stderr, "emaphm: error: calibration did not converge (%s); nothing written\n",
+                 summary.BriefReport().c_str());
+    return 1;
+  }
   nlohmann::json j = dx::CalibrationToJson(cal);
   j["healthy_files"] = a.data;
   WriteJsonAtomically(a.output, j);
@@ -159,40 +168,40 @@ int RunRun(const DiagnoseArgs& a) {
 
 int RunEvaluate(const DiagnoseArgs& a) {
   const Loaded l = LoadConfig(a.config);
-  const dx::Calibration cal = LoadCalibration(l, a.calibration);
+  workflow::DiagnosisSetup setup;
+  setup.calibration = LoadCalibration(l, a.calibration);
+  setup.options = l.config.options;
+  setup.evaluation = l.config.evaluation;
   std::string err;
-  if (!l.config.evaluation.IsValid(&err)) throw InputError(SourceMark{a.config, 0, 0}, "evaluation", err);
-  dx::EvaluationTotals tot;
-  Progress progress("diagnose evaluate");
-  nlohmann::json per_run = nlohmann::json::array();
+  if (!setup.evaluation.IsValid(&err))
+    throw InputError(SourceMark{a.config, 0, 0}, "evaluation", err);
+  workflow::EvaluationPlan plan;
   if (!a.scenario.empty()) {
-    CampaignOptions co;
+    workflow::CampaignOptions co;
     co.scenario = a.scenario;
     co.runs = a.runs;
     co.first_seed = a.first_seed;
     co.overrides = a.sets;
-    co.dispersions = ParseDispersions(a.disperse);
-    tot.Merge(RunCampaign(co, cal, l.config.options, l.config.evaluation, &per_run));
+    co.dispersions = workflow::ParseDispersions(a.disperse);
+    plan.campaign = co;
   }
   if (a.scenario.empty() && a.data.empty()) {
     throw InputError("diagnose evaluate needs data files or --scenario");
   }
-  for (std::size_t r = 0; r < a.data.size(); ++r) {
-    TimeSeries raw;
-    const dx::SampleData d = LoadRun(l, a.data[r], &raw);
-    const dx::DiagnosisResult res = dx::Diagnose(d, cal, l.config.options);
-    const dx::EvaluationTotals t = dx::EvaluateRun(res, raw, l.config.options, l.config.evaluation);
-    nlohmann::json pr = dx::EvaluationToJson(t, l.config.evaluation);
-    per_run.push_back({{"file", a.data[r]},
-                       {"severity", pr["severity"]},
-                       {"detection_delay", pr["detection_delay"]},
-                       {"false_alarms", pr["false_alarms"]}});
-    tot.Merge(t);
-    progress.Update(static_cast<double>(r + 1) / static_cast<double>(a.data.size()));
-  }
-  progress.Finish();
-  nlohmann::json j = dx::EvaluationToJson(tot, l.config.evaluation);
-  j["runs_detail"] = per_run;
+  plan.recorded = a.data;
+  Progress simulated("diagnose evaluate"), recorded("diagnose evaluate");
+  const auto progress = [&](const workflow::Progress& p) {
+    (p.stage == "simulated" ? simulated : recorded).Update(static_cast<double>(p.done) / p.total);
+  };
+  const auto load = [&l](const std::string& path) {
+    workflow::RecordedRun run;
+    run.samples = LoadRun(l, path, &run.series);
+    return run;
+  };
+  const workflow::EvaluationSummary summary = workflow::Evaluate(plan, setup, load, progress);
+  simulated.Finish();
+  recorded.Finish();
+  nlohmann::json j = workflow::EvaluationSummaryToJson(summary, setup.evaluation);
   j["config"] = a.config;
   if (!a.output.empty()) WriteJsonAtomically(a.output, j);
   nlohmann::json brief = j;
@@ -210,15 +219,24 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
 
   auto* cal = diag->add_subcommand(
       "calibrate", "fit the reduced model's nominal parameters and thresholds to healthy runs");
-  cal->add_option("config", args->config, "diagnosis config (YAML)")->required()->check(CLI::ExistingFile);
-  cal->add_option("data", args->data, "healthy runs (HDF5 or CSV)")->required()->check(CLI::ExistingFile);
+  cal->add_option("config", args->config, "diagnosis config (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cal->add_option("data", args->data, "healthy runs (HDF5 or CSV)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cal->add_option("-o,--output", args->output, "calibration file to write (JSON)")->required();
   cal->callback([args, &exit_code] { exit_code = RunCalibrate(*args); });
 
-  auto* run = diag->add_subcommand("run", "diagnose one run: per-window estimates, detections, "
-                                          "isolated mode and severity");
-  run->add_option("config", args->config, "diagnosis config (YAML)")->required()->check(CLI::ExistingFile);
-  run->add_option("data", args->data, "run to diagnose (HDF5 or CSV)")->required()->check(CLI::ExistingFile);
+  auto* run = diag->add_subcommand("run",
+                                   "diagnose one run: per-window estimates, detections, "
+                                   "isolated mode and severity");
+  run->add_option("config", args->config, "diagnosis config (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("data", args->data, "run to diagnose (HDF5 or CSV)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("-o,--output", args->output, "per-window results (.h5 or .csv)")->required();
   run->add_option("--format", args->format, "output format: h5 or csv (default: from -o)");
   run->add_option("--summary-json", args->summary_json, "write the summary as JSON");
@@ -226,14 +244,18 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
   run->callback([args, &exit_code] { exit_code = RunRun(*args); });
 
   auto* ev = diag->add_subcommand(
-      "evaluate", "run the diagnosis over runs with fault-truth channels and report severity "
-                  "RMSE, detection delay, false-alarm and missed-detection rates, confusion matrix");
-  ev->add_option("config", args->config, "diagnosis config (YAML)")->required()->check(CLI::ExistingFile);
+      "evaluate",
+      "run the diagnosis over runs with fault-truth channels and report severity "
+      "RMSE, detection delay, false-alarm and missed-detection rates, confusion matrix");
+  ev->add_option("config", args->config, "diagnosis config (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   ev->add_option("data", args->data, "runs with truth (HDF5 or CSV)")->check(CLI::ExistingFile);
   ev->add_option("--scenario", args->scenario,
                  "also simulate this scenario in memory for --runs seeds and evaluate each run")
       ->check(CLI::ExistingFile);
-  ev->add_option("--runs", args->runs, "number of seeded runs of --scenario")->check(CLI::Range(1, 1000000));
+  ev->add_option("--runs", args->runs, "number of seeded runs of --scenario")
+      ->check(CLI::Range(1, 1000000));
   ev->add_option("--first-seed", args->first_seed, "seed of the first run of --scenario");
   ev->add_option("--set", args->sets, "scenario override key=value (repeatable)");
   ev->add_option("--disperse", args->disperse,

@@ -1,20 +1,20 @@
 // emaphm validate cranfield: train rig detectors on healthy recorded cycles, set thresholds on
 // held-out runs, and report false alarms, detection and isolation side by side
 // (docs/validation-cranfield.md).
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-
 #include "commands.h"
 #include "emaphm/core/atomic_file.h"
 #include "emaphm/core/error.h"
-#include "emaphm/core/yaml.h"
-#include "emaphm/diagnosis/cranfield_validation.h"
-#include "emaphm/diagnosis/cycle.h"
-#include "emaphm/io/cranfield_import.h"
 #include "emaphm/core/json.h"
+#include "emaphm/core/yaml.h"
+#include "emaphm/validation/rig_report.h"
+#include "emaphm/validation/rig_validation.h"
+#include "emaphm/validation/validation_json.h"
 #include "validate_load.h"
 
 namespace emaphm::cli {
@@ -26,7 +26,7 @@ struct ValidateCranfieldArgs {
   std::string json_path;
   std::string channel_map_path;
   std::string features_csv;
-  double false_alarm_rate = 0.10;
+  double false_alarm_rate = 0.10;  ///< --far: fraction of healthy cycles
   double explained_variance = 0.80;
   bool skip_bad_cycles = false;
   bool quiet = false;
@@ -38,11 +38,12 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
                                  args.false_alarm_rate));
   }
   if (!(args.explained_variance > 0.0 && args.explained_variance <= 1.0)) {
-    throw InputError(fmt::format("option --explained-variance: expected a fraction in (0, 1], got {}",
-                                 args.explained_variance));
+    throw InputError(
+        fmt::format("option --explained-variance: expected a fraction in (0, 1], got {}",
+                    args.explained_variance));
   }
-  diagnosis::ValidationOptions options;
-  options.false_alarm_rate = args.false_alarm_rate;
+  validation::ValidationOptions options;
+  options.false_alarm_fraction = args.false_alarm_rate;
   options.pca.explained_variance = args.explained_variance;
   std::string why;
   if (!options.IsValid(&why)) throw InputError("invalid option: " + why);
@@ -53,8 +54,8 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
     map = io::ChannelMap::FromYaml(root.Has("channel_map") ? root.Child("channel_map") : root);
     map_ptr = &map;
   }
-  LoadedRigCycles train = LoadRigCycleDirectory(args.train_dir, map_ptr, args.skip_bad_cycles,
-                                                options.features);
+  LoadedRigCycles train =
+      LoadRigCycleDirectory(args.train_dir, map_ptr, args.skip_bad_cycles, options.features);
   LoadedRigCycles test;
   if (!args.test_dir.empty()) {
     test = LoadRigCycleDirectory(args.test_dir, map_ptr, args.skip_bad_cycles, options.features);
@@ -64,28 +65,18 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
                  train.skipped + test.skipped, (train.skip_log + test.skip_log).c_str());
   }
   if (!args.features_csv.empty()) {
-    std::string csv = "set,source,condition,run,cycle,load_N";
-    for (const std::string& n : diagnosis::CycleFeatureNames(options.features)) csv += "," + n;
-    csv += "\n";
-    for (const auto* set : {&train, &test}) {
-      for (const diagnosis::CycleRecord& r : set->records) {
-        csv += fmt::format("{},{},{},{},{},{}", set == &train ? "train" : "test", r.source,
-                           r.condition, r.run, r.cycle, r.load);
-        for (double v : r.features) csv += fmt::format(",{}", v);
-        csv += "\n";
-      }
-    }
-    WriteFileAtomically(args.features_csv, csv);
+    WriteFileAtomically(args.features_csv, validation::FormatFeatureTable(
+                                               train.records, test.records, options.features));
   }
-  const diagnosis::ValidationReport report =
-      diagnosis::RunRigValidation(train.records, test.records, options);
-  nlohmann::json j = diagnosis::ValidationReportToJson(report);
+  const validation::ValidationReport report =
+      validation::RunRigValidation(train.records, test.records, options);
+  nlohmann::json j = validation::ValidationReportToJson(report);
   j["protocol"]["skipped_cycles"] = train.skipped + test.skipped;
   j["protocol"]["train_dir"] = args.train_dir;
   j["protocol"]["test_dir"] = args.test_dir;
   if (!args.json_path.empty()) WriteJsonAtomically(args.json_path, j);
   if (!args.quiet && args.json_path != "-") {
-    std::fputs(diagnosis::FormatValidationReport(report).c_str(), stdout);
+    std::fputs(validation::FormatValidationReport(report).c_str(), stdout);
   }
   return 0;
 }

@@ -1,16 +1,16 @@
 // Bad input to `emaphm diagnose`: a clear message naming the file and channel (or row), exit
 // code 2, and no output file. NaN rows may instead be skipped with a warning when the config
 // says input.skip_nan: true.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "commands.h"
 #include "emaphm/core/error.h"
@@ -25,7 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kConfig = std::string(EMAPHM_SOURCE_DIR) + "/examples/diagnosis/landing-gear.yaml";
+const std::string kConfig =
+    std::string(EMAPHM_SOURCE_DIR) + "/examples/diagnosis/landing-gear.yaml";
 
 struct CliResult {
   int code;
@@ -161,6 +162,29 @@ TEST_F(DiagnoseBadInput, MissingCalibrationIsAUsageError) {
   const CliResult r = Cli({"diagnose", "run", cfg, in, "-o", dir_ + "/o.csv"});
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("no calibration file"));
+}
+
+// A calibration whose fit stops at the iteration limit is a runtime failure (exit code 1) with
+// the solver's status on stderr, and writes no calibration file; the same data with the default
+// limit calibrate.
+TEST_F(DiagnoseBadInput, CalibrationThatDoesNotConvergeWritesNothing) {
+  SyntheticPlantOptions o;
+  o.duration = 6.0;
+  const std::string in = dir_ + "/healthy.csv", out = dir_ + "/cal.json";
+  io::WriteTimeSeriesCsv(in, GenerateSyntheticRun(o));
+  const std::string cfg = dir_ + "/one-iteration.yaml";
+  std::ofstream(cfg) << "calibration_solver: {max_iterations: 1}\n";
+  CliResult r = Cli({"diagnose", "calibrate", cfg, in, "-o", out});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr("calibration did not converge (no_convergence after"));
+  EXPECT_FALSE(fs::exists(out));
+  const std::string ok = dir_ + "/default.yaml";
+  std::ofstream(ok) << "calibration_solver: {max_iterations: 100}\n";
+  ::testing::internal::CaptureStdout();
+  r = Cli({"diagnose", "calibrate", ok, in, "-o", out});
+  ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
 }
 
 }  // namespace

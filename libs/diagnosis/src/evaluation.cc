@@ -1,18 +1,13 @@
 #include "emaphm/diagnosis/evaluation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 namespace emaphm::diagnosis {
 
 namespace {
-
-constexpr const char* kClassNames[EvaluationTotals::kClasses] = {"healthy", "winding_short",
-                                                                 "bearing_wear", "position_sensor"};
-constexpr const char* kPredNames[EvaluationTotals::kPredicted] = {
-    "healthy", "winding_short", "bearing_wear", "position_sensor", "unknown", "multiple"};
 
 // Truth severity per sample for the three modes (0 when the truth channel is absent).
 std::array<std::vector<double>, 3> TruthSignals(const TimeSeries& ts,
@@ -23,9 +18,9 @@ std::array<std::vector<double>, 3> TruthSignals(const TimeSeries& ts,
   sensor_gain_error->assign(n, 0.0);
   // A name repeated by several faults on one target gets a ".<index>" suffix (simulator).
   auto matches = [](const std::string& name, const std::string& base) {
-    return name == base || (name.size() > base.size() + 1 && name.compare(0, base.size(), base) == 0 &&
-                            name[base.size()] == '.' &&
-                            name.find('.', base.size() + 1) == std::string::npos);
+    return name == base ||
+           (name.size() > base.size() + 1 && name.compare(0, base.size(), base) == 0 &&
+            name[base.size()] == '.' && name.find('.', base.size() + 1) == std::string::npos);
   };
   for (const char* ph : {"a", "b", "c"}) {
     const std::string base = fmt::format("fault.test.motor.phase_{}.turns_fraction", ph);
@@ -102,229 +97,186 @@ void EvaluationTotals::Merge(const EvaluationTotals& o) {
   seconds += o.seconds;
 }
 
+namespace {
+
+// Truth of a run per sample: severity of the three modes and the sensor gain error.
+struct Truth {
+  std::array<std::vector<double>, 3> severity;
+  std::vector<double> gain_error;
+  const EvaluationOptions* ev = nullptr;
+  // The fault of mode m counts as a fault (at or above its detect level) at sample k.
+  [[nodiscard]] bool Active(int m, std::size_t k) const {
+    if (m == 2) {
+      return std::abs(severity[2][k]) >= ev->detect_level[2] || std::abs(gain_error[k]) > 1e-3;
+    }
+    return severity[m][k] >= ev->detect_level[m];
+  }
+  // Any fault of mode m at all at sample k.
+  [[nodiscard]] bool Present(int m, std::size_t k) const {
+    if (m == 2) return severity[2][k] != 0.0 || gain_error[k] != 0.0;
+    return severity[m][k] != 0.0;
+  }
+};
+
+// The truth over the samples [k0, k1) of one window.
+struct WindowTruth {
+  std::array<double, 3> mean{}, lo{}, hi{};
+  std::array<bool, 3> any_present{}, all_active{};
+  [[nodiscard]] bool AnyFault() const { return any_present[0] || any_present[1] || any_present[2]; }
+};
+
+WindowTruth TruthOver(const Truth& truth, std::size_t k0, std::size_t k1) {
+  WindowTruth w;
+  for (int m = 0; m < 3; ++m) {
+    const std::vector<double>& v = truth.severity[m];
+    w.lo[m] = w.hi[m] = v[k0];
+    w.all_active[m] = true;
+    double s = 0.0;
+    for (std::size_t k = k0; k < k1; ++k) {
+      s += v[k];
+      w.lo[m] = std::min(w.lo[m], v[k]);
+      w.hi[m] = std::max(w.hi[m], v[k]);
+      w.any_present[m] = w.any_present[m] || truth.Present(m, k);
+      w.all_active[m] = w.all_active[m] && truth.Active(m, k);
+    }
+    w.mean[m] = s / static_cast<double>(k1 - k0);
+  }
+  return w;
+}
+
+// Severity error of a window whose truth is steady, by level class.
+void AddSeverityErrors(const WindowTruth& w, const WindowDiagnosis& d, const EvaluationOptions& ev,
+                       EvaluationTotals* tot) {
+  for (int m = 0; m < 3; ++m) {
+    const bool steady = w.hi[m] - w.lo[m] <= ev.steady_tolerance * ev.full_scale[m];
+    const double est = d.severity[m];
+    if (!steady || !std::isfinite(est)) continue;
+    const double err = est - w.mean[m];
+    const double level = std::abs(w.mean[m]);
+    if (!w.any_present[m]) {
+      tot->sq_err_nominal[m] += err * err;
+      ++tot->n_nominal[m];
+    } else if (level < ev.mild_fraction * ev.full_scale[m]) {
+      if (level >= ev.detect_level[m]) {
+        tot->sq_err_mild[m] += err * err;
+        ++tot->n_mild[m];
+        tot->max_err_mild[m] = std::max(tot->max_err_mild[m], std::abs(err));
+      }
+    } else {
+      tot->sq_err_severe[m] += err * err;
+      ++tot->n_severe[m];
+      tot->max_err_severe[m] = std::max(tot->max_err_severe[m], std::abs(err));
+    }
+  }
+}
+
+// Confusion matrix over steady windows with no or exactly one (fully active) fault.
+void AddConfusion(const WindowTruth& w, const WindowDiagnosis& d, EvaluationTotals* tot) {
+  int truth_class = -1;
+  int n_active = 0, n_present = 0;
+  for (int m = 0; m < 3; ++m) {
+    n_active += w.all_active[m] ? 1 : 0;
+    n_present += w.any_present[m] ? 1 : 0;
+  }
+  if (n_present == 0) {
+    truth_class = 0;
+  } else if (n_present == 1 && n_active == 1) {
+    for (int m = 0; m < 3; ++m) {
+      if (w.all_active[m]) truth_class = m + 1;
+    }
+  }
+  if (truth_class < 0) return;
+  int nm = 0, which = -1;
+  for (int m = 0; m < kNumModes; ++m) {
+    if (d.mode_active[m]) {
+      ++nm;
+      which = m;
+    }
+  }
+  const int pred = nm == 0 ? 0 : nm > 1 ? 5 : which == kModeUnknown ? 4 : which + 1;
+  ++tot->confusion[truth_class][pred];
+}
+
+// Detection delay per onset (truth of mode m crossing its detect level).
+void AddDelays(const DiagnosisResult& r, const Truth& truth, const std::vector<double>& t,
+               const EvaluationOptions& ev, int m, EvaluationTotals* tot) {
+  for (std::size_t k = 1; k < t.size(); ++k) {
+    if (!(truth.Active(m, k) && !truth.Active(m, k - 1))) continue;
+    ++tot->onsets[m];
+    const double onset = t[k];
+    // Does the fault reach moderate level within the horizon?
+    bool moderate = false;
+    const std::size_t kh = IndexAtOrAfter(t, onset + std::min(ev.detection_horizon, 2.0));
+    for (std::size_t j = k; j < std::min(kh, t.size()); ++j) {
+      if (std::abs(truth.severity[m][j]) >= ev.mild_fraction * ev.full_scale[m]) moderate = true;
+    }
+    double delay = -1.0;
+    for (const WindowRecord& w : r.windows) {
+      if (w.estimate.t_end < onset) continue;
+      if (w.estimate.t_end > onset + ev.detection_horizon) break;
+      if (w.diagnosis.mode_active[m]) {
+        delay = w.estimate.t_end - onset;
+        break;
+      }
+    }
+    if (delay < 0.0) {
+      ++tot->missed[m];
+    } else {
+      tot->delays[m].push_back(delay);
+      if (moderate) tot->delays_moderate[m].push_back(delay);
+    }
+  }
+}
+
+}  // namespace
+
 EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
                              const DiagnosisOptions& options, const EvaluationOptions& ev) {
+  (void)options;
   EvaluationTotals tot;
   tot.runs = 1;
   if (ts.size() < 2) return tot;
-  std::vector<double> gain_err;
-  const auto truth = TruthSignals(ts, &gain_err);
+  Truth truth;
+  truth.severity = TruthSignals(ts, &truth.gain_error);
+  truth.ev = &ev;
   const std::vector<double>& t = ts.time();
   tot.seconds = t.back() - t.front();
   const double dt = tot.seconds / static_cast<double>(ts.size() - 1);
-  auto active = [&](int m, std::size_t k) {
-    if (m == 2) return std::abs(truth[2][k]) >= ev.detect_level[2] || std::abs(gain_err[k]) > 1e-3;
-    return truth[m][k] >= ev.detect_level[m];
-  };
-  auto present = [&](int m, std::size_t k) {  // any fault of the mode at all
-    if (m == 2) return truth[2][k] != 0.0 || gain_err[k] != 0.0;
-    return truth[m][k] != 0.0;
-  };
   // Fault-free time per mode and overall.
   for (std::size_t k = 0; k < ts.size(); ++k) {
     bool any = false;
     for (int m = 0; m < 3; ++m) {
-      if (!present(m, k)) tot.fault_free_seconds[m] += dt;
-      any = any || present(m, k);
+      if (!truth.Present(m, k)) tot.fault_free_seconds[m] += dt;
+      any = any || truth.Present(m, k);
     }
     if (!any) tot.healthy_seconds += dt;
   }
-  // Per-window severity error, false alarms and confusion.
+  // Per-window severity error, false alarms (rising edge of a mode while no fault of that mode
+  // is in the window) and confusion.
   std::array<bool, kNumModes> prev_active{};
   bool prev_any = false;
   for (const WindowRecord& w : r.windows) {
     const std::size_t k0 = IndexAtOrAfter(t, w.estimate.t_start);
     const std::size_t k1 = std::min(IndexAtOrAfter(t, w.estimate.t_end) + 1, ts.size());
     if (k1 <= k0) continue;
-    std::array<double, 3> mean{}, lo{}, hi{};
-    std::array<bool, 3> any_present{}, all_active{};
-    for (int m = 0; m < 3; ++m) {
-      lo[m] = hi[m] = truth[m][k0];
-      all_active[m] = true;
-      double s = 0.0;
-      for (std::size_t k = k0; k < k1; ++k) {
-        s += truth[m][k];
-        lo[m] = std::min(lo[m], truth[m][k]);
-        hi[m] = std::max(hi[m], truth[m][k]);
-        any_present[m] = any_present[m] || present(m, k);
-        all_active[m] = all_active[m] && active(m, k);
-      }
-      mean[m] = s / static_cast<double>(k1 - k0);
-    }
+    const WindowTruth wt = TruthOver(truth, k0, k1);
     const WindowDiagnosis& d = w.diagnosis;
-    for (int m = 0; m < 3; ++m) {
-      const bool steady = hi[m] - lo[m] <= ev.steady_tolerance * ev.full_scale[m];
-      const double est = d.severity[m];
-      if (!steady || !std::isfinite(est)) continue;
-      const double err = est - mean[m];
-      const double level = std::abs(mean[m]);
-      if (!any_present[m]) {
-        tot.sq_err_nominal[m] += err * err;
-        ++tot.n_nominal[m];
-      } else if (level < ev.mild_fraction * ev.full_scale[m]) {
-        if (level >= ev.detect_level[m]) {
-          tot.sq_err_mild[m] += err * err;
-          ++tot.n_mild[m];
-          tot.max_err_mild[m] = std::max(tot.max_err_mild[m], std::abs(err));
-        }
-      } else {
-        tot.sq_err_severe[m] += err * err;
-        ++tot.n_severe[m];
-        tot.max_err_severe[m] = std::max(tot.max_err_severe[m], std::abs(err));
-      }
-    }
-    // False alarms: rising edge of a mode while no fault of that mode is in the window.
-    bool any_fault = false;
-    for (int m = 0; m < 3; ++m) any_fault = any_fault || any_present[m];
+    AddSeverityErrors(wt, d, ev, &tot);
+    const bool any_fault = wt.AnyFault();
     bool any_alarm = false;
     for (int m = 0; m < kNumModes; ++m) {
       const bool rising = d.mode_active[m] && !prev_active[m];
-      const bool fault_of_mode = m < 3 ? any_present[m] : any_fault;
+      const bool fault_of_mode = m < 3 ? wt.any_present[m] : any_fault;
       if (rising && !fault_of_mode) ++tot.false_alarms[m];
       prev_active[m] = d.mode_active[m];
       any_alarm = any_alarm || d.mode_active[m];
     }
     if (any_alarm && !prev_any && !any_fault) ++tot.false_alarms_any;
     prev_any = any_alarm;
-    // Confusion matrix over steady windows with no or exactly one (fully active) fault.
-    int truth_class = -1;
-    int n_active = 0, n_present = 0;
-    for (int m = 0; m < 3; ++m) {
-      n_active += all_active[m] ? 1 : 0;
-      n_present += any_present[m] ? 1 : 0;
-    }
-    if (n_present == 0) {
-      truth_class = 0;
-    } else if (n_present == 1 && n_active == 1) {
-      for (int m = 0; m < 3; ++m) {
-        if (all_active[m]) truth_class = m + 1;
-      }
-    }
-    if (truth_class >= 0) {
-      int nm = 0, which = -1;
-      for (int m = 0; m < kNumModes; ++m) {
-        if (d.mode_active[m]) {
-          ++nm;
-          which = m;
-        }
-      }
-      const int pred = nm == 0 ? 0 : nm > 1 ? 5 : which == kModeUnknown ? 4 : which + 1;
-      ++tot.confusion[truth_class][pred];
-    }
+    AddConfusion(wt, d, &tot);
   }
-  // Detection delay per onset.
-  for (int m = 0; m < 3; ++m) {
-    for (std::size_t k = 1; k < ts.size(); ++k) {
-      if (!(active(m, k) && !active(m, k - 1))) continue;
-      ++tot.onsets[m];
-      const double onset = t[k];
-      // Does the fault reach moderate level within the horizon?
-      bool moderate = false;
-      const std::size_t kh = IndexAtOrAfter(t, onset + std::min(ev.detection_horizon, 2.0));
-      for (std::size_t j = k; j < std::min(kh, ts.size()); ++j) {
-        if (std::abs(truth[m][j]) >= ev.mild_fraction * ev.full_scale[m]) moderate = true;
-      }
-      double delay = -1.0;
-      for (const WindowRecord& w : r.windows) {
-        if (w.estimate.t_end < onset) continue;
-        if (w.estimate.t_end > onset + ev.detection_horizon) break;
-        if (w.diagnosis.mode_active[m]) {
-          delay = w.estimate.t_end - onset;
-          break;
-        }
-      }
-      if (delay < 0.0) {
-        ++tot.missed[m];
-      } else {
-        tot.delays[m].push_back(delay);
-        if (moderate) tot.delays_moderate[m].push_back(delay);
-      }
-    }
-  }
-  (void)options;
+  for (int m = 0; m < 3; ++m) AddDelays(r, truth, t, ev, m, &tot);
   return tot;
-}
-
-nlohmann::json EvaluationToJson(const EvaluationTotals& t, const EvaluationOptions& ev) {
-  nlohmann::json j;
-  j["runs"] = t.runs;
-  j["simulated_hours"] = t.seconds / 3600.0;
-  j["healthy_hours"] = t.healthy_seconds / 3600.0;
-  static const char* const kModes[3] = {"winding_short", "bearing_wear", "position_sensor"};
-  auto rmse = [](double ss, int n) { return n > 0 ? nlohmann::json(std::sqrt(ss / n)) : nlohmann::json(); };
-  auto pct = [](double ss, int n, double fs) {
-    return n > 0 ? nlohmann::json(100.0 * std::sqrt(ss / n) / fs) : nlohmann::json();
-  };
-  for (int m = 0; m < 3; ++m) {
-    nlohmann::json s;
-    s["full_scale"] = ev.full_scale[m];
-    s["rmse_moderate_severe"] = rmse(t.sq_err_severe[m], t.n_severe[m]);
-    s["rmse_moderate_severe_pct_fs"] = pct(t.sq_err_severe[m], t.n_severe[m], ev.full_scale[m]);
-    s["max_abs_error_moderate_severe"] = t.max_err_severe[m];
-    s["windows_moderate_severe"] = t.n_severe[m];
-    s["rmse_mild"] = rmse(t.sq_err_mild[m], t.n_mild[m]);
-    s["rmse_mild_pct_fs"] = pct(t.sq_err_mild[m], t.n_mild[m], ev.full_scale[m]);
-    s["max_abs_error_mild"] = t.max_err_mild[m];
-    s["windows_mild"] = t.n_mild[m];
-    s["rmse_nominal"] = rmse(t.sq_err_nominal[m], t.n_nominal[m]);
-    s["rmse_nominal_pct_fs"] = pct(t.sq_err_nominal[m], t.n_nominal[m], ev.full_scale[m]);
-    s["windows_nominal"] = t.n_nominal[m];
-    j["severity"][kModes[m]] = s;
-    nlohmann::json d;
-    auto stats = [](const std::vector<double>& v) {
-      nlohmann::json o;
-      o["count"] = v.size();
-      if (!v.empty()) {
-        double sum = 0.0;
-        for (double x : v) sum += x;
-        o["mean_s"] = sum / static_cast<double>(v.size());
-        o["max_s"] = *std::max_element(v.begin(), v.end());
-      }
-      return o;
-    };
-    d["onsets"] = t.onsets[m];
-    d["missed"] = t.missed[m];
-    d["missed_rate"] = t.onsets[m] > 0 ? nlohmann::json(static_cast<double>(t.missed[m]) / t.onsets[m])
-                                       : nlohmann::json();
-    d["all"] = stats(t.delays[m]);
-    d["moderate"] = stats(t.delays_moderate[m]);
-    j["detection_delay"][kModes[m]] = d;
-    j["false_alarms"][kModes[m]] = {
-        {"count", t.false_alarms[m]},
-        {"fault_free_hours", t.fault_free_seconds[m] / 3600.0},
-        {"per_hour", t.fault_free_seconds[m] > 0
-                         ? nlohmann::json(t.false_alarms[m] / (t.fault_free_seconds[m] / 3600.0))
-                         : nlohmann::json()}};
-  }
-  j["false_alarms"]["unknown"] = {{"count", t.false_alarms[kModeUnknown]}};
-  j["false_alarms"]["any_mode_in_healthy_time"] = {
-      {"count", t.false_alarms_any},
-      {"healthy_hours", t.healthy_seconds / 3600.0},
-      {"per_hour", t.healthy_seconds > 0
-                       ? nlohmann::json(t.false_alarms_any / (t.healthy_seconds / 3600.0))
-                       : nlohmann::json()}};
-  nlohmann::json cm;
-  int correct = 0, detected = 0, single = 0;
-  for (int a = 0; a < EvaluationTotals::kClasses; ++a) {
-    for (int b = 0; b < EvaluationTotals::kPredicted; ++b) {
-      cm[kClassNames[a]][kPredNames[b]] = t.confusion[a][b];
-      if (a > 0) {
-        single += t.confusion[a][b];
-        if (b > 0) detected += t.confusion[a][b];
-        if (b == a) correct += t.confusion[a][b];
-      }
-    }
-  }
-  j["confusion_matrix"] = cm;
-  j["isolation"] = {
-      {"single_fault_windows", single},
-      {"detected_windows", detected},
-      {"correct_windows", correct},
-      {"accuracy_of_detected", detected > 0 ? nlohmann::json(static_cast<double>(correct) / detected)
-                                            : nlohmann::json()},
-      {"accuracy_of_all", single > 0 ? nlohmann::json(static_cast<double>(correct) / single)
-                                     : nlohmann::json()}};
-  return j;
 }
 
 }  // namespace emaphm::diagnosis

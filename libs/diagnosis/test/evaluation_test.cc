@@ -2,9 +2,11 @@
 // errors, false alarms and confusion counts are worked out by hand.
 #include "emaphm/diagnosis/evaluation.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 
-#include <gtest/gtest.h>
+#include "emaphm/diagnosis/diagnosis_json.h"
 
 namespace emaphm::diagnosis {
 namespace {
