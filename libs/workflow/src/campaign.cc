@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <memory>
 #include <stdexcept>
 
 #include "emaphm/core/error.h"
@@ -103,17 +104,22 @@ std::vector<Unit> DrawUnits(const CampaignOptions& o) {
 }
 
 UnitSimulator ScenarioFileSimulator(const CampaignOptions& options) {
-  return [scenario = options.scenario, overrides = options.overrides](const Unit& u) {
-    std::vector<std::string> sets = overrides;
-    sets.push_back(fmt::format("seed={}", u.seed));
-    for (const auto& [key, value] : u.parameters)
-      sets.push_back(fmt::format("{}={:.17g}", key, value));
-    const ema::RunResult run = ema::RunScenario(ema::LoadScenarioFile(scenario, sets));
-    if (!run.summary.sim.ok()) {
-      throw std::runtime_error(fmt::format("{} seed {}: simulation failed: {}", scenario, u.seed,
-                                           run.summary.sim.message));
+  auto runner = std::make_shared<const ema::ScenarioRunner>(
+      ema::LoadScenarioFile(options.scenario, options.overrides));
+  return [runner, name = options.scenario](const Unit& u) {
+    ema::RunSetup setup = runner->scenario().run;
+    setup.seed = u.seed;
+    for (const auto& [key, value] : u.parameters) setup.parameters.push_back({key, value});
+    std::string why;
+    if (!runner->ValidateRunSetup(setup, &why)) {
+      throw InputError(fmt::format("{} seed {}: {}", name, u.seed, why));
     }
-    return run.series;
+    ema::RunResult run = runner->Run(setup);
+    if (!run.summary.sim.ok()) {
+      throw std::runtime_error(
+          fmt::format("{} seed {}: simulation failed: {}", name, u.seed, run.summary.sim.message));
+    }
+    return std::move(run.series);
   };
 }
 

@@ -5,7 +5,8 @@
 // operation are evaluated without writing a file per run.
 //
 // A campaign draws its units first (DrawUnits: seed and dispersed parameter values of each),
-// then for each unit calls one swappable step, the UnitSimulator, which returns the unit's
+// then for each unit calls one swappable step, the UnitSimulator (by default one run of the
+// scenario's test bed, built once), which returns the unit's
 // logged series; diagnosis (diagnosis::Diagnose) and evaluation (diagnosis::EvaluateRun) follow,
 // and the per-run totals are merged in run order (sums, so the result does not depend on how
 // the runs are grouped). Deterministic: the same options give the same bytes.
@@ -63,8 +64,11 @@ struct Unit {
 /// channels). Throws std::runtime_error when the simulation fails.
 using UnitSimulator = std::function<TimeSeries(const Unit& unit)>;
 
-/// The step used today: re-loads the scenario file with the overrides, "seed=<seed>" and
-/// "<key>=<value>" (17 significant digits, exact) per dispersed parameter, and runs it.
+/// The default step: loads the scenario file with the overrides once and builds its test bed
+/// once (ema::ScenarioRunner); each unit is a run of that bed with RunSetup{seed, the scenario's
+/// faults, the unit's dispersed parameter values}. Throws InputError for a bad scenario file or
+/// override (when called), std::runtime_error when a unit's run fails. The step may be called
+/// from several threads at once.
 [[nodiscard]] UnitSimulator ScenarioFileSimulator(const CampaignOptions& options);
 
 /// What each run's diagnosis and evaluation use.
