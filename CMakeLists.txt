@@ -48,11 +48,13 @@ endif()
 
 # --- Libraries, in dependency order (dependencies point one way only) ----------------------
 add_subdirectory(libs/core)
+add_subdirectory(libs/degradation)
 add_subdirectory(libs/io)
 add_subdirectory(libs/sim)
 add_subdirectory(libs/ema)
 add_subdirectory(libs/design)
 add_subdirectory(libs/diagnosis)
+add_subdirectory(libs/prognostics)
 add_subdirectory(apps/emaphm)
 if(EMAPHM_BUILD_TESTS)
   add_subdirectory(tests/integration)
