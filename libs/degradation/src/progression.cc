@@ -66,6 +66,20 @@ Stress MeanStress(const ProgressionModel& m, const Usage& usage) {
   return mean;
 }
 
+double DrivingStress(const ProgressionModel& m, const Stress& stress) {
+  return m.mechanism == Mechanism::kInsulation ? stress.thermal_acceleration : stress.ram_power;
+}
+
+double DrivingStressVariance(const ProgressionModel& m, const Usage& usage) {
+  const double mean = DrivingStress(m, MeanStress(m, usage));
+  double variance = 0.0;
+  for (const auto& seg : usage.segments) {
+    const double d = DrivingStress(m, StressAt(m, seg.point)) - mean;
+    variance += seg.fraction * d * d;
+  }
+  return variance;
+}
+
 double Severity(const ProgressionModel& m, const ProgressionState& s) {
   return m.mechanism == Mechanism::kInsulation ? s.x[1] : WearSeverity(m.wear, s.x[0]);
 }

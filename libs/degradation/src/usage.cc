@@ -26,6 +26,9 @@ bool Usage::IsValid(std::string* error) const {
     }
     sum += s.fraction;
   }
+  if (!(mission_duration >= 0.0) || !std::isfinite(mission_duration)) {
+    return fail("mission_duration must be >= 0 s");
+  }
   if (std::abs(sum - 1.0) > 1e-9) {
     return fail(fmt::format("duty fractions must sum to 1 (got {})", sum));
   }

@@ -139,7 +139,12 @@ PrognoserModel MakePrognoserModel(const dg::ProgressionModel& progression,
   if (!progression.IsValid(&err)) throw InputError(fmt::format("progression: {}", err));
   if (!expected_usage.IsValid(&err)) throw InputError(fmt::format("usage: {}", err));
   if (!options.IsValid(&err)) throw InputError(fmt::format("prognoser: {}", err));
-  return PrognoserModel{progression, dg::MeanStress(progression, expected_usage), options};
+  PrognoserModel model{progression, dg::MeanStress(progression, expected_usage), 0.0, 0.0,
+                       options};
+  model.stress_mean = dg::DrivingStress(progression, model.expected_stress);
+  model.stress_variance_rate =
+      expected_usage.mission_duration * dg::DrivingStressVariance(progression, expected_usage);
+  return model;
 }
 
 PrognoserData::PrognoserData(const PrognoserModel& model)
@@ -256,32 +261,51 @@ FilterEstimate Estimate(const PrognoserModel& model, const PrognoserData& data) 
 
 namespace {
 
-// RUL of one sample: closed form at constant multipliers; with drifting multipliers, in
-// segments of a fixed length (the first closed-form time / steps) with the random walk between.
+// Time for the cumulative stress to grow by q under the future use (inverse Gaussian first
+// passage, or q / mu when the use is deterministic).
+double PassageTime(const PrognoserModel& model, double q, RandomStream* rng) {
+  const double mean = q / model.stress_mean;
+  if (model.stress_variance_rate <= 0.0 || q == 0.0) return mean;
+  return SampleInverseGaussian(mean, q * q / model.stress_variance_rate, rng);
+}
+
+// RUL of one sample: the cumulative stress still needed (closed form at unit stress) and its
+// passage time; with drifting multipliers, in `prediction_steps` equal pieces of stress with the
+// random walk between them.
 double SampleRul(const PrognoserModel& model, dg::ProgressionState s, double scales[2],
                  RandomStream* rng) {
   const dg::ProgressionModel& p = model.progression;
   const double threshold = model.options.end_of_life_severity;
-  const dg::Stress& stress = model.expected_stress;
-  double remaining = dg::TimeToSeverity(p, stress, s, scales, threshold);
+  const dg::Stress unit{1.0, 1.0};
+  double q = dg::TimeToSeverity(p, unit, s, scales, threshold);
+  if (!std::isfinite(q) || !(model.stress_mean > 0.0)) return kInf;
   const double vol = dg::RateVolatility(p);
-  if (vol <= 0.0 || !std::isfinite(remaining) || remaining == 0.0) return remaining;
+  if (vol <= 0.0 || q == 0.0) return PassageTime(model, q, rng);
   const int steps = model.options.prediction_steps;
-  const double segment = remaining / steps;
-  const double step_vol = vol * std::sqrt(segment);
+  const double piece = q / steps;
+  const double piece_vol = vol * std::sqrt(piece / model.stress_mean);
   const bool two = dg::NumRateParameters(p) > 1;
   double t = 0.0;
-  for (int k = 0; k < 4 * steps && remaining > segment; ++k) {
-    dg::Advance(p, stress, segment, scales, &s);
-    t += segment;
-    scales[0] *= std::exp(step_vol * rng->Normal());
-    if (two) scales[1] *= std::exp(step_vol * rng->Normal());
-    remaining = dg::TimeToSeverity(p, stress, s, scales, threshold);
+  for (int k = 0; k < 4 * steps && q > piece; ++k) {
+    dg::Advance(p, unit, piece, scales, &s);
+    t += PassageTime(model, piece, rng);
+    scales[0] *= std::exp(piece_vol * rng->Normal());
+    if (two) scales[1] *= std::exp(piece_vol * rng->Normal());
+    q = dg::TimeToSeverity(p, unit, s, scales, threshold);
+    if (!std::isfinite(q)) return kInf;
   }
-  return t + remaining;
+  return t + PassageTime(model, q, rng);
 }
 
 }  // namespace
+
+double SampleInverseGaussian(double mean, double shape, RandomStream* rng) {
+  const double nu = rng->Normal();
+  const double y = nu * nu;
+  const double r = mean / (2.0 * shape);
+  const double x = mean + mean * r * y - r * std::sqrt(4.0 * mean * shape * y + mean * mean * y * y);
+  return rng->Uniform() * (mean + x) <= mean ? x : mean * mean / x;
+}
 
 void Predict(const PrognoserModel& model, PrognoserData* d, RulPrediction* out) {
   const int count = model.options.prediction_samples;

@@ -49,13 +49,13 @@ TEST(Metrics, QuantilesAndProbabilityWithin) {
   EXPECT_DOUBLE_EQ(atom.ProbabilityWithin(8.0, 9.0), 0.0);
   // Samples that never reach the threshold are +inf and stay so in the quantiles.
   const double inf = std::numeric_limits<double>::infinity();
-  // Half of 1000 samples (1..500 s) finite: P[0, 1000] = 0.5 within the grid's 0.01.
+  // Half of 1000 samples (1..500 s) finite: P[0, 1000] = 0.5 within the grid step 0.01 (0.49).
   std::vector<double> t(1000, inf);
   for (int i = 0; i < 500; ++i) t[i] = i + 1.0;
   QuantilesOfSorted(t, &p.quantiles);
   EXPECT_DOUBLE_EQ(p.quantiles[0], 1.0);
   EXPECT_TRUE(std::isinf(p.Median()));
-  EXPECT_NEAR(p.ProbabilityWithin(0.0, 1000.0), 0.5, 0.01);
+  EXPECT_NEAR(p.ProbabilityWithin(0.0, 1000.0), 0.5, 0.011);
 }
 
 // Convergence of a constant metric M = 1 on [0, 2]: the centroid is (1, 0.5), so

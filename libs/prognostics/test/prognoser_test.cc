@@ -155,6 +155,23 @@ TEST(Prognoser, DriftingRatesWidenThePrediction) {
   EXPECT_NEAR(spread(drifting), 0.90, 0.12);
 }
 
+// IG(mean 2, shape 8): mean 2, variance mean^3 / shape = 1; 200000 draws give the mean to
+// +-0.0022 and the variance to ~+-0.01 (one standard error), so 5 standard errors.
+TEST(Prognoser, InverseGaussianMoments) {
+  RandomStream rng(3, "ig");
+  const int n = 200000;
+  double s1 = 0.0, s2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double x = SampleInverseGaussian(2.0, 8.0, &rng);
+    ASSERT_GT(x, 0.0);
+    s1 += x;
+    s2 += x * x;
+  }
+  const double mean = s1 / n;
+  EXPECT_NEAR(mean, 2.0, 0.011);
+  EXPECT_NEAR(s2 / n - mean * mean, 1.0, 0.05);
+}
+
 TEST(Prognoser, NonFiniteMeasurementsOnlyPropagate) {
   const PrognoserModel model = LinearWear(100, 0.5);
   PrognoserData data(model);

@@ -10,6 +10,10 @@
 // law's parameters (insulation.h, wear.h), never from the data being predicted.
 // Severity (what diagnosis estimates): insulation s [1]; bearing extra friction [1]; screw
 // backlash [m].
+// Stress time: every rate of a law is proportional to its driving stress (insulation: AF;
+// wear: |F v|), so the state depends on the use only through the cumulative driving stress
+// Q = integral of the stress over time. Advancing dt at stress s equals advancing s dt at unit
+// stress, and TimeToSeverity at Stress{1, 1} is the cumulative stress still needed.
 
 #include <array>
 #include <string>
@@ -69,6 +73,13 @@ struct ProgressionModel {
 [[nodiscard]] Stress StressAt(const ProgressionModel& m, const OperatingPoint& point);
 /// Time-weighted mean stress of a usage mix: sum_j f_j AF(T_j), sum_j f_j |F_j v_j|.
 [[nodiscard]] Stress MeanStress(const ProgressionModel& m, const Usage& usage);
+
+/// The driving stress of the mechanism: thermal_acceleration (insulation) or ram_power (wear).
+[[nodiscard]] double DrivingStress(const ProgressionModel& m, const Stress& stress);
+/// Variance of the driving stress across the usage's segments, weighted by their fractions:
+/// sum_j f_j (s_j - mean)^2. Missions of length tau give the cumulative stress a variance
+/// growing as tau x this per unit time (the prognoser's future-use uncertainty).
+[[nodiscard]] double DrivingStressVariance(const ProgressionModel& m, const Usage& usage);
 
 /// The severity of a state (header comment).
 [[nodiscard]] double Severity(const ProgressionModel& m, const ProgressionState& s);

@@ -24,11 +24,15 @@ struct DutySegment {
   OperatingPoint point;
 };
 
-/// The expected use: segments whose fractions sum to 1.
+/// The expected use: segments whose fractions sum to 1, flown as missions of a fixed length,
+/// each mission one segment drawn with the fractions as probabilities.
 struct Usage {
   std::vector<DutySegment> segments;
+  /// [s] length of one mission; 0 = the segments alternate fast (the future use is the mean).
+  double mission_duration = 0.0;
 
-  /// Fractions in [0, 1] summing to 1 (within 1e-9), temperatures > 0, values finite.
+  /// Fractions in [0, 1] summing to 1 (within 1e-9), temperatures > 0, values finite,
+  /// mission_duration >= 0.
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 

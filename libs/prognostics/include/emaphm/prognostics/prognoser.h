@@ -18,10 +18,16 @@
 //               then the Liu-West (2001) kernel on ln m: ln m_i <- a ln m_i + (1 - a) mean
 //               + sqrt(1 - a^2) sd N(0, 1), a = (3 delta - 1) / (2 delta), which keeps the mean
 //               and variance of the parameter cloud while renewing its support.
-// Prediction: S samples drawn systematically from the weighted particles; each is propagated
-// at the expected stress until h(x) = threshold (closed form, degradation::TimeToSeverity; in
-// `prediction_steps` segments with the random walk when the volatility is > 0); its RUL is
-// that time. The RUL samples are sorted and summarised by quantiles (metrics.h).
+// Prediction: S samples drawn systematically from the weighted particles. For each, the
+// cumulative driving stress Q* still needed to reach the threshold is the closed form
+// degradation::TimeToSeverity at unit stress (progression.h, "stress time"). The future use is
+// missions of length tau drawn from the usage mix, so the cumulative stress is, over many
+// missions, a Brownian motion with drift mu (the mean stress) and variance rate
+// v = tau sigma_s^2 (degradation::DrivingStressVariance), and its first passage to Q* is
+// inverse Gaussian: RUL ~ IG(Q* / mu, Q*^2 / v) (Q* / mu exactly when tau = 0). When the
+// volatility is > 0 the path is split into `prediction_steps` equal pieces of stress with the
+// random walk between them (the passage times of the pieces add). The RUL samples are sorted
+// and summarised by quantiles (metrics.h).
 // Randomness: two named streams seeded from `seed` ("prognoser.filter",
 // "prognoser.predict"), so results are deterministic and a prediction does not change the
 // filter's later draws.
@@ -63,7 +69,9 @@ struct PrognoserOptions {
 /// The fixed part: progression law, expected future stress, options.
 struct PrognoserModel {
   degradation::ProgressionModel progression;
-  degradation::Stress expected_stress;
+  degradation::Stress expected_stress;  ///< mean over the usage mix
+  double stress_mean = 0.0;             ///< mu: mean driving stress
+  double stress_variance_rate = 0.0;    ///< v = tau sigma_s^2 [stress^2 s]
   PrognoserOptions options;
 };
 
@@ -116,5 +124,9 @@ struct FilterEstimate {
 
 /// The RUL distribution at data->time (out->time = data->time). Uses the data's workspace.
 void Predict(const PrognoserModel& model, PrognoserData* data, RulPrediction* out);
+
+/// A draw from the inverse Gaussian IG(mean, shape) (Michael, Schucany and Haas 1976):
+/// mean `mean`, variance mean^3 / shape.
+[[nodiscard]] double SampleInverseGaussian(double mean, double shape, RandomStream* rng);
 
 }  // namespace emaphm::prognostics
