@@ -6,7 +6,7 @@ list(REMOVE_ITEM cmd_srcs ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(emaphm_cli STATIC ${cmd_srcs})
 target_include_directories(emaphm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(emaphm_cli PUBLIC emaphm::ema emaphm::design emaphm::diagnosis emaphm::io
-                      CLI11::CLI11 fmt::fmt)
+                      emaphm::prognostics CLI11::CLI11 fmt::fmt)
 target_compile_definitions(emaphm_cli PRIVATE EMAPHM_VERSION="${PROJECT_VERSION}")
 emaphm_set_warnings(emaphm_cli)
 add_executable(emaphm main.cc)

@@ -21,6 +21,7 @@ int RunCli(int argc, const char* const* argv) {
   RegisterDesign(app, exit_code);
   RegisterDiagnose(app, exit_code);
   RegisterValidate(app, exit_code);
+  RegisterPrognose(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,6 +12,7 @@ void RegisterSimulate(CLI::App& app, int& exit_code);  // simulate, targets   (s
 void RegisterDesign(CLI::App& app, int& exit_code);    // design ...          (design_cmd.cc)
 void RegisterDiagnose(CLI::App& app, int& exit_code);  // diagnose ...        (diagnose_cmd.cc)
 void RegisterValidate(CLI::App& app, int& exit_code);  // validate ...        (validate_cmd.cc)
+void RegisterPrognose(CLI::App& app, int& exit_code);  // prognose ...        (prognose_cmd.cc)
 
 /// Runs the CLI in-process (used by main and by integration tests). Returns the exit code.
 int RunCli(int argc, const char* const* argv);

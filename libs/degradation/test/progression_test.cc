@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "emaphm/degradation/parameter_table.h"
+
 namespace emaphm::degradation {
 namespace {
 
@@ -69,6 +71,28 @@ TEST(Progression, FaultTargetValues) {
   EXPECT_DOUBLE_EQ(FaultTargetValue(bw, StateFromSeverity(bw, 0.04)), 0.04);
   EXPECT_DOUBLE_EQ(RateScatter(ins, 1), ins.insulation.growth_scatter);
   EXPECT_DOUBLE_EQ(RateScatter(bw, 0), bw.wear.coefficient_scatter);
+}
+
+}  // namespace
+}  // namespace emaphm::degradation
+
+namespace emaphm::degradation {
+namespace {
+
+// Every parameter of the structs is in its table exactly once (a new field without a table
+// entry would be unreadable from files): the table's members cover sizeof(Params) / 8 doubles.
+TEST(ParameterTable, CoversEveryField) {
+  EXPECT_EQ(InsulationParameterTable().size() * sizeof(double), sizeof(InsulationParams));
+  EXPECT_EQ(WearParameterTable().size() * sizeof(double), sizeof(WearParams));
+  InsulationParams p;
+  for (const auto& e : InsulationParameterTable()) p.*e.member = -1.0;
+  for (const auto& e : InsulationParameterTable()) EXPECT_EQ(p.*e.member, -1.0) << e.name;
+  EXPECT_EQ(p.reference_life, -1.0);
+  EXPECT_EQ(p.rate_volatility, -1.0);
+  WearParams w;
+  for (const auto& e : WearParameterTable()) w.*e.member = -2.0;
+  EXPECT_EQ(w.hardness, -2.0);
+  EXPECT_EQ(w.feedback_severity, -2.0);
 }
 
 }  // namespace

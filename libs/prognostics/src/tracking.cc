@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "emaphm/core/error.h"
+#include "emaphm/core/yaml.h"
 
 namespace emaphm::prognostics {
 
@@ -74,12 +75,18 @@ MeasurementSeries ExtractMeasurements(const TimeSeries& ts, const MeasurementCha
                                       const PrognoserModel& model, const std::string& source) {
   auto get = [&](const std::string& name, const char* role) -> const Channel& {
     const Channel* c = ts.Find(name);
-    if (c == nullptr) {
-      throw InputError(SourceMark{source, 0, 0}, name,
-                       fmt::format("{} channel not found in the data", role));
-    }
-    return *c;
+    if (c != nullptr) return *c;
+    std::vector<std::string> names;
+    for (const auto& ch : ts.channels()) names.push_back(ch.name);
+    const std::string near = yaml::ClosestMatch(name, names);
+    throw InputError(SourceMark{source, 0, 0}, name,
+                     fmt::format("{} channel not found in the data{}", role,
+                                 near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
   };
+  if (channels.severity.empty()) {
+    throw InputError(SourceMark{source, 0, 0}, "data.severity",
+                     "no severity channel is configured for this mechanism: set data.severity");
+  }
   MeasurementSeries s;
   s.time = ts.time();
   s.value = get(channels.severity, "severity").values;
