@@ -26,7 +26,7 @@ usage:                           # expected use: flights (5 min each in this acc
     - {name: ground_test, fraction: 0.1, winding_temperature: 320, ram_force: 1000, ram_speed: 0.010}
 prediction:
   interval: 900
-  start_severity: 0.0            # from the start; 0.04 starts at the detected short
+  start_severity: 0.04           # predict once the short is seen (0 = from the start)
 data:
   severity: diag.severity.winding_short
   sigma: diag.severity.winding_short.sigma

@@ -55,23 +55,93 @@ void Gather(std::vector<double>* v, std::vector<double>* scratch, const std::vec
   v->swap(*scratch);
 }
 
-// Resamples the particles, then applies the Liu-West kernel to ln m (mean and variance taken
-// from the weighted cloud before resampling).
-void Resample(const PrognoserModel& model, PrognoserData* d) {
+constexpr int kMaxDim = dg::kMaxStates + dg::kMaxRateParameters;
+
+// Which state components of particle i are positive (bit k for x_k): the kernel works on their
+// logarithms, so particles are grouped by this mask.
+int PositiveMask(const PrognoserData& d, int i) {
+  return (d.x0[i] > 0.0 ? 1 : 0) | (d.x1[i] > 0.0 ? 2 : 0);
+}
+
+// z = (ln x_k for the mask's components, ln m_k); returns the dimension.
+int ToLog(const PrognoserData& d, int i, int mask, int np, double z[kMaxDim]) {
+  int n = 0;
+  if (mask & 1) z[n++] = std::log(d.x0[i]);
+  if (mask & 2) z[n++] = std::log(d.x1[i]);
+  z[n++] = std::log(d.m0[i]);
+  if (np > 1) z[n++] = std::log(d.m1[i]);
+  return n;
+}
+
+void FromLog(PrognoserData* d, int i, int mask, int np, const double z[kMaxDim]) {
+  int n = 0;
+  if (mask & 1) d->x0[i] = std::exp(z[n++]);
+  if (mask & 2) d->x1[i] = std::exp(z[n++]);
+  d->m0[i] = std::exp(z[n++]);
+  if (np > 1) d->m1[i] = std::exp(z[n++]);
+}
+
+// Lower Cholesky factor of a positive semi-definite matrix (a pivot that vanishes gives a zero
+// column: no jitter along that direction).
+void CholeskySemidefinite(const double c[kMaxDim][kMaxDim], int n, double l[kMaxDim][kMaxDim]) {
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) l[i][j] = 0.0;
+    double pivot = c[j][j];
+    for (int k = 0; k < j; ++k) pivot -= l[j][k] * l[j][k];
+    if (!(pivot > 1e-14 * c[j][j]) || !(pivot > 0.0)) continue;
+    l[j][j] = std::sqrt(pivot);
+    for (int i = j + 1; i < n; ++i) {
+      double v = c[i][j];
+      for (int k = 0; k < j; ++k) v -= l[i][k] * l[j][k];
+      l[i][j] = v / l[j][j];
+    }
+  }
+}
+
+// The Liu-West kernel on the resampled (equally weighted) particles of one mask group:
+// z <- a z + (1 - a) mean + sqrt(1 - a^2) L eps, L L^T the group's covariance of z.
+void KernelGroup(const PrognoserModel& model, PrognoserData* d, int mask, double a) {
   const int n = model.options.particles;
   const int np = dg::NumRateParameters(model.progression);
-  std::vector<double>* m[2] = {&d->m0, &d->m1};
-  double mean[2] = {0.0, 0.0}, sd[2] = {0.0, 0.0};
-  for (int k = 0; k < np; ++k) {
-    double s1 = 0.0, s2 = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double l = std::log((*m[k])[i]);
-      s1 += d->weight[i] * l;
-      s2 += d->weight[i] * l * l;
+  double z[kMaxDim], mean[kMaxDim] = {}, cov[kMaxDim][kMaxDim] = {}, l[kMaxDim][kMaxDim];
+  int dim = 0, members = 0;
+  for (int i = 0; i < n; ++i) {
+    if (PositiveMask(*d, i) != mask) continue;
+    dim = ToLog(*d, i, mask, np, z);
+    ++members;
+    for (int r = 0; r < dim; ++r) {
+      mean[r] += z[r];
+      for (int c = 0; c <= r; ++c) cov[r][c] += z[r] * z[c];
     }
-    mean[k] = s1;
-    sd[k] = std::sqrt(std::max(0.0, s2 - s1 * s1));
   }
+  if (members < 2) return;
+  for (int r = 0; r < dim; ++r) mean[r] /= members;
+  for (int r = 0; r < dim; ++r) {
+    for (int c = 0; c <= r; ++c) {
+      cov[r][c] = std::max(r == c ? 0.0 : -kInf, cov[r][c] / members - mean[r] * mean[c]);
+      cov[c][r] = cov[r][c];
+    }
+  }
+  CholeskySemidefinite(cov, dim, l);
+  const double h = std::sqrt(1.0 - a * a);
+  for (int i = 0; i < n; ++i) {
+    if (PositiveMask(*d, i) != mask) continue;
+    ToLog(*d, i, mask, np, z);
+    double eps[kMaxDim];
+    for (int r = 0; r < dim; ++r) eps[r] = d->filter_rng.Normal();
+    for (int r = 0; r < dim; ++r) {
+      double jitter = 0.0;
+      for (int c = 0; c <= r; ++c) jitter += l[r][c] * eps[c];
+      z[r] = a * z[r] + (1.0 - a) * mean[r] + h * jitter;
+    }
+    FromLog(d, i, mask, np, z);
+  }
+}
+
+// Systematic resampling, then the Liu-West kernel per group of particles with the same positive
+// state components.
+void Resample(const PrognoserModel& model, PrognoserData* d) {
+  const int n = model.options.particles;
   SystematicIndices(d->weight, n, &d->filter_rng, &d->index);
   Gather(&d->x0, &d->scratch[0], d->index, n);
   Gather(&d->x1, &d->scratch[1], d->index, n);
@@ -83,13 +153,7 @@ void Resample(const PrognoserModel& model, PrognoserData* d) {
   const double delta = model.options.parameter_discount;
   if (delta >= 1.0) return;
   const double a = (3.0 * delta - 1.0) / (2.0 * delta);
-  const double h = std::sqrt(1.0 - a * a);
-  for (int k = 0; k < np; ++k) {
-    for (int i = 0; i < n; ++i) {
-      const double l = std::log((*m[k])[i]);
-      (*m[k])[i] = std::exp(a * l + (1.0 - a) * mean[k] + h * sd[k] * d->filter_rng.Normal());
-    }
-  }
+  for (int mask = 0; mask < 4; ++mask) KernelGroup(model, d, mask, a);
 }
 
 double ParticleSeverity(const PrognoserModel& model, const PrognoserData& d, int i) {

@@ -15,9 +15,12 @@
 //               ln m_i,k += volatility sqrt(dt) N(0, 1)   (the law's in-service drift)
 //   likelihood  ln w_i += -(y - h(x_i))^2 / (2 s^2),  s = max(min_sigma, sigma_scale sigma)
 //   resampling  systematic, when the effective sample size 1 / sum w_i^2 < resample_threshold N;
-//               then the Liu-West (2001) kernel on ln m: ln m_i <- a ln m_i + (1 - a) mean
-//               + sqrt(1 - a^2) sd N(0, 1), a = (3 delta - 1) / (2 delta), which keeps the mean
-//               and variance of the parameter cloud while renewing its support.
+//               then the Liu-West (2001) shrinkage kernel on z = (ln x_k for the positive
+//               state components, ln m_k), per group of particles with the same positive
+//               components: z_i <- a z_i + (1 - a) mean + sqrt(1 - a^2) L eps, L L^T the
+//               group's covariance, a = (3 delta - 1) / (2 delta). It keeps the mean and
+//               covariance of the cloud while renewing its support, for the parameters and
+//               for the state (an inter-turn short's initiation time is only in its state).
 // Prediction: S samples drawn systematically from the weighted particles. For each, the
 // cumulative driving stress Q* still needed to reach the threshold is the closed form
 // degradation::TimeToSeverity at unit stress (progression.h, "stress time"). The future use is
@@ -55,7 +58,7 @@ struct PrognoserOptions {
   int prediction_samples = 1000;
   double end_of_life_severity = 0.0;  ///< threshold of h(x) (required, > 0)
   double resample_threshold = 0.5;    ///< [1] resample when ESS < this x particles
-  double parameter_discount = 0.98;   ///< [1] Liu-West delta in (0, 1]; 1 = no kernel
+  double parameter_discount = 0.98;   ///< [1] Liu-West delta in (1/3, 1]; 1 = no kernel
   double horizon = 0.0;               ///< [s] RUL beyond this is +inf; 0 = unbounded
   int prediction_steps = 16;          ///< segments per sample when the volatility is > 0
   double sigma_scale = 1.0;           ///< [1] multiplies the measurement sigma
