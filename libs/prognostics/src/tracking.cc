@@ -41,14 +41,19 @@ TrackingResult Track(const PrognoserModel& model, PrognoserData* data,
   TrackingResult r;
   if (n == 0) return r;
   const double t0 = std::isnan(options.initial_time) ? series.time[0] : options.initial_time;
-  if (t0 > series.time[0]) {
-    throw InputError(fmt::format("initial time {} s is after the first measurement at {} s", t0,
-                                 series.time[0]));
+  if (t0 > series.time[n - 1]) {
+    throw InputError(fmt::format("initial time {} s is after the last measurement at {} s", t0,
+                                 series.time[n - 1]));
   }
   Initialize(model, data, t0);
   bool started = false;
   double last_prediction = 0.0;
+  int before_start = 0;
   for (std::size_t k = 0; k < n; ++k) {
+    if (series.time[k] < t0) {
+      ++before_start;
+      continue;
+    }
     const dg::Stress& stress = series.stress.empty() ? model.expected_stress : series.stress[k];
     Update(model, data, series.time[k], series.value[k], series.sigma[k], stress);
     const double t = series.time[k];
@@ -66,7 +71,7 @@ TrackingResult Track(const PrognoserModel& model, PrognoserData* data,
     r.estimates.push_back(Estimate(model, *data));
   }
   r.updates = data->updates;
-  r.skipped = data->skipped;
+  r.skipped = data->skipped + before_start;
   r.resamplings = data->resamplings;
   return r;
 }

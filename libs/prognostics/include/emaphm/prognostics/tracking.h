@@ -24,8 +24,8 @@ struct MeasurementSeries {
 };
 
 struct TrackingOptions {
-  /// [s] when the filter starts from the initial state (the unit's start of life); NaN = the
-  /// first measurement's time. Must not be after the first measurement.
+  /// [s] when the filter starts from the initial state (the unit's start of life, or the onset
+  /// of the progression); NaN = the first measurement's time. Earlier measurements are skipped.
   double initial_time = std::numeric_limits<double>::quiet_NaN();
   /// [s] predict at the first measurement at least this long after the previous prediction
   /// (0 = at every measurement).
@@ -41,11 +41,13 @@ struct TrackingOptions {
 struct TrackingResult {
   std::vector<RulPrediction> predictions;
   std::vector<FilterEstimate> estimates;  ///< the filter's state at each prediction
-  int updates = 0, skipped = 0, resamplings = 0;
+  int updates = 0;      ///< measurements used
+  int skipped = 0;      ///< non-finite, or before the initial time
+  int resamplings = 0;
 };
 
 /// Initializes `data` at the initial time and runs the series through it. Throws InputError
-/// when the initial time is after the first measurement.
+/// when the initial time is after the last measurement.
 [[nodiscard]] TrackingResult Track(const PrognoserModel& model, PrognoserData* data,
                                    const MeasurementSeries& series,
                                    const TrackingOptions& options);
