@@ -24,6 +24,7 @@ usage:                           # expected use: flights (5 min each in this acc
     - {name: long_haul,  fraction: 0.3, winding_temperature: 335, ram_force: 3000, ram_speed: 0.012}
     - {name: training,   fraction: 0.1, winding_temperature: 360, ram_force: 4000, ram_speed: 0.030}
     - {name: ground_test, fraction: 0.1, winding_temperature: 320, ram_force: 1000, ram_speed: 0.010}
+filter: {particles: 3000}       # the growth phase after initiation needs more than 1000 (docs/prognostics.md §7)
 prediction:
   interval: 900
   start_severity: 0.04           # predict once the short is seen (0 = from the start)
