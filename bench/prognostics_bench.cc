@@ -25,8 +25,8 @@ pg::PrognosticsConfig Example(int index) {
 // Replays one trajectory through the filter; `predict` adds a prediction per update.
 void Replay(benchmark::State& state, pg::PrognosticsConfig c, bool update, bool predict) {
   const pg::PrognoserModel model = pg::MakePrognoserModel(c);
-  const pg::SyntheticTrajectory tr = pg::GenerateTrajectory(
-      c.progression, c.usage, c.synthetic, c.prognoser.end_of_life_severity, 7);
+  const pg::SyntheticTrajectory tr = pg::GenerateTrajectory(c.progression, c.usage, c.synthetic,
+                                                            c.prognoser.end_of_life_severity, 7);
   const pg::MeasurementSeries& s = tr.series;
   pg::PrognoserData data(model);
   pg::Initialize(model, &data, 0.0);

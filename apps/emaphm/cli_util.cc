@@ -34,10 +34,12 @@ void RequireWritableDirectory(const std::string& path, const char* option) {
   const fs::path dir = parent.empty() ? fs::path(".") : parent;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
-    throw InputError(fmt::format("{} {}: directory '{}' does not exist", option, path, dir.string()));
+    throw InputError(
+        fmt::format("{} {}: directory '{}' does not exist", option, path, dir.string()));
   }
   if (::access(dir.c_str(), W_OK) != 0) {
-    throw InputError(fmt::format("{} {}: directory '{}' is not writable", option, path, dir.string()));
+    throw InputError(
+        fmt::format("{} {}: directory '{}' is not writable", option, path, dir.string()));
   }
 }
 

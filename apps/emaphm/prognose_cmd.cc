@@ -1,12 +1,12 @@
 // emaphm prognose run|evaluate: track a unit's severity and predict its remaining useful life
 // (libs/prognostics). This file only parses options, reads and writes files, and prints.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "cli_util.h"
 #include "commands.h"
@@ -45,9 +45,10 @@ void PrintRun(const pg::PrognosisRun& r, const pg::PrognosticsConfig& c) {
   if (!t.predictions.empty()) {
     const pg::RulPrediction& last = t.predictions.back();
     const double lo = 0.5 - 0.5 * c.interval_probability, hi = 0.5 + 0.5 * c.interval_probability;
-    std::printf("at %.6g s: RUL median %.6g s, %.0f %% interval [%.6g, %.6g] s; end of life %.6g s\n",
-                last.time, last.Median(), 100.0 * c.interval_probability, last.Quantile(lo),
-                last.Quantile(hi), last.time + last.Median());
+    std::printf(
+        "at %.6g s: RUL median %.6g s, %.0f %% interval [%.6g, %.6g] s; end of life %.6g s\n",
+        last.time, last.Median(), 100.0 * c.interval_probability, last.Quantile(lo),
+        last.Quantile(hi), last.time + last.Median());
   }
   if (r.metrics) {
     const pg::TrajectoryMetrics& m = *r.metrics;
@@ -102,7 +103,8 @@ int RunEvaluate(const PrognoseArgs& a) {
   }
   RequireWritableDirectory(a.json, "--json");
   const pg::PrognosticsConfig config = pg::LoadPrognosticsConfig(a.config);
-  const pg::EvaluationSummary s = pg::EvaluateConfigSynthetic(config, a.runs, a.first_seed, a.threads);
+  const pg::EvaluationSummary s =
+      pg::EvaluateConfigSynthetic(config, a.runs, a.first_seed, a.threads);
   nlohmann::json j = pg::EvaluationToJson(s, config);
   j["config"] = a.config;
   j["first_seed"] = a.first_seed;
@@ -122,19 +124,27 @@ void RegisterPrognose(CLI::App& app, int& exit_code) {
 
   auto* run = prog->add_subcommand(
       "run", "track a severity series (diagnosis output or recorded) and predict the RUL");
-  run->add_option("config", args->config, "prognostics config (YAML)")->required()->check(CLI::ExistingFile);
-  run->add_option("data", args->data, "severity series (HDF5 or CSV)")->required()->check(CLI::ExistingFile);
+  run->add_option("config", args->config, "prognostics config (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("data", args->data, "severity series (HDF5 or CSV)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("-o,--output", args->output, "prediction series (.h5 or .csv)");
   run->add_option("--format", args->format, "output format: h5 or csv (default: from -o)");
   run->add_option("--truth-eol", args->truth_eol, "true end of life [s]: adds the metrics");
-  run->add_option("--summary-json", args->summary_json, "summary with the predictions (JSON)")->required();
+  run->add_option("--summary-json", args->summary_json, "summary with the predictions (JSON)")
+      ->required();
   run->callback([args, &exit_code] { exit_code = RunRun(*args); });
 
   auto* ev = prog->add_subcommand(
       "evaluate", "score the prognoser over many seeded trajectories with known end of life");
-  ev->add_option("config", args->config, "prognostics config (YAML)")->required()->check(CLI::ExistingFile);
-  ev->add_flag("--synthetic", args->synthetic,
-               "trajectories generated from the degradation laws (the config's evaluation section)");
+  ev->add_option("config", args->config, "prognostics config (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  ev->add_flag(
+      "--synthetic", args->synthetic,
+      "trajectories generated from the degradation laws (the config's evaluation section)");
   ev->add_option("--runs", args->runs, "number of trajectories")->check(CLI::Range(1, 10000000));
   ev->add_option("--first-seed", args->first_seed, "seed of the first trajectory");
   ev->add_option("--threads", args->threads, "worker threads (results do not depend on it)")

@@ -1,6 +1,8 @@
 // `emaphm prognose run|evaluate` end to end: on a real diagnosis output of a simulated bearing
 // wear, determinism, the JSON contract of the issue, and bad input (exit 2, a location, no
 // partial output).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -9,9 +11,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "commands.h"
 #include "emaphm/core/json.h"
@@ -69,11 +68,13 @@ class PrognoseCli : public ::testing::Test {
     dir_ = (fs::temp_directory_path() / ("emaphm_prog_" + std::to_string(::getpid()))).string();
     fs::create_directories(dir_);
     std::ofstream(dir_ + "/bearing.yaml") << kBearingConfig;
-    const CliResult sim = Cli({"simulate", kSource + "/examples/diagnosis/scenarios/bearing-wear.yaml",
-                               "-o", dir_ + "/bw.h5", "--set", "faults.0.profile.points=[[0, 0], [40, 1]]"});
+    const CliResult sim =
+        Cli({"simulate", kSource + "/examples/diagnosis/scenarios/bearing-wear.yaml", "-o",
+             dir_ + "/bw.h5", "--set", "faults.0.profile.points=[[0, 0], [40, 1]]"});
     ASSERT_EQ(sim.code, 0) << sim.err;
-    const CliResult diag = Cli({"diagnose", "run", kSource + "/examples/diagnosis/landing-gear.yaml",
-                                dir_ + "/bw.h5", "-o", dir_ + "/diag.h5"});
+    const CliResult diag =
+        Cli({"diagnose", "run", kSource + "/examples/diagnosis/landing-gear.yaml", dir_ + "/bw.h5",
+             "-o", dir_ + "/diag.h5"});
     ASSERT_EQ(diag.code, 0) << diag.err;
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
@@ -117,8 +118,8 @@ TEST_F(PrognoseCli, RunOnADiagnosisOutputPredictsTheEndOfLife) {
   EXPECT_NEAR(eol_at_31, 32.0, 3.2);
   ASSERT_TRUE(j.contains("end_of_life_s"));
   const nlohmann::json& m = j["metrics"];
-  for (const char* key : {"prognostic_horizon_s", "relative_accuracy", "cumulative_relative_accuracy",
-                          "convergence", "alpha_lambda"}) {
+  for (const char* key : {"prognostic_horizon_s", "relative_accuracy",
+                          "cumulative_relative_accuracy", "convergence", "alpha_lambda"}) {
     EXPECT_TRUE(m.contains(key)) << key;
   }
   EXPECT_TRUE(m["relative_accuracy"].contains("0.5"));
@@ -133,11 +134,12 @@ TEST_F(PrognoseCli, RunOnADiagnosisOutputPredictsTheEndOfLife) {
 }
 
 TEST_F(PrognoseCli, SameInputSameBytes) {
-  const std::vector<std::string> base = {"prognose", "run", dir_ + "/bearing.yaml", dir_ + "/diag.h5"};
+  const std::vector<std::string> base = {"prognose", "run", dir_ + "/bearing.yaml",
+                                         dir_ + "/diag.h5"};
   auto run = [&](const std::string& tag) {
     std::vector<std::string> a = base;
-    a.insert(a.end(), {"-o", dir_ + "/det" + tag + ".csv", "--summary-json",
-                       dir_ + "/det" + tag + ".json"});
+    a.insert(a.end(),
+             {"-o", dir_ + "/det" + tag + ".csv", "--summary-json", dir_ + "/det" + tag + ".json"});
     EXPECT_EQ(Cli(a).code, 0);
   };
   run("1");
@@ -148,8 +150,8 @@ TEST_F(PrognoseCli, SameInputSameBytes) {
 
 struct BadCase {
   const char* name;
-  std::string config;         // YAML text
-  std::string extra;          // extra option (--truth-eol value) or ""
+  std::string config;                 // YAML text
+  std::string extra;                  // extra option (--truth-eol value) or ""
   std::vector<std::string> expected;  // substrings of the message
 };
 
@@ -161,8 +163,8 @@ TEST_P(PrognoseBadInput, ExitCode2WithLocationAndNoOutput) {
   const BadCase& c = GetParam();
   const std::string cfg = dir_ + "/bad_" + c.name + ".yaml";
   std::ofstream(cfg) << c.config;
-  const std::string data = WriteSeries(std::string("bad_") + c.name + ".csv",
-                                       "diag.severity.bearing_wear");
+  const std::string data =
+      WriteSeries(std::string("bad_") + c.name + ".csv", "diag.severity.bearing_wear");
   const std::string out = dir_ + "/bad.csv", json = dir_ + "/bad.json";
   std::vector<std::string> args = {"prognose", "run", cfg, data, "-o", out, "--summary-json", json};
   if (!c.extra.empty()) {
@@ -185,20 +187,31 @@ std::string Replace(std::string text, const std::string& from, const std::string
 INSTANTIATE_TEST_SUITE_P(
     Cases, PrognoseBadInput,
     ::testing::Values(
-        BadCase{"unknown_key", Replace(kGood, "filter: {sigma_scale: 2}", "filter: {sigma_scal: 2}"),
-                "", {"bad_unknown_key.yaml:7:", "'filter.sigma_scal': unknown key", "sigma_scale"}},
-        BadCase{"mechanism", Replace(kGood, "bearing_wear", "bearing_waer"), "",
+        BadCase{"unknown_key",
+                Replace(kGood, "filter: {sigma_scale: 2}", "filter: {sigma_scal: 2}"),
+                "",
+                {"bad_unknown_key.yaml:7:", "'filter.sigma_scal': unknown key", "sigma_scale"}},
+        BadCase{"mechanism",
+                Replace(kGood, "bearing_wear", "bearing_waer"),
+                "",
                 {"bad_mechanism.yaml:1:", "unknown value 'bearing_waer'", "bearing_wear"}},
-        BadCase{"law_value", Replace(kGood, "wear_coefficient: 8.75e-3", "wear_coefficient: -1"),
-                "", {"bad_law_value.yaml:2:", "wear_coefficient"}},
-        BadCase{"fractions", Replace(kGood, "fraction: 1.0", "fraction: 0.7"), "",
+        BadCase{"law_value",
+                Replace(kGood, "wear_coefficient: 8.75e-3", "wear_coefficient: -1"),
+                "",
+                {"bad_law_value.yaml:2:", "wear_coefficient"}},
+        BadCase{"fractions",
+                Replace(kGood, "fraction: 1.0", "fraction: 0.7"),
+                "",
                 {"bad_fractions.yaml:6:", "sum to 1"}},
-        BadCase{"no_threshold", Replace(kGood, "end_of_life_severity: 0.12\n", ""), "",
+        BadCase{"no_threshold",
+                Replace(kGood, "end_of_life_severity: 0.12\n", ""),
+                "",
                 {"bad_no_threshold.yaml", "end_of_life_severity"}},
         BadCase{"missing_channel",
                 Replace(kGood, "filter:", "data: {severity: diag.severity.bearing_waer}\nfilter:"),
-                "", {"bad_missing_channel.csv", "diag.severity.bearing_waer",
-                     "channel not found", "did you mean 'diag.severity.bearing_wear'"}},
+                "",
+                {"bad_missing_channel.csv", "diag.severity.bearing_waer", "channel not found",
+                 "did you mean 'diag.severity.bearing_wear'"}},
         BadCase{"truth_after", kGood, "80", {"--truth-eol 80", "outside the data", "50 s"}},
         BadCase{"truth_before", kGood, "0.5", {"--truth-eol 0.5", "outside the data"}},
         BadCase{"truth_nan", kGood, "nan", {"outside the data"}}),
@@ -225,8 +238,8 @@ TEST_F(PrognoseCli, EvaluateSyntheticIsDeterministicAcrossThreads) {
   text = Replace(text, "measurement_interval: 60", "measurement_interval: 600");
   std::ofstream(cfg) << text;
   auto run = [&](const std::string& threads, const std::string& json) {
-    const CliResult r = Cli({"prognose", "evaluate", cfg, "--synthetic", "--runs", "6",
-                             "--threads", threads, "--json", json});
+    const CliResult r = Cli({"prognose", "evaluate", cfg, "--synthetic", "--runs", "6", "--threads",
+                             threads, "--json", json});
     EXPECT_EQ(r.code, 0) << r.err;
   };
   run("1", dir_ + "/e1.json");
@@ -249,8 +262,9 @@ TEST_F(PrognoseCli, EvaluateSyntheticIsDeterministicAcrossThreads) {
 
 TEST_F(PrognoseCli, BundledExamplesLoad) {
   for (const char* name : {"bearing-wear", "screw-wear", "winding-insulation"}) {
-    const CliResult r = Cli({"prognose", "evaluate", kSource + "/examples/prognostics/" + name + ".yaml",
-                             "--synthetic", "--runs", "1", "--json", dir_ + "/ex.json"});
+    const CliResult r =
+        Cli({"prognose", "evaluate", kSource + "/examples/prognostics/" + name + ".yaml",
+             "--synthetic", "--runs", "1", "--json", dir_ + "/ex.json"});
     EXPECT_EQ(r.code, 0) << name << ": " << r.err;
   }
 }

@@ -5,12 +5,12 @@
 // libs/diagnosis (cycle.h, features.h): this test is the glue until the validation library
 // holds them. The data set validates progression tracking, not RUL (the stages have no time
 // axis). Figures are printed for docs/prognostics.md.
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "emaphm/diagnosis/cycle.h"
 #include "emaphm/diagnosis/features.h"
@@ -32,7 +32,8 @@ std::vector<Cycle> LoadSpallingStages() {
   const std::string dir = std::string(EMAPHM_SHARED_DIR) + "/data/cranfield-linear-actuator/";
   std::vector<Cycle> out;
   for (int stage = 0; stage <= 8; ++stage) {
-    const std::string file = stage == 0 ? "normal.csv" : "spalling" + std::to_string(stage) + ".csv";
+    const std::string file =
+        stage == 0 ? "normal.csv" : "spalling" + std::to_string(stage) + ".csv";
     const io::RecordedCyclesFile f = io::ReadCranfieldFile(dir + file);
     for (const TimeSeries& ts : f.cycles) {
       const dx::RigCycle c = dx::RigCycleFromTimeSeries(ts);
@@ -69,9 +70,10 @@ TEST(PrognosticsCranfield, SpallingStageIndicatorIsMonotonicOnUnseenRuns) {
       value.push_back(hi.Evaluate(c->features));
     }
     const MonotonicityReport m = Monotonicity(stage, value);
-    std::printf("load %+.0f N: ridge %g, %d unseen cycles, rho cycles %.3f, rho stage medians "
-                "%.3f; medians",
-                load, ridge, m.cycles, m.rho_cycles, m.rho_stage_medians);
+    std::printf(
+        "load %+.0f N: ridge %g, %d unseen cycles, rho cycles %.3f, rho stage medians "
+        "%.3f; medians",
+        load, ridge, m.cycles, m.rho_cycles, m.rho_stage_medians);
     for (double v : m.median) std::printf(" %.2f", v);
     std::printf("\n");
     EXPECT_EQ(m.cycles, 135);  // runs 5-7 x 5 cycles x 9 stages

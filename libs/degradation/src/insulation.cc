@@ -1,10 +1,10 @@
 #include "emaphm/degradation/insulation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
 
 namespace emaphm::degradation {
 

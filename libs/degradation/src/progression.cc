@@ -23,9 +23,12 @@ ProgressionModel DefaultProgression(Mechanism mechanism) {
 
 const char* FaultTarget(Mechanism mechanism) {
   switch (mechanism) {
-    case Mechanism::kInsulation: return "test.motor.phase_a.turns_fraction";
-    case Mechanism::kBearingWear: return "test.bearing.friction";
-    case Mechanism::kScrewWear: return "test.screw.backlash";
+    case Mechanism::kInsulation:
+      return "test.motor.phase_a.turns_fraction";
+    case Mechanism::kBearingWear:
+      return "test.bearing.friction";
+    case Mechanism::kScrewWear:
+      return "test.screw.backlash";
   }
   return "?";
 }

@@ -1,8 +1,8 @@
 #include "emaphm/degradation/usage.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 namespace emaphm::degradation {
 
@@ -15,8 +15,8 @@ bool Usage::IsValid(std::string* error) const {
   double sum = 0.0;
   for (const auto& s : segments) {
     if (!(s.fraction >= 0.0 && s.fraction <= 1.0)) {
-      return fail(fmt::format("segment '{}': fraction must be in [0, 1] (got {})", s.name,
-                              s.fraction));
+      return fail(
+          fmt::format("segment '{}': fraction must be in [0, 1] (got {})", s.name, s.fraction));
     }
     if (!(s.point.winding_temperature > 0.0) || !std::isfinite(s.point.winding_temperature)) {
       return fail(fmt::format("segment '{}': winding_temperature must be > 0 K", s.name));

@@ -1,9 +1,9 @@
 #include "emaphm/degradation/wear.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
 
 namespace emaphm::degradation {
 

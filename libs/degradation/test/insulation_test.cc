@@ -1,9 +1,9 @@
 #include "emaphm/degradation/insulation.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 namespace emaphm::degradation {
 namespace {
@@ -80,12 +80,13 @@ TEST(Insulation, OdeFormAgreesWithExactStep) {
                        x.shorted_fraction + 0.5 * h * k1.shorted_fraction});
     const auto k3 = f({x.consumed_life + 0.5 * h * k2.consumed_life,
                        x.shorted_fraction + 0.5 * h * k2.shorted_fraction});
-    const auto k4 = f({x.consumed_life + h * k3.consumed_life,
-                       x.shorted_fraction + h * k3.shorted_fraction});
-    x.consumed_life += h / 6 * (k1.consumed_life + 2 * k2.consumed_life + 2 * k3.consumed_life +
-                                k4.consumed_life);
-    x.shorted_fraction += h / 6 * (k1.shorted_fraction + 2 * k2.shorted_fraction +
-                                   2 * k3.shorted_fraction + k4.shorted_fraction);
+    const auto k4 =
+        f({x.consumed_life + h * k3.consumed_life, x.shorted_fraction + h * k3.shorted_fraction});
+    x.consumed_life +=
+        h / 6 * (k1.consumed_life + 2 * k2.consumed_life + 2 * k3.consumed_life + k4.consumed_life);
+    x.shorted_fraction += h / 6 *
+                          (k1.shorted_fraction + 2 * k2.shorted_fraction + 2 * k3.shorted_fraction +
+                           k4.shorted_fraction);
   }
   EXPECT_NEAR(x.shorted_fraction, 0.099061, 1e-6);
   EXPECT_NEAR(x.consumed_life, 1.25, 1e-12);

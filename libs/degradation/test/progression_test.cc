@@ -1,9 +1,9 @@
 #include "emaphm/degradation/progression.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "emaphm/degradation/parameter_table.h"
 

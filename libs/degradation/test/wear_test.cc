@@ -1,8 +1,8 @@
 #include "emaphm/degradation/wear.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace emaphm::degradation {
 namespace {

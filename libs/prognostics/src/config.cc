@@ -1,10 +1,10 @@
 #include "emaphm/prognostics/config.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "emaphm/degradation/parameter_table.h"
 
@@ -42,8 +42,7 @@ void Text(const yaml::Node& n, const char* key, std::string* v) {
 // Reads the keys of a parameter table; a value the struct rejects is reported at its key
 // (IsValid messages start with the parameter's name).
 template <typename Params>
-void ReadLaw(const yaml::Node& n, std::span<const dg::ParameterEntry<Params>> table,
-             Params* p) {
+void ReadLaw(const yaml::Node& n, std::span<const dg::ParameterEntry<Params>> table, Params* p) {
   std::vector<std::string> names;
   for (const auto& e : table) names.emplace_back(e.name);
   n.CheckKeys(names);
@@ -83,21 +82,25 @@ dg::Usage ParseUsage(const yaml::Node& n) {
 
 const char* DefaultSeverityChannel(dg::Mechanism m) {
   switch (m) {
-    case dg::Mechanism::kInsulation: return "diag.severity.winding_short";
-    case dg::Mechanism::kBearingWear: return "diag.severity.bearing_wear";
-    case dg::Mechanism::kScrewWear: return "";
+    case dg::Mechanism::kInsulation:
+      return "diag.severity.winding_short";
+    case dg::Mechanism::kBearingWear:
+      return "diag.severity.bearing_wear";
+    case dg::Mechanism::kScrewWear:
+      return "";
   }
   return "";
 }
 
 void ParseFilter(const yaml::Node& n, PrognoserOptions* o) {
-  n.CheckKeys({"particles", "resample_threshold", "parameter_discount", "sigma_scale",
-               "min_sigma", "seed"});
+  n.CheckKeys({"particles", "resample_threshold", "parameter_discount", "sigma_scale", "min_sigma",
+               "seed"});
   Count(n, "particles", 2, 10000000, &o->particles);
   Range(n, "resample_threshold", 0.0, 1.0, &o->resample_threshold);
   if (n.Has("parameter_discount")) {
     const double d = n.Require<double>("parameter_discount");
-    if (!(d > 1.0 / 3.0 && d <= 1.0)) throw n.Child("parameter_discount").Error("must be in (1/3, 1]");
+    if (!(d > 1.0 / 3.0 && d <= 1.0))
+      throw n.Child("parameter_discount").Error("must be in (1/3, 1]");
     o->parameter_discount = d;
   }
   Positive(n, "sigma_scale", &o->sigma_scale);
@@ -135,7 +138,8 @@ void ParseMetrics(const yaml::Node& n, MetricOptions* m) {
                "coverage_levels"});
   if (n.Has("alpha")) m->alpha = n.RequireInRange("alpha", 1e-9, 1.0 - 1e-9);
   if (n.Has("beta")) m->beta = n.RequireInRange("beta", 1e-9, 1.0);
-  if (n.Has("horizon_alpha")) m->horizon_alpha = n.RequireInRange("horizon_alpha", 1e-9, 1.0 - 1e-9);
+  if (n.Has("horizon_alpha"))
+    m->horizon_alpha = n.RequireInRange("horizon_alpha", 1e-9, 1.0 - 1e-9);
   Number(n, "life_start", &m->life_start);
   if (n.Has("cra_weighting")) m->cra_weighting = n.Child("cra_weighting").AsEnum<CraWeighting>();
   for (const char* key : {"lambdas", "coverage_levels"}) {
@@ -154,8 +158,8 @@ void ParseMetrics(const yaml::Node& n, MetricOptions* m) {
 }
 
 void ParseEvaluation(const yaml::Node& n, PrognosticsConfig* c) {
-  n.CheckKeys({"measurement_interval", "measurement_sigma", "max_duration", "measured_usage",
-               "usage"});
+  n.CheckKeys(
+      {"measurement_interval", "measurement_sigma", "max_duration", "measured_usage", "usage"});
   SyntheticOptions& s = c->synthetic;
   Positive(n, "measurement_interval", &s.measurement_interval);
   s.measurement_sigma = n.RequirePositive("measurement_sigma");

@@ -1,11 +1,11 @@
 #include "emaphm/prognostics/health_indicator.h"
 
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <map>
-
-#include <Eigen/Dense>
-#include <fmt/format.h>
 
 #include "emaphm/core/error.h"
 #include "emaphm/prognostics/metrics.h"
@@ -37,14 +37,16 @@ HealthIndicator FitHealthIndicator(const std::vector<std::vector<double>>& featu
   if (!options.IsValid(&err)) throw InputError(fmt::format("health indicator: {}", err));
   const std::size_t n = features.size();
   if (n < 2 || stages.size() != n) {
-    throw InputError(fmt::format("health indicator: need at least two rows with a stage each "
-                                 "(got {} rows, {} stages)", n, stages.size()));
+    throw InputError(
+        fmt::format("health indicator: need at least two rows with a stage each "
+                    "(got {} rows, {} stages)",
+                    n, stages.size()));
   }
   const std::size_t p = features[0].size();
   for (std::size_t i = 0; i < n; ++i) {
     if (features[i].size() != p) {
-      throw InputError(fmt::format("health indicator: row {} has {} features, row 1 has {}",
-                                   i + 1, features[i].size(), p));
+      throw InputError(fmt::format("health indicator: row {} has {} features, row 1 has {}", i + 1,
+                                   features[i].size(), p));
     }
     for (double v : features[i]) {
       if (!std::isfinite(v)) {

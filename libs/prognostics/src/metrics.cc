@@ -1,11 +1,11 @@
 #include "emaphm/prognostics/metrics.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/error.h"
 
@@ -133,8 +133,8 @@ double SpearmanRho(std::span<const double> x, std::span<const double> y) {
   return sxy / std::sqrt(sxx * syy);
 }
 
-TrajectoryMetrics EvaluateTrajectory(std::span<const RulPrediction> predictions,
-                                     double end_of_life, const MetricOptions& options) {
+TrajectoryMetrics EvaluateTrajectory(std::span<const RulPrediction> predictions, double end_of_life,
+                                     const MetricOptions& options) {
   std::string err;
   EMAPHM_CHECK(options.IsValid(&err), err);
   std::vector<const RulPrediction*> used;

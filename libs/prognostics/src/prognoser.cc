@@ -1,10 +1,10 @@
 #include "emaphm/prognostics/prognoser.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/error.h"
 
@@ -188,8 +188,8 @@ bool PrognoserOptions::IsValid(std::string* error) const {
   }
   if (!(sigma_scale > 0.0) || !std::isfinite(sigma_scale)) return fail("sigma_scale must be > 0");
   if (!(min_sigma >= 0.0) || !std::isfinite(min_sigma)) return fail("min_sigma must be >= 0");
-  if (!(initial.severity >= 0.0 && initial.severity_sigma >= 0.0 &&
-        initial.consumed_life >= 0.0 && initial.consumed_life_sigma >= 0.0)) {
+  if (!(initial.severity >= 0.0 && initial.severity_sigma >= 0.0 && initial.consumed_life >= 0.0 &&
+        initial.consumed_life_sigma >= 0.0)) {
     return fail("initial severity, consumed life and their sigmas must be >= 0");
   }
   if (error != nullptr) error->clear();
@@ -203,8 +203,7 @@ PrognoserModel MakePrognoserModel(const dg::ProgressionModel& progression,
   if (!progression.IsValid(&err)) throw InputError(fmt::format("progression: {}", err));
   if (!expected_usage.IsValid(&err)) throw InputError(fmt::format("usage: {}", err));
   if (!options.IsValid(&err)) throw InputError(fmt::format("prognoser: {}", err));
-  PrognoserModel model{progression, dg::MeanStress(progression, expected_usage), 0.0, 0.0,
-                       options};
+  PrognoserModel model{progression, dg::MeanStress(progression, expected_usage), 0.0, 0.0, options};
   model.stress_mean = dg::DrivingStress(progression, model.expected_stress);
   model.stress_variance_rate =
       expected_usage.mission_duration * dg::DrivingStressVariance(progression, expected_usage);
@@ -317,7 +316,8 @@ FilterEstimate Estimate(const PrognoserModel& model, const PrognoserData& data) 
   e.severity_sd = std::sqrt(std::max(0.0, s2 / sum - e.severity_mean * e.severity_mean));
   for (int k = 0; k < dg::NumRateParameters(model.progression); ++k) {
     e.log_rate_mean[k] = l1[k] / sum;
-    e.log_rate_sd[k] = std::sqrt(std::max(0.0, l2[k] / sum - e.log_rate_mean[k] * e.log_rate_mean[k]));
+    e.log_rate_sd[k] =
+        std::sqrt(std::max(0.0, l2[k] / sum - e.log_rate_mean[k] * e.log_rate_mean[k]));
   }
   e.effective_sample_size = sum * sum / sum2;
   return e;
@@ -367,7 +367,8 @@ double SampleInverseGaussian(double mean, double shape, RandomStream* rng) {
   const double nu = rng->Normal();
   const double y = nu * nu;
   const double r = mean / (2.0 * shape);
-  const double x = mean + mean * r * y - r * std::sqrt(4.0 * mean * shape * y + mean * mean * y * y);
+  const double x =
+      mean + mean * r * y - r * std::sqrt(4.0 * mean * shape * y + mean * mean * y * y);
   return rng->Uniform() * (mean + x) <= mean ? x : mean * mean / x;
 }
 

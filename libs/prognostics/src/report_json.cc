@@ -1,8 +1,8 @@
 #include "emaphm/prognostics/report_json.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "emaphm/core/json.h"
 
@@ -103,25 +103,25 @@ nlohmann::json EvaluationToJson(const EvaluationSummary& s, const PrognosticsCon
   }
   nlohmann::json per_run = nlohmann::json::array();
   for (const RunEvaluation& r : s.per_run) {
-    nlohmann::json pr = {{"seed", r.seed},
-                         {"end_of_life_s", JsonNumber(r.end_of_life)},
-                         {"evaluated", r.evaluated}};
+    nlohmann::json pr = {
+        {"seed", r.seed}, {"end_of_life_s", JsonNumber(r.end_of_life)}, {"evaluated", r.evaluated}};
     if (r.evaluated) pr["metrics"] = MetricsToJson(r.metrics, config.metrics);
     per_run.push_back(pr);
   }
-  return {{"source", "synthetic-law trajectories"},
-          {"mechanism", EnumName(config.progression.mechanism)},
-          {"runs", s.runs},
-          {"evaluated_runs", s.evaluated},
-          {"alpha", config.metrics.alpha},
-          {"beta", config.metrics.beta},
-          {"alpha_lambda_pass_fraction", pass},
-          {"relative_accuracy_median", ra},
-          {"interval_coverage", cov},
-          {"prognostic_horizon_fraction_median", JsonNumber(s.prognostic_horizon_fraction_median)},
-          {"cumulative_relative_accuracy_median", JsonNumber(s.cumulative_relative_accuracy_median)},
-          {"convergence_median", JsonNumber(s.convergence_median)},
-          {"per_run", per_run}};
+  return {
+      {"source", "synthetic-law trajectories"},
+      {"mechanism", EnumName(config.progression.mechanism)},
+      {"runs", s.runs},
+      {"evaluated_runs", s.evaluated},
+      {"alpha", config.metrics.alpha},
+      {"beta", config.metrics.beta},
+      {"alpha_lambda_pass_fraction", pass},
+      {"relative_accuracy_median", ra},
+      {"interval_coverage", cov},
+      {"prognostic_horizon_fraction_median", JsonNumber(s.prognostic_horizon_fraction_median)},
+      {"cumulative_relative_accuracy_median", JsonNumber(s.cumulative_relative_accuracy_median)},
+      {"convergence_median", JsonNumber(s.convergence_median)},
+      {"per_run", per_run}};
 }
 
 }  // namespace emaphm::prognostics

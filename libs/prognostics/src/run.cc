@@ -1,8 +1,8 @@
 #include "emaphm/prognostics/run.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "emaphm/core/error.h"
 
@@ -16,9 +16,9 @@ PrognosisRun RunPrognosis(const PrognosticsConfig& config, const TimeSeries& dat
   if (truth_end_of_life) {
     const double t = *truth_end_of_life;
     if (!std::isfinite(t) || t <= first || t > last) {
-      throw InputError(fmt::format(
-          "--truth-eol {}: outside the data of {} (measurements from {} s to {} s)", t, source,
-          first, last));
+      throw InputError(
+          fmt::format("--truth-eol {}: outside the data of {} (measurements from {} s to {} s)", t,
+                      source, first, last));
     }
   }
   PrognoserData workspace(model);
@@ -34,9 +34,10 @@ PrognosisRun RunPrognosis(const PrognosticsConfig& config, const TimeSeries& dat
 EvaluationSummary EvaluateConfigSynthetic(const PrognosticsConfig& config, int runs,
                                           uint64_t first_seed, int threads) {
   if (!config.has_evaluation) {
-    throw InputError(SourceMark{config.source, 0, 0}, "evaluation",
-                     "no 'evaluation' section: the synthetic evaluation needs its "
-                     "measurement_sigma (and optionally measurement_interval, max_duration, usage)");
+    throw InputError(
+        SourceMark{config.source, 0, 0}, "evaluation",
+        "no 'evaluation' section: the synthetic evaluation needs its "
+        "measurement_sigma (and optionally measurement_interval, max_duration, usage)");
   }
   EvaluationOptions o;
   o.runs = runs;

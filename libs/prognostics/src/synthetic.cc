@@ -1,5 +1,7 @@
 #include "emaphm/prognostics/synthetic.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -7,8 +9,6 @@
 #include <limits>
 #include <mutex>
 #include <thread>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/error.h"
 
@@ -53,14 +53,15 @@ bool SyntheticOptions::IsValid(std::string* error) const {
 }
 
 SyntheticTrajectory GenerateTrajectory(const dg::ProgressionModel& model, const dg::Usage& usage,
-                                       const SyntheticOptions& options,
-                                       double end_of_life_severity, uint64_t seed) {
+                                       const SyntheticOptions& options, double end_of_life_severity,
+                                       uint64_t seed) {
   RandomStream unit(seed, "synthetic.unit"), use(seed, "synthetic.usage");
   RandomStream noise(seed, "synthetic.noise");
   SyntheticTrajectory tr;
   const int np = dg::NumRateParameters(model);
   double m[2] = {1.0, 1.0};
-  for (int k = 0; k < np; ++k) m[k] = tr.multipliers[k] = std::exp(dg::RateScatter(model, k) * unit.Normal());
+  for (int k = 0; k < np; ++k)
+    m[k] = tr.multipliers[k] = std::exp(dg::RateScatter(model, k) * unit.Normal());
   const double drift = dg::RateVolatility(model) * std::sqrt(options.measurement_interval);
   dg::ProgressionState state = dg::StateFromSeverity(model, 0.0, 0.0);
   dg::Stress segment_stress = dg::MeanStress(model, usage);
@@ -77,7 +78,8 @@ SyntheticTrajectory GenerateTrajectory(const dg::ProgressionModel& model, const 
         mission_end += usage.mission_duration;
       }
       const double piece = std::min(t1, mission_end) - tau;
-      const double to_eol = dg::TimeToSeverity(model, segment_stress, state, m, end_of_life_severity);
+      const double to_eol =
+          dg::TimeToSeverity(model, segment_stress, state, m, end_of_life_severity);
       if (to_eol <= piece) {
         tr.end_of_life = tau + to_eol;
         return tr;

@@ -1,9 +1,9 @@
 #include "emaphm/prognostics/tracking.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/yaml.h"
@@ -98,9 +98,9 @@ MeasurementSeries ExtractMeasurements(const TimeSeries& ts, const MeasurementCha
   s.sigma = get(channels.sigma, "sigma").values;
   for (std::size_t k = 1; k < s.time.size(); ++k) {
     if (!(s.time[k] > s.time[k - 1])) {
-      throw InputError(SourceMark{source, 0, 0}, "time",
-                       fmt::format("time must increase (row {}: {} after {})", k + 1, s.time[k],
-                                   s.time[k - 1]));
+      throw InputError(
+          SourceMark{source, 0, 0}, "time",
+          fmt::format("time must increase (row {}: {} after {})", k + 1, s.time[k], s.time[k - 1]));
     }
   }
   if (s.time.empty()) throw InputError(SourceMark{source, 0, 0}, "time", "no measurements");
@@ -118,8 +118,8 @@ MeasurementSeries ExtractMeasurements(const TimeSeries& ts, const MeasurementCha
     }
     if (power != nullptr) st.ram_power = std::abs((*power)[k]);
     if (!std::isfinite(st.thermal_acceleration) || !std::isfinite(st.ram_power)) {
-      throw InputError(SourceMark{source, 0, 0}, has_t ? channels.winding_temperature
-                                                       : channels.ram_power,
+      throw InputError(SourceMark{source, 0, 0},
+                       has_t ? channels.winding_temperature : channels.ram_power,
                        fmt::format("non-finite usage value in row {}", k + 1));
     }
     s.stress[k] = st;
@@ -143,9 +143,8 @@ TimeSeries PredictionsToTimeSeries(const TrackingResult& result, const Prognoser
         fmt::format("RUL quantile {:.2f}", q / 100.0),
         [&, q](std::size_t i) { return result.predictions[i].quantiles[q]; });
   }
-  add("prog.eol.median", "s", "median predicted end-of-life time", [&](std::size_t i) {
-    return result.predictions[i].time + result.predictions[i].Median();
-  });
+  add("prog.eol.median", "s", "median predicted end-of-life time",
+      [&](std::size_t i) { return result.predictions[i].time + result.predictions[i].Median(); });
   const std::string unit = dg::SeverityUnit(model.progression.mechanism);
   add("prog.severity.mean", unit, "filtered severity mean",
       [&](std::size_t i) { return result.estimates[i].severity_mean; });

@@ -1,9 +1,9 @@
 #include "emaphm/prognostics/health_indicator.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/random.h"
@@ -72,8 +72,7 @@ TEST(HealthIndicator, BadInput) {
   EXPECT_THROW((void)FitHealthIndicator({{1.0}}, std::vector<double>{1.0}), InputError);
   EXPECT_THROW((void)FitHealthIndicator({{1.0, 2.0}, {1.0}}, std::vector<double>{1.0, 2.0}),
                InputError);
-  EXPECT_THROW((void)FitHealthIndicator({{1.0}, {NAN}}, std::vector<double>{1.0, 2.0}),
-               InputError);
+  EXPECT_THROW((void)FitHealthIndicator({{1.0}, {NAN}}, std::vector<double>{1.0, 2.0}), InputError);
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 #include "emaphm/prognostics/metrics.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "emaphm/core/error.h"
 

@@ -1,9 +1,9 @@
 #include "emaphm/prognostics/prognoser.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "emaphm/core/error.h"
 

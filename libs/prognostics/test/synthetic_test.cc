@@ -1,10 +1,10 @@
 #include "emaphm/prognostics/synthetic.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace emaphm::prognostics {
 namespace {

@@ -47,7 +47,7 @@ struct ProgressionState {
 
 struct ProgressionModel {
   Mechanism mechanism = Mechanism::kBearingWear;
-  InsulationParams insulation;          ///< used when mechanism == kInsulation
+  InsulationParams insulation;              ///< used when mechanism == kInsulation
   WearParams wear = BearingWearDefaults();  ///< used for bearing and screw wear
 
   [[nodiscard]] bool IsValid(std::string* error) const;

@@ -51,8 +51,7 @@ struct WearParams {
 [[nodiscard]] double WearVolumeRate(const WearParams& p, double power, double scale);
 
 /// dV/dt [m^3/s] at worn volume V: WearVolumeRate (1 + c V / x_c).
-[[nodiscard]] double WearDerivative(const WearParams& p, double volume, double power,
-                                    double scale);
+[[nodiscard]] double WearDerivative(const WearParams& p, double volume, double power, double scale);
 
 /// Exact solution over dt [s] at constant power (header comment).
 [[nodiscard]] double AdvanceWear(const WearParams& p, double volume, double power, double scale,

@@ -23,11 +23,11 @@ struct HealthIndicatorOptions {
 };
 
 struct HealthIndicator {
-  std::vector<int> used;        ///< indices of the features used (sd > 0 in training)
-  std::vector<double> mean;     ///< per used feature
-  std::vector<double> scale;    ///< 1 / sd per used feature
-  std::vector<double> weight;   ///< w per used feature
-  double offset = 0.0;          ///< mean_s
+  std::vector<int> used;       ///< indices of the features used (sd > 0 in training)
+  std::vector<double> mean;    ///< per used feature
+  std::vector<double> scale;   ///< 1 / sd per used feature
+  std::vector<double> weight;  ///< w per used feature
+  double offset = 0.0;         ///< mean_s
 
   /// HI of one feature vector (the full vector, as in training).
   [[nodiscard]] double Evaluate(std::span<const double> features) const;

@@ -86,24 +86,24 @@ struct MetricOptions {
 
 struct AlphaLambdaPoint {
   double lambda = 0.0;
-  double time = 0.0;            ///< [s] t_lambda
-  bool evaluated = false;       ///< a prediction existed in [t_lambda, t_EoL)
-  double prediction_time = 0.0; ///< [s] t_i of the prediction used
-  double probability = 0.0;     ///< pi_i within (1 +- alpha) r*
+  double time = 0.0;             ///< [s] t_lambda
+  bool evaluated = false;        ///< a prediction existed in [t_lambda, t_EoL)
+  double prediction_time = 0.0;  ///< [s] t_i of the prediction used
+  double probability = 0.0;      ///< pi_i within (1 +- alpha) r*
   bool pass = false;
   double relative_accuracy = 0.0;  ///< RA of that prediction (NaN if not evaluated)
 };
 
 struct TrajectoryMetrics {
-  double end_of_life = 0.0;            ///< [s] t_EoL
-  double first_prediction = 0.0;       ///< [s] t_P
-  int predictions = 0;                 ///< predictions in [t_P, t_EoL)
-  double prognostic_horizon = 0.0;     ///< [s]
-  double prognostic_horizon_fraction = 0.0;  ///< PH / (t_EoL - t_s)
+  double end_of_life = 0.0;                    ///< [s] t_EoL
+  double first_prediction = 0.0;               ///< [s] t_P
+  int predictions = 0;                         ///< predictions in [t_P, t_EoL)
+  double prognostic_horizon = 0.0;             ///< [s]
+  double prognostic_horizon_fraction = 0.0;    ///< PH / (t_EoL - t_s)
   std::vector<AlphaLambdaPoint> alpha_lambda;  ///< one per MetricOptions::lambdas
   double cumulative_relative_accuracy = 0.0;
-  double convergence = 0.0;    ///< C / (t_EoL - t_P)
-  double convergence_s = 0.0;  ///< [s] C
+  double convergence = 0.0;      ///< C / (t_EoL - t_P)
+  double convergence_s = 0.0;    ///< [s] C
   std::vector<double> coverage;  ///< per MetricOptions::coverage_levels, over the predictions
 };
 

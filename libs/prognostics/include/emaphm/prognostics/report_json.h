@@ -2,9 +2,8 @@
 // JSON forms of the prognostics results (docs/prognostics.md lists every key). Numbers that are
 // not finite (a RUL beyond the horizon, an undefined metric) are null.
 
-#include <optional>
-
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "emaphm/prognostics/config.h"
 

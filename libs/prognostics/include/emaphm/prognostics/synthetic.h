@@ -35,9 +35,9 @@ struct SyntheticOptions {
 };
 
 struct SyntheticTrajectory {
-  MeasurementSeries series;         ///< measurements before the end of life
+  MeasurementSeries series;           ///< measurements before the end of life
   std::vector<double> true_severity;  ///< at each measurement
-  double end_of_life = 0.0;         ///< [s] +inf if not reached within max_duration
+  double end_of_life = 0.0;           ///< [s] +inf if not reached within max_duration
   double multipliers[degradation::kMaxRateParameters] = {1.0, 1.0};  ///< the unit's m at t = 0
 };
 
@@ -45,8 +45,7 @@ struct SyntheticTrajectory {
 [[nodiscard]] SyntheticTrajectory GenerateTrajectory(const degradation::ProgressionModel& model,
                                                      const degradation::Usage& usage,
                                                      const SyntheticOptions& options,
-                                                     double end_of_life_severity,
-                                                     uint64_t seed);
+                                                     double end_of_life_severity, uint64_t seed);
 
 struct EvaluationOptions {
   int runs = 100;
@@ -60,9 +59,9 @@ struct EvaluationOptions {
 
 struct RunEvaluation {
   uint64_t seed = 0;
-  double end_of_life = 0.0;    ///< [s] truth (+inf: none)
-  bool evaluated = false;      ///< reached its end of life with a prediction before it
-  TrajectoryMetrics metrics;   ///< valid when evaluated
+  double end_of_life = 0.0;   ///< [s] truth (+inf: none)
+  bool evaluated = false;     ///< reached its end of life with a prediction before it
+  TrajectoryMetrics metrics;  ///< valid when evaluated
 };
 
 struct EvaluationSummary {

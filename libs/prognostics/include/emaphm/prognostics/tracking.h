@@ -41,16 +41,15 @@ struct TrackingOptions {
 struct TrackingResult {
   std::vector<RulPrediction> predictions;
   std::vector<FilterEstimate> estimates;  ///< the filter's state at each prediction
-  int updates = 0;      ///< measurements used
-  int skipped = 0;      ///< non-finite, or before the initial time
+  int updates = 0;                        ///< measurements used
+  int skipped = 0;                        ///< non-finite, or before the initial time
   int resamplings = 0;
 };
 
 /// Initializes `data` at the initial time and runs the series through it. Throws InputError
 /// when the initial time is after the last measurement.
 [[nodiscard]] TrackingResult Track(const PrognoserModel& model, PrognoserData* data,
-                                   const MeasurementSeries& series,
-                                   const TrackingOptions& options);
+                                   const MeasurementSeries& series, const TrackingOptions& options);
 
 /// The channels holding the measurements in a time series (diagnosis output or recorded).
 struct MeasurementChannels {
