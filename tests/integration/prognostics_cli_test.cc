@@ -68,14 +68,6 @@ class PrognoseCli : public ::testing::Test {
     dir_ = (fs::temp_directory_path() / ("emaphm_prog_" + std::to_string(::getpid()))).string();
     fs::create_directories(dir_);
     std::ofstream(dir_ + "/bearing.yaml") << kBearingConfig;
-    const CliResult sim =
-        Cli({"simulate", kSource + "/examples/diagnosis/scenarios/bearing-wear.yaml", "-o",
-             dir_ + "/bw.h5", "--set", "faults.0.profile.points=[[0, 0], [40, 1]]"});
-    ASSERT_EQ(sim.code, 0) << sim.err;
-    const CliResult diag =
-        Cli({"diagnose", "run", kSource + "/examples/diagnosis/landing-gear.yaml", dir_ + "/bw.h5",
-             "-o", dir_ + "/diag.h5"});
-    ASSERT_EQ(diag.code, 0) << diag.err;
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
@@ -100,17 +92,33 @@ class PrognoseCli : public ::testing::Test {
 };
 std::string PrognoseCli::dir_;
 
-TEST_F(PrognoseCli, RunOnADiagnosisOutputPredictsTheEndOfLife) {
-  const std::string json = dir_ + "/run.json", out = dir_ + "/run.csv";
-  const CliResult r = Cli({"prognose", "run", dir_ + "/bearing.yaml", dir_ + "/diag.h5", "-o", out,
-                           "--truth-eol", "32", "--summary-json", json});
-  ASSERT_EQ(r.code, 0) << r.err;
-  const nlohmann::json j = ReadJsonFile(json);
+// One test (the simulation and diagnosis take a few seconds, and every test is its own
+// process): the run, its contract, and a byte-identical rerun.
+TEST_F(PrognoseCli, RunOnADiagnosisOutputPredictsTheEndOfLifeDeterministically) {
+  const CliResult sim =
+      Cli({"simulate", kSource + "/examples/diagnosis/scenarios/bearing-wear.yaml", "-o",
+           dir_ + "/bw.h5", "--set", "faults.0.profile.points=[[0, 0], [40, 1]]"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const CliResult diag = Cli({"diagnose", "run", kSource + "/examples/diagnosis/landing-gear.yaml",
+                              dir_ + "/bw.h5", "-o", dir_ + "/diag.h5"});
+  ASSERT_EQ(diag.code, 0) << diag.err;
+  auto run = [&](const std::string& tag) {
+    const CliResult r =
+        Cli({"prognose", "run", dir_ + "/bearing.yaml", dir_ + "/diag.h5", "-o",
+             dir_ + "/run" + tag + ".csv", "--truth-eol", "32", "--summary-json",
+             dir_ + "/run" + tag + ".json"});
+    EXPECT_EQ(r.code, 0) << r.err;
+  };
+  run("1");
+  run("2");
+  EXPECT_EQ(ReadText(dir_ + "/run1.json"), ReadText(dir_ + "/run2.json"));
+  EXPECT_EQ(ReadText(dir_ + "/run1.csv"), ReadText(dir_ + "/run2.csv"));
+  const nlohmann::json j = ReadJsonFile(dir_ + "/run1.json");
   ASSERT_GE(j["predictions"].size(), 15u);
   for (const char* key : {"time_s", "rul_median_s", "rul_lower_s", "rul_upper_s"}) {
     EXPECT_TRUE(j["predictions"][0].contains(key)) << key;
   }
-  // Predicted end of life (median at the last prediction before the truth) within 10 % of 32 s.
+  // Predicted end of life (median at the last prediction before 31 s) within 10 % of 32 s.
   double eol_at_31 = 0.0;
   for (const auto& p : j["predictions"]) {
     if (p["time_s"].get<double>() < 31.0) eol_at_31 = p["end_of_life_median_s"].get<double>();
@@ -128,24 +136,9 @@ TEST_F(PrognoseCli, RunOnADiagnosisOutputPredictsTheEndOfLife) {
   EXPECT_GT(m["relative_accuracy"]["0.5"].get<double>(), 0.7);
   EXPECT_GT(m["prognostic_horizon_s"].get<double>(), 16.0);  // half the life
   // The prediction series has the RUL quantiles.
-  const TimeSeries series = io::ReadTimeSeriesCsv(out);
+  const TimeSeries series = io::ReadTimeSeriesCsv(dir_ + "/run1.csv");
   ASSERT_NE(series.Find("prog.rul.median"), nullptr);
   EXPECT_EQ(series.size(), j["predictions"].size());
-}
-
-TEST_F(PrognoseCli, SameInputSameBytes) {
-  const std::vector<std::string> base = {"prognose", "run", dir_ + "/bearing.yaml",
-                                         dir_ + "/diag.h5"};
-  auto run = [&](const std::string& tag) {
-    std::vector<std::string> a = base;
-    a.insert(a.end(),
-             {"-o", dir_ + "/det" + tag + ".csv", "--summary-json", dir_ + "/det" + tag + ".json"});
-    EXPECT_EQ(Cli(a).code, 0);
-  };
-  run("1");
-  run("2");
-  EXPECT_EQ(ReadText(dir_ + "/det1.json"), ReadText(dir_ + "/det2.json"));
-  EXPECT_EQ(ReadText(dir_ + "/det1.csv"), ReadText(dir_ + "/det2.csv"));
 }
 
 struct BadCase {
