@@ -22,6 +22,7 @@ int RunCli(int argc, const char* const* argv) {
   RegisterDiagnose(app, exit_code);
   RegisterValidate(app, exit_code);
   RegisterReport(app, exit_code);
+  RegisterPrognose(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,5 +4,5 @@ foreach(t ${tests})
   get_filename_component(stem ${t} NAME_WE)
   emaphm_add_test(NAME integration_${stem} SOURCES ${t}
                   LIBS emaphm::ema emaphm::design emaphm::diagnosis emaphm::validation
-                  emaphm::workflow emaphm::io emaphm::report emaphm_cli)
+                  emaphm::workflow emaphm::prognostics emaphm::io emaphm::report emaphm_cli)
 endforeach()
