@@ -61,7 +61,11 @@ add_subdirectory(libs/prognostics)
 add_subdirectory(apps/emaphm)
 if(EMAPHM_BUILD_TESTS)
   add_subdirectory(tests/integration)
-  add_subdirectory(tests/browser)
+  # The browser test runs Chromium on a report of every bundled example: under the sanitizers
+  # it would only re-run those examples slowly (the report code is unit-tested under ASan).
+  if(NOT EMAPHM_SANITIZE)
+    add_subdirectory(tests/browser)
+  endif()
 endif()
 if(EMAPHM_BUILD_BENCH)
   add_subdirectory(bench)

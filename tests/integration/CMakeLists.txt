@@ -1,7 +1,16 @@
 # Tests that exercise several libraries together (e.g. the simulator feeding diagnosis).
 file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+# Under the sanitizers (CI's second pass) the tests that reproduce reference figures over long
+# simulated or recorded runs are left out: their code paths are the library code the unit tests
+# run under ASan, and the same numbers under instrumentation cost more CI time than all the rest.
+# The CLI, bad-input and streaming tests (files, options, error paths) do run.
+set(EMAPHM_SANITIZE_SKIP sim_reference_test diagnosis_reference_test diagnosis_efficiency_test
+    validate_cranfield_test prognostics_cranfield_test)
 foreach(t ${tests})
   get_filename_component(stem ${t} NAME_WE)
+  if(EMAPHM_SANITIZE AND stem IN_LIST EMAPHM_SANITIZE_SKIP)
+    continue()
+  endif()
   emaphm_add_test(NAME integration_${stem} SOURCES ${t}
                   LIBS emaphm::ema emaphm::design emaphm::diagnosis emaphm::validation
                   emaphm::workflow emaphm::prognostics emaphm::io emaphm::report emaphm_cli)
