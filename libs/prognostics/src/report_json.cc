@@ -69,7 +69,8 @@ nlohmann::json TrackingToJson(const TrackingResult& result, const PrognosticsCon
                            {"severity_mean", JsonNumber(result.estimates[i].severity_mean)},
                            {"severity_sd", JsonNumber(result.estimates[i].severity_sd)}});
   }
-  nlohmann::json j = {{"mechanism", EnumName(config.progression.mechanism)},
+  nlohmann::json j = {{"schema", "emaphm.prognostics.run/1"},
+                      {"mechanism", EnumName(config.progression.mechanism)},
                       {"fault_target", dg::FaultTarget(config.progression.mechanism)},
                       {"severity_unit", dg::SeverityUnit(config.progression.mechanism)},
                       {"end_of_life_severity", config.prognoser.end_of_life_severity},
@@ -109,6 +110,7 @@ nlohmann::json EvaluationToJson(const EvaluationSummary& s, const PrognosticsCon
     per_run.push_back(pr);
   }
   return {
+      {"schema", "emaphm.prognostics.evaluation/1"},
       {"source", "synthetic-law trajectories"},
       {"mechanism", EnumName(config.progression.mechanism)},
       {"runs", s.runs},

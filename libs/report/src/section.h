@@ -89,6 +89,8 @@ extern const SectionType kSimulationSummarySection;
 extern const SectionType kDiagnosisSection;
 extern const SectionType kEvaluationSection;
 extern const SectionType kDesignSection;
+extern const SectionType kPrognosticsSection;
+extern const SectionType kPrognosticsEvaluationSection;
 extern const SectionType kRigValidationSection;
 
 /// True for a per-window output of `emaphm diagnose run` (metadata content).

@@ -105,7 +105,7 @@ nlohmann::json TopLevel(nlohmann::json body) {
 const char* RegionColour(const std::string& region) {
   if (region == "high" || region == "alarm" || region == "fail") return "#d62728";
   if (region == "medium" || region == "warning") return "#ff9f1c";
-  if (region == "low" || region == "ok") return "#2ca02c";
+  if (region == "low" || region == "ok" || region == "pass") return "#2ca02c";
   return "#9e9e9e";
 }
 

@@ -50,7 +50,8 @@ inline constexpr int kWidth = 760;
 /// Top-level spec with the shared config (fonts, axis style, no actions) and `body` merged in.
 [[nodiscard]] nlohmann::json TopLevel(nlohmann::json body);
 
-/// Colour of a risk region or status: high/alarm/fail red, medium/warning amber, low/ok green.
+/// Colour of a risk region or status: high/alarm/fail red, medium/warning amber, low/ok/pass
+/// green.
 [[nodiscard]] const char* RegionColour(const std::string& region);
 /// Scale mapping the given region names to RegionColour.
 [[nodiscard]] nlohmann::json RegionScale(const std::vector<std::string>& domain);

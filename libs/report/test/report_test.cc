@@ -186,6 +186,66 @@ TEST_F(ReportTest, DesignCriticalityHeatMapHasOneCellPerSeverityAndLevel) {
   EXPECT_EQ(r.notes.size(), 4u);
 }
 
+// A prognose run summary with the truth: two predictions at 1 h and 2 h of an end of life at
+// 5 h. True RUL 4 h and 3 h; alpha 0.2 gives the band [3.2, 4.8] h and [2.4, 3.6] h.
+const char* kPrognoseRun = R"({"schema": "emaphm.prognostics.run/1", "mechanism": "bearing_wear",
+  "fault_target": "test.bearing.friction_gain", "severity_unit": "1", "end_of_life_severity": 0.5,
+  "interval_probability": 0.9,
+  "predictions": [
+    {"time_s": 3600, "rul_median_s": 14400, "rul_lower_s": 10800, "rul_upper_s": 18000,
+     "severity_mean": 0.1, "severity_sd": 0.01},
+    {"time_s": 7200, "rul_median_s": 9000, "rul_lower_s": 7200, "rul_upper_s": 12600,
+     "severity_mean": 0.2, "severity_sd": 0.02}],
+  "end_of_life_s": 16200, "end_of_life_lower_s": 14400, "end_of_life_upper_s": 19800,
+  "truth_end_of_life_s": 18000,
+  "metrics": {"relative_accuracy": {"0.5": 0.75}, "prognostic_horizon_s": 14400,
+              "prognostic_horizon_fraction": 0.8, "cumulative_relative_accuracy": 0.9,
+              "convergence": 0.3,
+              "alpha_lambda": {"alpha": 0.2, "beta": 0.5, "lambda": [0.0, 0.5, 1.0],
+                               "pass": [true, false, null], "probability": [0.7, 0.4, null]}}})";
+
+TEST_F(ReportTest, PrognosticsRunConeHasTheTrueRulAndItsAlphaBand) {
+  const Report r = BuildReport({Write("rul.json", kPrognoseRun)}, {});
+  ASSERT_EQ(r.figures.size(), 3u);
+  const auto cone = Spec(r, "rul-cone")["data"]["values"];
+  ASSERT_EQ(cone.size(), 2u);
+  EXPECT_EQ(cone[0]["t"], 1.0);
+  EXPECT_EQ(cone[0]["median"], 4.0);
+  EXPECT_EQ(cone[0]["truth"], 4.0);
+  EXPECT_DOUBLE_EQ(cone[0]["alpha_lo"].get<double>(), 3.2);
+  EXPECT_DOUBLE_EQ(cone[0]["alpha_hi"].get<double>(), 4.8);
+  EXPECT_DOUBLE_EQ(cone[1]["alpha_lo"].get<double>(), 2.4);
+  // Alpha-lambda: the unevaluated lambda (null) is left out; pass/fail as given.
+  const auto al = Spec(r, "alpha-lambda")["data"]["values"];
+  ASSERT_EQ(al.size(), 2u);
+  EXPECT_EQ(al[0]["result"], "pass");
+  EXPECT_EQ(al[1]["result"], "fail");
+  // Severity band: mean +- 2 sd.
+  const auto sev = Spec(r, "severity-track")["data"]["values"];
+  EXPECT_DOUBLE_EQ(sev[1]["lo"].get<double>(), 0.16);
+  // RA 0.75 < 0.8 fails its target; the horizon (80 % of life) meets its own.
+  ASSERT_EQ(r.failing.size(), 1u);
+  EXPECT_NE(r.failing[0].find("relative accuracy at lambda 0.5"), std::string::npos)
+      << r.failing[0];
+}
+
+TEST_F(ReportTest, PrognosticsEvaluationFlagsMiscalibratedIntervals) {
+  const std::string eval = R"({"schema": "emaphm.prognostics.evaluation/1",
+    "source": "synthetic-law trajectories", "mechanism": "insulation", "runs": 100,
+    "evaluated_runs": 98, "alpha": 0.2, "beta": 0.5,
+    "alpha_lambda_pass_fraction": {"0.5": 0.95, "0.9": 0.99},
+    "relative_accuracy_median": {"0.5": 0.9, "0.9": 0.95},
+    "interval_coverage": {"0.5": 0.49, "0.9": 0.80},
+    "prognostic_horizon_fraction_median": 0.7})";
+  const Report r = BuildReport({Write("eval.json", eval)}, {});
+  ASSERT_EQ(r.figures.size(), 2u);
+  ASSERT_EQ(r.failing.size(), 1u);  // 80 % coverage of the 90 % interval; the rest meet
+  EXPECT_NE(r.failing[0].find("coverage of the 90 % interval"), std::string::npos) << r.failing[0];
+  EXPECT_EQ(Spec(r, "lambda")["data"]["values"].size(), 4u);
+  const std::string future = R"({"schema": "emaphm.prognostics.evaluation/2"})";
+  EXPECT_THROW((void)BuildReport({Write("future.json", future)}, {}), InputError);
+}
+
 TEST_F(ReportTest, TitleIsEscaped) {
   ReportOptions o;
   o.title = "a </script><b>";
