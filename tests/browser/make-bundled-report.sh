@@ -3,7 +3,8 @@
 #   tests/browser/make-bundled-report.sh EMAPHM OUT_DIR
 # OUT_DIR/report.html covers: the design analysis of examples/models/ema-generic.yaml; the
 # diagnosis winding-short scenario simulated (HDF5 + summary), diagnosed (output + summary) and
-# evaluated; the Cranfield rig validation. Used by the browser test (ctest fixture) and by
+# evaluated; a prognostics evaluation on synthetic-law trajectories; the Cranfield rig
+# validation. Used by the browser test (ctest fixture) and by
 # scripts/report-screenshots.sh for docs/report-*.png.
 set -euo pipefail
 e=$(realpath "$1")
@@ -19,8 +20,10 @@ ex=$repo/examples
   --summary-json winding-short.diag.json > /dev/null
 "$e" diagnose evaluate "$ex/diagnosis/landing-gear.yaml" winding-short.h5 -o evaluation.json \
   > /dev/null
+"$e" prognose evaluate "$ex/prognostics/bearing-wear.yaml" --synthetic --runs 20 \
+  --json prognostics-evaluation.json > /dev/null
 "$e" validate cranfield --train "$repo/../shared/data/cranfield-linear-actuator" --far 0.05 \
   --json cranfield.json > /dev/null
 "$e" report design.json winding-short.h5 winding-short.summary.json winding-short.diag.h5 \
-  winding-short.diag.json evaluation.json cranfield.json -o report.html \
+  winding-short.diag.json evaluation.json prognostics-evaluation.json cranfield.json -o report.html \
   --title "ema-phm bundled examples" -q
