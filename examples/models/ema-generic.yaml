@@ -107,7 +107,7 @@ failure_modes:
     rate: 4.0
     flight_critical: true
     symptoms: [sy.bus_voltage_low]
-    simulator: {target: test.drive.voltage_command, kind: gain, severity_range: [0, 0]}
+    simulator: {target: test.supply.connected, kind: gain, severity_range: [0, 0]}
     source: representative (contactor + feeder + filter)
   - id: power.bus_undervoltage
     block: power_supply

@@ -56,7 +56,7 @@ TEST(BundledModel, ReferenceStudyModesAreHighRiskAndLinkedToTheSimulator) {
        {Expect{"motor.winding_short", "test.motor.phase_a.turns_fraction", "gain"},
         Expect{"motor.bearing_wear", "test.bearing.friction", "offset"},
         Expect{"lvdt.bias", "test.sensor.ram_position", "bias"},
-        Expect{"power.loss_of_motor_power", "test.drive.voltage_command", "gain"}}) {
+        Expect{"power.loss_of_motor_power", "test.supply.connected", "gain"}}) {
     EXPECT_NE(std::find(high.begin(), high.end(), e.mode), high.end()) << e.mode;
     const auto found = m.Find(e.mode);
     ASSERT_TRUE(found);

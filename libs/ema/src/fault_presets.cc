@@ -41,6 +41,12 @@ struct Preset {
 };
 
 void PowerLoss(const PresetEntry& in, sim::Fault* f) {
+  f->target = in.Ema() + ".supply.connected";
+  f->kind = sim::FaultKind::kGain;
+  f->value = 0.0;
+}
+
+void DriveOutputDisabled(const PresetEntry& in, sim::Fault* f) {
   f->target = in.Ema() + ".drive.voltage_command";
   f->kind = sim::FaultKind::kGain;
   f->value = 0.0;
@@ -96,6 +102,23 @@ void Demagnetization(const PresetEntry& in, sim::Fault* f) {
   f->value = 1.0 - in.Severity(0.99, 0.2);
 }
 
+void HallSensor(const PresetEntry& in, sim::Fault* f) {
+  const auto mode_node = in.item.Optional("mode");
+  const auto mode = mode_node ? mode_node->As<std::string>() : std::string("stuck");
+  if (mode == "stuck") {
+    f->target = in.Ema() + ".sensor.hall_sector";
+    f->kind = sim::FaultKind::kStuck;
+    f->has_value = in.item.Has("value");
+    f->value = f->has_value ? in.item.RequireInRange("value", 0.0, 5.0) : 0.0;
+  } else if (mode == "wrong-edge") {
+    f->target = in.Ema() + ".sensor.hall_offset";
+    f->kind = sim::FaultKind::kOffset;
+    f->value = in.item.Has("value") ? in.item.RequireInRange("value", -3.14, 3.14) : 0.5;
+  } else {
+    throw mode_node->Error("mode must be stuck or wrong-edge");
+  }
+}
+
 void StuckSensor(const PresetEntry& in, sim::Fault* f) {
   f->target = in.item.Get<std::string>("signal", "test.sensor.ram_position");
   f->kind = sim::FaultKind::kStuck;
@@ -105,9 +128,17 @@ void StuckSensor(const PresetEntry& in, sim::Fault* f) {
 
 const std::vector<Preset>& Presets() {
   static const std::vector<Preset> presets = {
-      {{"power-loss", "loss of motor power: gain 0 on <ema>.drive.voltage_command", "ema: test"},
+      {{"power-loss",
+        "loss of the drive's DC supply: gain 0 on <ema>.supply.connected (the bus decays "
+        "through the drive and its capacitor)",
+        "ema: test"},
        {"preset", "ema", "profile"},
        PowerLoss},
+      {{"drive-output-disabled",
+        "inverter output disabled (terminals tied): gain 0 on <ema>.drive.voltage_command",
+        "ema: test"},
+       {"preset", "ema", "profile"},
+       DriveOutputDisabled},
       {{"winding-short",
         "shorted turns in one phase: gain (1 - severity) on "
         "<ema>.motor.phase_<phase>.turns_fraction",
@@ -137,6 +168,13 @@ const std::vector<Preset>& Presets() {
         "ema: test, severity: 0.2"},
        {"preset", "ema", "severity", "profile"},
        Demagnetization},
+      {{"hall-sensor",
+        "Hall sensor fault (encoder: false): the sector stuck (stuck on <ema>.sensor.hall_sector) "
+        "or the edges displaced by `value` rad electrical (wrong-edge: offset on "
+        "<ema>.sensor.hall_offset)",
+        "ema: test, mode: stuck"},
+       {"preset", "ema", "mode", "value", "profile"},
+       HallSensor},
       {{"stuck-sensor", "a sensor output stuck at its value at onset (or at `value`)",
         "signal: test.sensor.ram_position"},
        {"preset", "signal", "value", "profile"},

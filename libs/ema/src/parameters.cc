@@ -46,9 +46,20 @@ void AddEma(sim::ParameterTable<BedParams>& t, const BedParams& p, const EmaPara
   t.Add(p, m.phase_c.turns_fraction, n + ".motor.phase_c.turns_fraction", "1", 0.0, 1.0,
         "phase C effective turns / nominal", true);
   const auto& d = e.drive;
-  t.Add(p, d.bus_voltage, n + ".drive.bus_voltage", "V", 0.0, 2000.0, "DC bus voltage", true);
+  t.Add(p, d.bus_voltage, n + ".drive.bus_voltage", "V", 0.0, 2000.0,
+        "nominal DC bus voltage: the supply's source voltage", true);
   t.Add(p, d.current_limit, n + ".drive.current_limit", "A", 0.0, 1000.0,
         "DC-equivalent current command limit", true);
+  t.Add(p, d.phase_current_limit, n + ".drive.phase_current_limit", "A", 0.0, 1000.0,
+        "per-phase current clamp (measured |i_k| at it: opposite rail on that phase)", true);
+  t.Add(p, d.trip_current, n + ".drive.trip_current", "A", 0.0, 1000.0,
+        "over-current trip threshold on any measured phase current (0 = no trip)");
+  t.Add(p, d.trip_reset_time, n + ".drive.trip_reset_time", "s", 0.0, kInf,
+        "time the inverter stays latched off after a trip");
+  t.Add(p, d.undervoltage_trip, n + ".drive.undervoltage_trip", "V", 0.0, 2000.0,
+        "undervoltage lockout: bus below this disables the inverter (integrators reset)");
+  t.Add(p, d.undervoltage_release, n + ".drive.undervoltage_release", "V", 0.0, 2000.0,
+        "undervoltage lockout release: bus above this re-enables the inverter");
   t.Add(p, d.current_kp, n + ".drive.current_kp", "V/A", 0.0, kInf, "current PI gain", true);
   t.Add(p, d.current_ki, n + ".drive.current_ki", "V/(A*s)", 0.0, kInf, "current PI integral gain");
   t.Add(p, d.emf_feedforward, n + ".drive.emf_feedforward", "1", 0.0, 1.0,
@@ -56,6 +67,20 @@ void AddEma(sim::ParameterTable<BedParams>& t, const BedParams& p, const EmaPara
   t.Add(p, d.speed_kp, n + ".drive.speed_kp", "A*s/rad", 0.0, kInf, "velocity PI gain", true);
   t.Add(p, d.speed_ki, n + ".drive.speed_ki", "A/rad", 0.0, kInf, "velocity PI integral gain");
   t.Add(p, d.max_speed, n + ".drive.max_speed", "rad/s", 0.0, kInf, "speed command limit", true);
+  const auto& su = e.supply;
+  t.Add(p, su.resistance, n + ".supply.resistance", "ohm", 0.0, kInf,
+        "DC supply internal resistance (source, feeder, input filter)", true);
+  t.Add(p, su.capacitance, n + ".supply.capacitance", "F", 0.0, 1.0, "DC-link capacitance", true);
+  t.Add(p, su.bleed_resistance, n + ".supply.bleed_resistance", "ohm", 0.0, kInf,
+        "bleed resistor across the DC link", true);
+  t.Add(p, su.connected, n + ".supply.connected", "1", 0.0, 1.0,
+        "source availability: source conductance / nominal (power loss: gain 0)");
+  t.Add(p, su.chopper_threshold, n + ".supply.chopper_threshold", "V", 0.0, 2000.0,
+        "brake chopper switches on above this bus voltage (0 = no chopper)");
+  t.Add(p, su.chopper_hysteresis, n + ".supply.chopper_hysteresis", "V", 0.0, 2000.0,
+        "brake chopper switches off below threshold - hysteresis");
+  t.Add(p, su.chopper_resistance, n + ".supply.chopper_resistance", "ohm", 0.0, kInf,
+        "brake chopper resistor", true);
   const auto& b = e.bearing;
   t.Add(p, b.coulomb, n + ".bearing.coulomb", "N*m", 0.0, kInf, "bearing Coulomb friction torque");
   t.Add(p, b.viscous, n + ".bearing.viscous", "N*m*s/rad", 0.0, kInf, "bearing viscous friction");
@@ -116,6 +141,8 @@ void AddEma(sim::ParameterTable<BedParams>& t, const BedParams& p, const EmaPara
             "winding thermocouple");
   AddSensor(t, p, ss.surface_temperature, n + ".sensor.surface_temperature", "K",
             "surface thermocouple");
+  t.Add(p, ss.hall_offset, n + ".sensor.hall_offset", "rad", -3.15, 3.15,
+        "electrical angle by which the Hall edges lead their nominal positions (encoder: false)");
 }
 
 sim::ParameterTable<BedParams> BuildTable() {
@@ -139,6 +166,9 @@ sim::ParameterTable<BedParams> BuildTable() {
         "load motor damping on the speed error to the feed-forward speed");
   t.Add(p, p.master.force_feedforward, "bed.master.force_feedforward", "1", 0.0, 1.0,
         "weight of the load force and inertia feed-forward");
+  t.Add(p, p.master.rejoin_time, "bed.master.rejoin_time", "s", 0.0, kInf,
+        "after an outage the position reference rejoins the command, critically damped with "
+        "this time constant", true);
   t.Add(p, p.motor_test.duty, "bed.motor_test.duty", "1", -1.0, 1.0,
         "motor-alone test: six-step duty");
   t.Add(p, p.ambient_temperature, "bed.ambient_temperature", "K", 0.0, 1000.0,

@@ -21,7 +21,8 @@ std::vector<SignalInfo> TestBed::Signals(BedConfiguration configuration) {
   for (int e = 0; e < n; ++e) {
     for (int s = 0; s < kNumEmaSignals; ++s) {
       if (configuration == BedConfiguration::kMotorAlone &&
-          (s == kSigRamPosition || s == kSigCurrentCommand || s == kSigSpeedCommand)) {
+          (s == kSigRamPosition || s == kSigCurrentCommand || s == kSigSpeedCommand ||
+           s == kSigHallSector)) {
         continue;
       }
       out.push_back({fmt::format("{}.{}", kEmaPrefix[e], kEmaSignalSpecs[s].suffix),
@@ -104,7 +105,8 @@ void TestBed::DeclareStatesAndEvents() {
       "motor.phase_a_current", "motor.phase_b_current", "motor.phase_c_current", "motor.angle",
       "motor.speed", "ram.position", "ram.velocity", "motor.winding_temperature",
       "motor.surface_temperature", "energy.electrical", "energy.copper", "energy.friction",
-      "energy.output"};
+      "energy.output", "supply.bus_voltage", "energy.source", "energy.supply_loss",
+      "energy.chopper"};
   for (int e = 0; e < num_emas(); ++e) {
     for (int k = 0; k < kEmaStates; ++k) {
       DeclareContinuousState(fmt::format("{}.{}", kEmaPrefix[e], names[k]));
@@ -224,7 +226,12 @@ std::unique_ptr<BedContext> TestBed::DoCreateRunContext(const RunSetup& setup) c
     c->ema[e].ram_position = pe.ram.initial_position;
     c->ema[e].winding_temperature = p.ambient_temperature;
     c->ema[e].surface_temperature = p.ambient_temperature;
-    c->ema[e].bus_voltage = pe.drive.bus_voltage;
+    // The DC link at its no-load steady state: V = V_s G / (G + G_bleed).
+    const double g = pe.supply.connected / pe.supply.resistance;
+    xe[kVbus] = config_.configuration == BedConfiguration::kMotorAlone
+                    ? pe.drive.bus_voltage
+                    : pe.drive.bus_voltage * g / (g + 1.0 / pe.supply.bleed_resistance);
+    c->ema[e].bus_voltage = xe[kVbus];
   }
   c->sensor_noise.reserve(sensor_stream_names_.size());
   for (const auto& n : sensor_stream_names_) c->sensor_noise.emplace_back(setup.seed, n);
@@ -300,6 +307,10 @@ void TestBed::UpdateEmaDerived(BedContext& c) const {
     d.inv_mass = 1.0 / p.ram.mass;
     d.ram_mass_r2 = p.ram.mass * d.tr.r * d.tr.r;
     d.inv_smoothing_velocity = 1.0 / p.ram.smoothing_velocity;
+    d.inv_r_source = p.supply.connected / p.supply.resistance;
+    d.inv_r_bleed = 1.0 / p.supply.bleed_resistance;
+    d.inv_r_chopper = 1.0 / p.supply.chopper_resistance;
+    d.inv_capacitance = 1.0 / p.supply.capacitance;
   }
 }
 
@@ -307,6 +318,7 @@ void TestBed::ApplyParameterFaults(BedContext& c) const {
   if (parameter_faults_.empty()) return;
   const auto& table = BedParameterTable();
   const double t = c.time();
+  const PhaseConstants old[2] = {c.derived[0].phase, c.derived[1].phase};
   for (std::size_t k = 0; k < parameter_faults_.size(); ++k) {
     const ParameterFault& pf = parameter_faults_[k];
     double v = c.parameter_nominal[k];
@@ -328,6 +340,40 @@ void TestBed::ApplyParameterFaults(BedContext& c) const {
     UpdateDerived(c);
   } else {
     UpdateEmaDerived(c);
+  }
+  ConserveFlux(c, old);
+}
+
+// v_k - v_n = R_k i_k + d(L_k i_k)/dt + e_k across a step change of L_k: with the star point's
+// impulse common to the phases and sum_k i_k = 0, each flux changes by the same c,
+//   L_k+ i_k+ = L_k- i_k- + c,   c = -sum_k (L_k- i_k- / L_k+) / sum_k (1 / L_k+).
+// (Six-step with one phase open: the conducting pair's flux (L_j + L_k) i is kept.) The magnetic
+// energy's jump is the work of the inductance change, -int sum_k i_k^2 / 2 dL_k, which the
+// audit books as energy.inductance.
+void TestBed::ConserveFlux(BedContext& c, const PhaseConstants old[2]) const {
+  const bool motor_alone = config_.configuration == BedConfiguration::kMotorAlone;
+  if (config_.fidelity == Fidelity::kReduced && !motor_alone) return;
+  for (int e = 0; e < num_emas(); ++e) {
+    const PhaseConstants& a = old[e];
+    const PhaseConstants& b = c.derived[e].phase;
+    if (a.l[0] == b.l[0] && a.l[1] == b.l[1] && a.l[2] == b.l[2]) continue;
+    double* i = c.continuous_state().data() + e * kEmaStates + kIa;
+    double before = 0.0, after = 0.0;
+    for (int k = 0; k < 3; ++k) before += 0.5 * a.l[k] * i[k] * i[k];
+    const int sector = c.ema[e].sector;
+    if (motor_alone && config_.motor_test_mode == MotorTestMode::kDuty && sector >= 0) {
+      const int j = kSixStepHigh[sector], k = kSixStepLow[sector];
+      const double carried = (a.l[j] + a.l[k]) * i[j] / (b.l[j] + b.l[k]);
+      i[j] = carried;
+      i[k] = -carried;
+    } else {
+      double sum = 0.0;
+      for (int k = 0; k < 3; ++k) sum += a.l[k] * i[k] * b.inv_l[k];
+      const double common = -sum * b.inv_sum_inv_l;
+      for (int k = 0; k < 3; ++k) i[k] = (a.l[k] * i[k] + common) * b.inv_l[k];
+    }
+    for (int k = 0; k < 3; ++k) after += 0.5 * b.l[k] * i[k] * i[k];
+    c.ema[e].energy_inductance += before - after;
   }
 }
 

@@ -14,6 +14,25 @@ using internal::EmaOf;
 using internal::LoadCellForceOf;
 using internal::ThermalFactor;
 
+namespace {
+
+// The DC link (SupplyParams): C dV/dt = i_s - i_inv - V / R_bleed - [chopper] V / R_ch with the
+// diode-blocked source i_s = a max(0, V_s - V) / R_s, and the supply's energy audit.
+inline void SupplyDerivatives(const EmaParams& p, const EmaDerived& d, const EmaDiscrete& dd,
+                              double vbus, double i_inv, double* xd) {
+  const double v_s = p.drive.bus_voltage;
+  const double i_s = vbus < v_s ? (v_s - vbus) * d.inv_r_source : 0.0;
+  const double g_ch = dd.chopper_on ? d.inv_r_chopper : 0.0;
+  const double i_bleed = vbus * d.inv_r_bleed;
+  const double i_ch = vbus * g_ch;
+  xd[kVbus] = (i_s - i_inv - i_bleed - i_ch) * d.inv_capacitance;
+  xd[kESource] = v_s * i_s;
+  xd[kESupplyLoss] = (v_s - vbus) * i_s + vbus * i_bleed;
+  xd[kEChopper] = vbus * i_ch;
+}
+
+}  // namespace
+
 inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, const double* x,
                                     double f_ext, double* xdot) const {
   // Full fidelity: per-phase R-L electrics and the compliant drivetrain.
@@ -28,8 +47,16 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
   const double thermal = ThermalFactor(p.motor, xe[kTw]);
   double f[3];
   BackEmfShapes(cfg.back_emf, d.pole_pairs * xe[kTheta], f);
+  // The averaged inverter holds its modulation between samples: v_k = m_k V(t).
+  const double vbus = xe[kVbus];
+  double vk[3] = {dd.m[0] * vbus, dd.m[1] * vbus, dd.m[2] * vbus};
+  const double limit = p.drive.phase_current_limit;
+  if (std::fabs(xe[kIa]) >= limit || std::fabs(xe[kIb]) >= limit || std::fabs(xe[kIc]) >= limit)
+      [[unlikely]] {
+    (void)ClampPhaseVoltages(d.phase, thermal, xe + kIa, omega, f, limit, 0.5 * vbus, vk);
+  }
   MotorElectricalOutput me;
-  MotorElectrical(d.phase, thermal, dd.v, xe + kIa, omega, f, &me);
+  MotorElectrical(d.phase, thermal, vk, xe + kIa, omega, f, &me);
   xd[kIa] = me.di[0];
   xd[kIb] = me.di[1];
   xd[kIc] = me.di[2];
@@ -61,6 +88,7 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
   xd[kECopper] = me.p_copper;
   xd[kEFriction] = (tau_bearing + tau_rotor) * omega + p_trans_loss + f_jam * v + p_stop_loss;
   xd[kEOutput] = f_ext * v;
+  SupplyDerivatives(p, d, dd, vbus, vbus > 1e-6 ? me.p_input / vbus : 0.0, xd);
 }
 
 [[gnu::always_inline]] inline void TestBed::ReducedEmaDerivatives(int e, const BedContext& c,
@@ -80,8 +108,8 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
   const double v = xe[kV];
   const double pos = xe[kX];
   const double thermal = ThermalFactor(p.motor, xe[kTw]);
-  const double dc = DcCurrent(d, p, cfg.back_emf == BackEmfShape::kSinusoidal, dd.v[0], dd.i_cmd,
-                              thermal, omega);
+  const double dc = DcCurrent(d, p, cfg.back_emf == BackEmfShape::kSinusoidal, xe[kVbus],
+                              dd.v[0], dd.i_cmd, thermal, omega);
   const double torque = d.ke_path * dc;
   const double p_copper = d.r_path * thermal * dc * dc;
   const double tau_loss = BearingTorque(d.bearing, omega) + p.motor.damping * omega;
@@ -113,6 +141,9 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
   xd[kECopper] = p_copper;
   xd[kEFriction] = tau_loss * omega + (kk - 1.0) * r * f_total * omega + p_extra_loss;
   xd[kEOutput] = f_ext * v;
+  // The DC link steps at the control instants (ReducedSupplyStep): its time constant R_s C is
+  // far below the 2 ms step.
+  xd[kVbus] = xd[kESource] = xd[kESupplyLoss] = xd[kEChopper] = 0.0;
 }
 
 void TestBed::MotorAloneDerivatives(const BedContext& c, double t, const double* x,
@@ -165,6 +196,8 @@ void TestBed::MotorAloneDerivatives(const BedContext& c, double t, const double*
   xd[kECopper] = p_copper;
   xd[kEFriction] = (tau_bearing + tau_rotor) * omega;
   xd[kEOutput] = config_.locked_rotor ? 0.0 : tau_load * omega;
+  // The motor-alone test runs from an ideal bus (drive.bus_voltage): no supply dynamics.
+  xd[kVbus] = xd[kESource] = xd[kESupplyLoss] = xd[kEChopper] = 0.0;
 }
 
 void TestBed::DoCalcDerivatives(const sim::Context& context, double t, const double* x,

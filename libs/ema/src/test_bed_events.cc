@@ -21,15 +21,47 @@ using namespace internal;
   return Fault(c, slot, c.time(), y);
 }
 
+void TestBed::DriveStatus(int e, BedContext& c) const {
+  EmaDiscrete& d = c.ema[e];
+  const EmaParams& p = EmaOf(c.params, e);
+  const double* x = c.continuous_state().data();
+  const double vbus = x[e * kEmaStates + kVbus];
+  double i[3] = {d.phase_current[0], d.phase_current[1], d.phase_current[2]};
+  if (config_.fidelity == Fidelity::kReduced) ReducedCurrents(config_, c, e, x, i);
+  d.enabled = DriveProtectionStep(p.drive, c.time(), vbus, i, &d.protection);
+  const double on = p.supply.chopper_threshold;
+  d.chopper_on = on > 0.0 && (vbus > on || (d.chopper_on && vbus > on - p.supply.chopper_hysteresis));
+}
+
 void TestBed::CurrentLoop(int e, BedContext& c) const {
   EmaDiscrete& d = c.ema[e];
-  double v[3];
-  d.voltage_saturated = CurrentLoopStep(
-      EmaOf(c.params, e).drive, EmaOf(config_, e).back_emf, period_current_, c.nominal_ke[e],
-      d.i_cmd, d.phase_current, d.omega_meas, c.derived[e].pole_pairs * d.motor_angle,
-      &d.current, v);
+  const EmaParams& p = EmaOf(c.params, e);
+  DriveStatus(e, c);
+  const double vbus = c.continuous_state()[static_cast<std::size_t>(e * kEmaStates + kVbus)];
+  const CurrentLoopOutput o = CurrentLoopCompute(
+      p.drive, EmaOf(config_, e).back_emf, vbus, c.nominal_ke[e], d.i_cmd, d.phase_current,
+      d.omega_meas,
+      EmaOf(config_, e).encoder ? c.derived[e].pole_pairs * d.motor_angle
+                                : HallSectorCentre(d.hall_sector),
+      d.current);
+  d.voltage_saturated = o.saturated;
   const int signal = e * kNumEmaSignals + kSigVoltageCommand;
-  for (int k = 0; k < 3; ++k) d.v[k] = Fault(c, signal, c.time(), v[k]);
+  bool commanded = false, output = false;
+  for (int k = 0; k < 3; ++k) {
+    // A disabled inverter ties the terminals together (zero vector); the rails bound the rest.
+    d.v[k] = d.enabled ? std::clamp(Fault(c, signal, c.time(), o.v[k]), -0.5 * vbus, 0.5 * vbus)
+                       : 0.0;
+    d.m[k] = vbus > 0.0 ? d.v[k] / vbus : 0.0;
+    commanded = commanded || o.v[k] != 0.0;
+    output = output || d.v[k] != 0.0;
+  }
+  // No authority: locked out, tripped, or an output held at zero against a non-zero command.
+  d.authority = d.enabled && (output || !commanded);
+  if (d.enabled) {
+    CurrentLoopIntegrate(p.drive, period_current_, vbus, o, d.v, &d.current);
+  } else {
+    d.current = CurrentLoopState{};
+  }
 }
 
 void TestBed::VelocityLoop(int e, BedContext& c) const {
@@ -37,19 +69,72 @@ void TestBed::VelocityLoop(int e, BedContext& c) const {
   // The load EMA and the test EMA in torque mode take a current demand.
   const bool current_mode = (e == 0 && config_.test_mode == ControlMode::kTorque) || e == 1;
   const double demand = e == 0 ? c.master.position_cmd : d.i_demand;
-  const VelocityLoopOutput out = VelocityLoopStep(EmaOf(c.params, e).drive, period_velocity_,
-                                                  d.motor_angle, current_mode, d.omega_cmd,
-                                                  demand, &d.velocity);
+  const bool reduced = config_.fidelity == Fidelity::kReduced;
+  if (reduced) {
+    ReducedSupplyStep(e, c);
+    DriveStatus(e, c);
+  }
+  // Without authority (output lost or inverter disabled) the speed integrator holds its
+  // pre-outage value: nothing winds up during an outage, and the restore starts from the torque
+  // that held the load before it.
+  const double xi_held = d.velocity.xi;
+  const DriveParams& drive = EmaOf(c.params, e).drive;
+  const VelocityLoopOutput out =
+      EmaOf(config_, e).encoder || reduced
+          ? VelocityLoopStep(drive, period_velocity_, d.motor_angle, current_mode, d.omega_cmd,
+                             demand, &d.velocity)
+          : VelocityLoopFromSpeed(drive, period_velocity_, d.hall.omega, current_mode,
+                                  d.omega_cmd, demand, &d.velocity);
+  if (!d.authority) d.velocity.xi = xi_held;
   d.omega_meas = out.omega_meas;
   d.speed_saturated = out.saturated;
   d.i_cmd = Fault(c, e * kNumEmaSignals + kSigCurrentCommand, c.time(), out.i_cmd);
-  if (config_.fidelity == Fidelity::kReduced) {
-    // The ideal current loop's voltage authority (1 = powered); faults on the voltage command
-    // scale it.
-    // The voltage-limit flag is evaluated when it is logged (DoCalcOutputs), from the state
-    // then: the DC current follows the state continuously, unlike full fidelity's sampled loop.
-    d.v[0] = Fault(c, e * kNumEmaSignals + kSigVoltageCommand, c.time(), 1.0);
+  if (reduced) {
+    // The ideal current loop's voltage authority as a fraction of the bus: the line voltage
+    // the inverter delivers at full command, (F(V/2) - F(-V/2)) / V, F the faults on the
+    // phase-voltage command in volts (as in full fidelity: a gain scales it, a common-mode bias
+    // or drift leaves it). The voltage-limit flag is evaluated when it is logged
+    // (DoCalcOutputs), from the state then: the DC current follows the state continuously.
+    const double vbus = c.continuous_state()[static_cast<std::size_t>(e * kEmaStates + kVbus)];
+    const int signal = e * kNumEmaSignals + kSigVoltageCommand;
+    const double t = c.time();
+    const double hi = std::clamp(Fault(c, signal, t, 0.5 * vbus), -0.5 * vbus, 0.5 * vbus);
+    const double lo = std::clamp(Fault(c, signal, t, -0.5 * vbus), -0.5 * vbus, 0.5 * vbus);
+    d.v[0] = d.enabled && vbus > 0.0 ? (hi - lo) / vbus : 0.0;
+    d.authority = d.enabled && d.v[0] != 0.0;
   }
+}
+
+void TestBed::ReducedSupplyStep(int e, BedContext& c) const {
+  // Over one step h with the inverter's current i held: the linear node
+  //   C dV/dt = G (V_s - V) - i - G_b V   (G = a / R_s while the diode conducts, else 0)
+  // integrated exactly, V+ = V_inf + (V - V_inf) exp(-h G_t / C), G_t = G + G_b + G_ch.
+  const EmaParams& p = EmaOf(c.params, e);
+  const EmaDerived& dv = c.derived[e];
+  double* x = c.continuous_state().data();
+  double* xe = x + e * kEmaStates;
+  const double v = xe[kVbus];
+  const double v_s = p.drive.bus_voltage;
+  const double thermal = ThermalFactor(p.motor, xe[kTw]);
+  const double dc = ReducedDcCurrent(config_, c, e, x);
+  const double power = dv.r_path * thermal * dc * dc + dv.ke_path * dc * xe[kOmega];
+  const double i_inv = v > 1e-6 ? power / v : 0.0;
+  const double h = period_velocity_;
+  const double g_ch = c.ema[e].chopper_on ? dv.inv_r_chopper : 0.0;
+  auto advance = [&](double g) {
+    const double g_t = g + dv.inv_r_bleed + g_ch;
+    const double v_inf = (g * v_s - i_inv) / g_t;
+    return v_inf + (v - v_inf) * std::exp(-h * g_t * dv.inv_capacitance);
+  };
+  double next = advance(v < v_s ? dv.inv_r_source : 0.0);
+  if (next > v_s && v < v_s) next = advance(0.0) > v_s ? advance(0.0) : v_s;
+  next = std::max(next, 0.0);
+  const double mid = 0.5 * (v + next);
+  const double i_s = mid < v_s ? (v_s - mid) * dv.inv_r_source : 0.0;
+  xe[kVbus] = next;
+  xe[kESource] += h * v_s * i_s;
+  xe[kESupplyLoss] += h * ((v_s - mid) * i_s + mid * mid * dv.inv_r_bleed);
+  xe[kEChopper] += h * mid * mid * g_ch;
 }
 
 void TestBed::Master(BedContext& c) const {
@@ -61,11 +146,19 @@ void TestBed::Master(BedContext& c) const {
   m.position_cmd = Fault(c, kSigCmdPosition, t, cmd_value);
   m.load_cmd = Fault(c, kSigCmdLoad, t, config_.load_profile.Value(t));
   const bool position_mode = config_.test_mode == ControlMode::kPosition;
-  const double cmd_rate = position_mode ? cmd_rate_raw : 0.0;
   EmaDiscrete& test = c.ema[0];
+  double reference = m.position_cmd, cmd_rate = 0.0;
+  if (position_mode) {
+    const RejoinOutput ref = RejoinStep(p.master, period_master_, test.authority, m.position_cmd,
+                                        cmd_rate_raw, cmd_acc, test.ram_position,
+                                        test.omega_meas * c.derived[0].tr.r, &m.rejoin);
+    reference = ref.reference;
+    cmd_rate = ref.rate;
+    cmd_acc = ref.acceleration;
+  }
   test.omega_cmd = Fault(c, kSigSpeedCommand, t,
                          PositionLoopStep(p.master, config_.test_mode, c.derived[0].tr.r,
-                                          p.test.drive.max_speed, m.position_cmd, cmd_rate,
+                                          p.test.drive.max_speed, reference, cmd_rate,
                                           test.ram_position));
   if (config_.configuration == BedConfiguration::kTestBed) {
     // The load ram follows the test ram's commanded motion (position mode), mirrored.
@@ -117,6 +210,20 @@ void TestBed::Commutate(BedContext& c) const {
   d.v[kSixStepLow[sector]] = Fault(c, kSigVoltageCommand, t, -half);
 }
 
+void TestBed::SampleHalls(int e, BedContext& c) const {
+  // Three Hall sensors: the six-step sector of the electrical angle (lead by the Hall offset);
+  // signal faults act on the sector number, which the drive reads rounded, modulo 6.
+  EmaDiscrete& d = c.ema[e];
+  const double* xe = c.continuous_state().data() + e * kEmaStates;
+  const double pole_pairs = c.derived[e].pole_pairs;
+  const int truth =
+      SixStepSector(pole_pairs * xe[kTheta] + EmaOf(c.params, e).sensor.hall_offset);
+  const double y = Fault(c, e * kNumEmaSignals + kSigHallSector, c.time(), truth);
+  const long rounded = std::lround(std::isfinite(y) ? y : 0.0);
+  d.hall_sector = static_cast<int>(((rounded % 6) + 6) % 6);
+  (void)HallSpeedStep(pole_pairs, c.time(), d.hall_sector, &d.hall);
+}
+
 void TestBed::DoApplyEvent(int event_index, sim::Context& context) const {
   auto& c = static_cast<BedContext&>(context);
   const EventEntry& ev = event_entries_[static_cast<std::size_t>(event_index)];
@@ -132,8 +239,16 @@ void TestBed::DoApplyEvent(int event_index, sim::Context& context) const {
       ApplyParameterFaults(c);
       break;
     case EventType::kSampleAngle:
-      d.motor_angle = SampleSensor(c, sbase + kStreamMotorAngle, base + kSigMotorAngle,
-                                   xe[kTheta]);
+      // Reduced fidelity's 2 ms step cannot resolve the Hall edges (a sector lasts 1.3 ms at
+      // 200 rad/s): there the drive keeps the angle sensor, and the Halls are only logged.
+      if (EmaOf(config_, e).encoder || config_.configuration == BedConfiguration::kMotorAlone ||
+          config_.fidelity == Fidelity::kReduced) {
+        d.motor_angle = SampleSensor(c, sbase + kStreamMotorAngle, base + kSigMotorAngle,
+                                     xe[kTheta]);
+      }
+      if (!EmaOf(config_, e).encoder && config_.configuration != BedConfiguration::kMotorAlone) {
+        SampleHalls(e, c);
+      }
       break;
     case EventType::kSampleCurrents: {
       double i[3] = {xe[kIa], xe[kIb], xe[kIc]};
@@ -157,13 +272,15 @@ void TestBed::DoApplyEvent(int event_index, sim::Context& context) const {
         const double thermal = ThermalFactor(p.motor, xe[kTw]);
         const double dc = ReducedDcCurrent(config_, c, e, x);
         power = dv.r_path * thermal * dc * dc + dv.ke_path * dc * xe[kOmega];
-      } else {
+      } else if (config_.configuration == BedConfiguration::kMotorAlone) {
         for (int k = 0; k < 3; ++k) power += d.v[k] * i[k];
+      } else {
+        for (int k = 0; k < 3; ++k) power += d.m[k] * i[k] * xe[kVbus];
       }
-      d.bus_voltage = SampleSensor(c, sbase + kStreamBusVoltage, base + kSigBusVoltage,
-                                   p.drive.bus_voltage);
+      const double vbus = xe[kVbus];
+      d.bus_voltage = SampleSensor(c, sbase + kStreamBusVoltage, base + kSigBusVoltage, vbus);
       d.bus_current = SampleSensor(c, sbase + kStreamBusCurrent, base + kSigBusCurrent,
-                                   power / p.drive.bus_voltage);
+                                   vbus > 1e-6 ? power / vbus : 0.0);
       break;
     }
     case EventType::kSampleRamPosition:

@@ -3,6 +3,7 @@
 // reduced model's DC-equivalent current and load-cell force, inline because the derivative,
 // the samplers and the outputs all evaluate them.
 
+#include <algorithm>
 #include <cmath>
 
 #include "emaphm/ema/test_bed.h"
@@ -26,9 +27,10 @@ inline constexpr EmaSignalSpec kEmaSignalSpecs[kNumEmaSignals] = {
     {"sensor.bus_current", "A", "DC bus current sensor"},
     {"sensor.winding_temperature", "K", "winding thermocouple"},
     {"sensor.surface_temperature", "K", "motor surface thermocouple"},
-    {"drive.voltage_command", "V", "inverter phase-voltage command (motor power; gain 0 = loss of power)"},
+    {"drive.voltage_command", "V", "inverter phase-voltage command (gain 0 = drive output disabled)"},
     {"drive.current_command", "A", "DC-equivalent current command after limiting"},
     {"drive.speed_command", "rad/s", "motor speed command to the velocity loop"},
+    {"sensor.hall_sector", "1", "Hall sensors' six-step sector 0-5 (encoder: false; faults are rounded and wrapped)"},
 };
 
 // Sensor noise stream index per EMA: one per sensor channel.
@@ -51,16 +53,19 @@ inline double ThermalFactor(const MotorParams& m, double winding_temperature) {
 // line-line; sinusoidal: path quantities are 1.5x phase ones and the phase-peak limit is
 // V / sqrt(3)). The path constants are averaged over the commutation sectors (equal to the
 // instantaneous ones for a symmetric motor; for an asymmetric one the 2 ms step could not
-// resolve the sector ripple anyway). `voltage_gain` is the drive's voltage authority (1 =
-// powered; faults on the voltage command scale it); with none, the windings are shorted
-// through the inverter and carry the back-EMF current.
-inline double DcCurrent(const EmaDerived& d, const EmaParams& p, bool sinusoidal,
-                        double voltage_gain, double i_cmd, double thermal, double omega) {
+// resolve the sector ripple anyway). `vbus` is the DC-link voltage and `voltage_gain` the
+// fraction of it the inverter can apply, (F(V/2) - F(-V/2)) / V with F the faults on the
+// phase-voltage command (1 = unfaulted, 0 = output disabled or drive locked out); with none,
+// the windings are shorted through the inverter and carry the back-EMF current. The command
+// is first limited by the per-phase clamp (|g_k| <= 1, so |I| <= I_ph keeps every phase inside).
+inline double DcCurrent(const EmaDerived& d, const EmaParams& p, bool sinusoidal, double vbus,
+                        double voltage_gain, double i_cmd_raw, double thermal, double omega) {
+  const double i_cmd = std::clamp(i_cmd_raw, -p.drive.phase_current_limit,
+                                  p.drive.phase_current_limit);
   const double r_path = d.r_path * thermal;
   if (!(r_path > 0.0)) return i_cmd;
   const double kSineLimit = 1.5 / std::sqrt(3.0);  // folded at compile time
-  const double v_avail =
-      std::fabs(p.drive.bus_voltage * voltage_gain) * (sinusoidal ? kSineLimit : 1.0);
+  const double v_avail = std::fabs(vbus * voltage_gain) * (sinusoidal ? kSineLimit : 1.0);
   const double emf = d.ke_path * omega;
   // The voltage the command needs; divide only when it exceeds what is available.
   const double needed = r_path * i_cmd + emf;
@@ -75,7 +80,8 @@ inline double ReducedDcCurrent(const BedConfig& cfg, const BedContext& c, int e,
   const EmaParams& p = EmaOf(c.params, e);
   const double* xe = x + e * kEmaStates;
   return DcCurrent(c.derived[e], p, EmaOf(cfg, e).back_emf == BackEmfShape::kSinusoidal,
-                   c.ema[e].v[0], c.ema[e].i_cmd, ThermalFactor(p.motor, xe[kTw]), xe[kOmega]);
+                   xe[kVbus], c.ema[e].v[0], c.ema[e].i_cmd, ThermalFactor(p.motor, xe[kTw]),
+                   xe[kOmega]);
 }
 
 /// The phase currents I g_k(theta) of the reduced model (for sensors and outputs).

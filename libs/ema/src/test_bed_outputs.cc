@@ -43,6 +43,11 @@ void TestBed::DeclareOutputs() {
       DeclareOutput(p + "." + kEmaSignalSpecs[s].suffix, kEmaSignalSpecs[s].unit,
                     kEmaSignalSpecs[s].description);
     }
+    if (!motor_alone && !EmaOf(config_, e).encoder) {
+      DeclareOutput(p + "." + kEmaSignalSpecs[kSigHallSector].suffix,
+                    kEmaSignalSpecs[kSigHallSector].unit,
+                    kEmaSignalSpecs[kSigHallSector].description);
+    }
     if (!motor_alone) {
       DeclareOutput(p + ".drive.current_command", "A",
                     "DC-equivalent current demand after limiting");
@@ -68,6 +73,22 @@ void TestBed::DeclareOutputs() {
                   "friction and transmission losses (bearing, screw, gearbox, damping, stops)");
     DeclareOutput(p + ".energy.output", "J", "work done by the ram on its load");
     DeclareOutput(p + ".energy.stored", "J", "kinetic + magnetic + elastic energy");
+    DeclareOutput(p + ".energy.inductance", "J",
+                  "work of the winding inductance changes, -int sum_k i_k^2 / 2 dL_k");
+    DeclareOutput(p + ".supply.bus_voltage", "V", "DC-link voltage (truth)");
+    DeclareOutput(p + ".energy.source", "J", "energy delivered by the supply's source");
+    DeclareOutput(p + ".energy.supply_loss", "J",
+                  "losses in the source resistance and the bleed resistor");
+    DeclareOutput(p + ".energy.chopper", "J", "energy dissipated in the brake chopper");
+    DeclareOutput(p + ".energy.capacitor", "J", "energy in the DC-link capacitance, C V^2 / 2");
+    if (!motor_alone) {
+      DeclareOutput(p + ".drive.enabled", "1",
+                    "1 while the inverter is enabled (no undervoltage lockout, no trip)");
+      DeclareOutput(p + ".drive.phase_clamped", "1",
+                    "1 while a phase current is at the per-phase clamp");
+      DeclareOutput(p + ".drive.tripped", "1", "1 while the over-current trip holds the inverter off");
+      DeclareOutput(p + ".supply.chopper_on", "1", "1 while the brake chopper conducts");
+    }
   }
   DeclareFaultOutputs();
 }
@@ -139,6 +160,7 @@ void TestBed::DoCalcOutputs(const sim::Context& context, double* y) const {
     y[o++] = d.bus_current;
     y[o++] = d.winding_temperature;
     y[o++] = d.surface_temperature;
+    if (!motor_alone && !cfg.encoder) y[o++] = d.hall_sector;
     if (!motor_alone) {
       y[o++] = d.i_cmd;
       bool voltage_limited = d.voltage_saturated;
@@ -173,6 +195,25 @@ void TestBed::DoCalcOutputs(const sim::Context& context, double* y) const {
     y[o++] = xe[kEFriction];
     y[o++] = xe[kEOutput];
     y[o++] = StoredEnergy(c, e);
+    y[o++] = d.energy_inductance;
+    y[o++] = xe[kVbus];
+    y[o++] = xe[kESource];
+    y[o++] = xe[kESupplyLoss];
+    y[o++] = xe[kEChopper];
+    y[o++] = 0.5 * EmaOf(c.params, e).supply.capacitance * xe[kVbus] * xe[kVbus];
+    if (!motor_alone) {
+      y[o++] = d.enabled ? 1.0 : 0.0;
+      // At the clamp: a phase current at the limit (full), the command clipped to it (reduced).
+      const double limit = EmaOf(c.params, e).drive.phase_current_limit;
+      const bool clamped =
+          config_.fidelity == Fidelity::kReduced
+              ? std::fabs(d.i_cmd) > limit
+              : std::max({std::fabs(xe[kIa]), std::fabs(xe[kIb]), std::fabs(xe[kIc])}) >=
+                    limit - 1e-3;
+      y[o++] = clamped ? 1.0 : 0.0;
+      y[o++] = d.protection.tripped ? 1.0 : 0.0;
+      y[o++] = d.chopper_on ? 1.0 : 0.0;
+    }
   }
   for (const auto& f : c.faults) y[o++] = f.Truth(c.time());
 }

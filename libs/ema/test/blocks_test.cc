@@ -94,6 +94,51 @@ TEST(MotorElectrical, StarCircuitEquationsHold) {
   EXPECT_NEAR(pemf, out.torque * omega, 1e-9);
 }
 
+TEST(CurrentClamp, APhaseBeyondTheLimitReturnsToItAndTheOthersAreUntouched) {
+  // Phase A short of turns (n = 0.4: L_a = 0.16 mH) at i = (8.2, -5, -3.2) A against I_ph = 8 A,
+  // with a voltage that would grow it: after the clamp, MotorElectrical gives
+  // di_a/dt = -(8.2 - 8) / tau = -4000 A/s (voltage v_a = R_a i_a + e_a
+  // + (d_b / L_b + d_c / L_c) / b + r (a + b) / (a b), a = 1/L_a, b = 1/L_b + 1/L_c, d_j the
+  // drives v_j - R_j i_j - e_j), phases b and c keep their voltages, and the star constraint
+  // sum di = 0 still holds.
+  MotorParams m;
+  m.phase_a.turns_fraction = 0.4;
+  PhaseConstants c;
+  ComputePhaseConstants(m, m.reference_temperature, &c);
+  const double i[3] = {8.2, -5.0, -3.2};
+  const double f[3] = {1.0, -1.0, 0.0};
+  const double omega = 100.0;
+  double v[3] = {120.0, -100.0, -20.0};
+  MotorElectricalOutput before;
+  MotorElectrical(c, v, i, omega, f, &before);
+  ASSERT_GT(before.di[0], 0.0);
+  const double d_b = v[1] - c.r[1] * i[1] - c.ke[1] * omega * f[1];
+  const double d_c = v[2] - c.r[2] * i[2] - c.ke[2] * omega * f[2];
+  const double a = 1.0 / c.l[0], b = 1.0 / c.l[1] + 1.0 / c.l[2];
+  const double rate = -0.2 / kClampTimeConstant;
+  ASSERT_NEAR(rate, -4000.0, 1e-9);
+  const double expected = c.r[0] * i[0] + c.ke[0] * omega * f[0] +
+                          (d_b / c.l[1] + d_c / c.l[2]) / b + rate * (a + b) / (a * b);
+  EXPECT_TRUE(ClampPhaseVoltages(c, 1.0, i, omega, f, 8.0, 135.0, v));
+  EXPECT_NEAR(v[0], expected, 1e-12);
+  EXPECT_EQ(v[1], -100.0);
+  EXPECT_EQ(v[2], -20.0);
+  MotorElectricalOutput after;
+  MotorElectrical(c, v, i, omega, f, &after);
+  EXPECT_NEAR(after.di[0], rate, 1e-9 * std::fabs(before.di[0]));
+  EXPECT_NEAR(after.di[0] + after.di[1] + after.di[2], 0.0, 1e-6);
+  // A current already falling faster than that, or inside the limit, is left alone.
+  double falling[3] = {-120.0, 100.0, 20.0};
+  EXPECT_FALSE(ClampPhaseVoltages(c, 1.0, i, omega, f, 8.0, 135.0, falling));
+  EXPECT_EQ(falling[0], -120.0);
+  double inside[3] = {120.0, -100.0, -20.0};
+  EXPECT_FALSE(ClampPhaseVoltages(c, 1.0, i, omega, f, 9.0, 135.0, inside));
+  // The rail bounds the held voltage (here the hold would need more than +-1 V).
+  double railed[3] = {120.0, -100.0, -20.0};
+  EXPECT_TRUE(ClampPhaseVoltages(c, 1.0, i, omega, f, 8.0, 1.0, railed));
+  EXPECT_EQ(std::fabs(railed[0]), 1.0);
+}
+
 TEST(Bearing, CoulombPlusViscousSmoothAndOdd) {
   BearingParams b;
   b.friction = 0.1;

@@ -82,6 +82,86 @@ TEST(CurrentLoop, BusSaturationScalesTheVoltagesAndBacksOffTheIntegrators) {
   EXPECT_EQ(s.xi[0], 40.0);
 }
 
+TEST(CurrentLoop, NoWindupWhileTheOutputIsHeldAtZero) {
+  // An output held at zero (disabled inverter, gain 0 on the command): with v_a = 0 and
+  // u = kp e + xi + ff - c the update is xi+ = xi + T (ki e - (ki / kp) u)
+  // = xi - T (ki / kp) (xi + ff - c): the integrator relaxes to c - ff whatever the error,
+  // here 0 (no feed-forward, symmetric error e = (1, -1, 0) A, c = 0).
+  DriveParams p = Drive();
+  CurrentLoopState s;
+  const double zero[3] = {0.0, 0.0, 0.0};
+  for (int n = 0; n < 10000; ++n) {
+    const double i_meas[3] = {-1.0, 1.0, 0.0};
+    const CurrentLoopOutput o = CurrentLoopCompute(p, BackEmfShape::kTrapezoidal, 270.0, 0.25, 0.0,
+                                                   i_meas, 0.0, kPi / 3, s);
+    CurrentLoopIntegrate(p, 1e-4, 270.0, o, zero, &s);
+  }
+  EXPECT_NEAR(s.xi[0], 0.0, 1e-6);
+  EXPECT_NEAR(s.xi[1], 0.0, 1e-6);
+  // Applying the computed voltage instead (the old behaviour), the same error winds the
+  // integrators to the bus clamp: xi grows by T ki e = 0.72 V per sample.
+  CurrentLoopState w;
+  for (int n = 0; n < 10000; ++n) {
+    const double i_meas[3] = {-1.0, 1.0, 0.0};
+    double v[3];
+    (void)CurrentLoopStep(p, BackEmfShape::kTrapezoidal, 1e-4, 0.25, 0.0, i_meas, 0.0, kPi / 3, &w, v);
+  }
+  EXPECT_GT(std::fabs(w.xi[0]), 100.0);
+}
+
+TEST(DriveProtection, UndervoltageLockoutWithHysteresisAndALatchedTrip) {
+  DriveParams p;  // lockout below 200 V, release above 230 V
+  p.trip_current = 12.0;
+  p.trip_reset_time = 0.1;
+  DriveProtectionState s;
+  const double ok[3] = {5.0, -5.0, 0.0};
+  EXPECT_TRUE(DriveProtectionStep(p, 0.0, 270.0, ok, &s));
+  EXPECT_FALSE(DriveProtectionStep(p, 0.1, 199.0, ok, &s));  // below the trip level
+  EXPECT_FALSE(DriveProtectionStep(p, 0.2, 220.0, ok, &s));  // inside the hysteresis band
+  EXPECT_TRUE(s.undervoltage);
+  EXPECT_TRUE(DriveProtectionStep(p, 0.3, 231.0, ok, &s));   // released
+  EXPECT_TRUE(DriveProtectionStep(p, 0.4, 220.0, ok, &s));   // stays on inside the band
+  // An over-current latches the inverter off for the reset time, then it comes back.
+  const double high[3] = {-12.5, 6.0, 6.5};
+  EXPECT_FALSE(DriveProtectionStep(p, 1.0, 270.0, high, &s));
+  EXPECT_TRUE(s.tripped);
+  EXPECT_FALSE(DriveProtectionStep(p, 1.0999, 270.0, ok, &s));
+  EXPECT_TRUE(DriveProtectionStep(p, 1.1, 270.0, ok, &s));
+  // No trip without a threshold.
+  p.trip_current = 0.0;
+  DriveProtectionState none;
+  EXPECT_TRUE(DriveProtectionStep(p, 0.0, 270.0, high, &none));
+}
+
+TEST(Rejoin, ReferenceMovesWithTheRamAndRejoinsCriticallyDamped) {
+  MasterParams m;  // rejoin time 0.25 s: w = 4 1/s
+  const double T = 5e-4;
+  RejoinState s;
+  // With authority and no outage the reference is the command.
+  RejoinOutput o = RejoinStep(m, T, true, 0.05, 0.02, 0.1, 0.049, 0.0, &s);
+  EXPECT_EQ(o.reference, 0.05);
+  EXPECT_EQ(o.rate, 0.02);
+  EXPECT_EQ(o.acceleration, 0.1);
+  // Outage: the reference is the measured position and velocity (the ram back-driven at
+  // -1 mm/s); g = 0.045 - 0.06 = -0.015 m, dg/dt = -0.001 - 0.02 = -0.021 m/s.
+  o = RejoinStep(m, T, false, 0.06, 0.02, 0.0, 0.045, -0.001, &s);
+  EXPECT_TRUE(s.active);
+  EXPECT_EQ(o.reference, 0.045);
+  EXPECT_EQ(o.rate, -0.001);
+  // Restored: d2g/dt2 = -2 * 4 * (-0.021) - 16 * (-0.015) = 0.408 m/s^2,
+  // dg/dt+ = -0.021 + 5e-4 * 0.408 = -0.020796 m/s, g+ = -0.015 + 5e-4 * (-0.020796)
+  // = -0.015010398 m: x_ref = 0.044989602 m, rate 0.02 - 0.020796 = -7.96e-4 m/s (continuous
+  // with the ram's -1 mm/s), acceleration 0.408 m/s^2.
+  o = RejoinStep(m, T, true, 0.06, 0.02, 0.0, 0.045, -0.001, &s);
+  EXPECT_NEAR(o.acceleration, 0.408, 1e-12);
+  EXPECT_NEAR(o.rate, -7.96e-4, 1e-12);
+  EXPECT_NEAR(o.reference, 0.044989602, 1e-12);
+  // After 40 time constants the gap is gone and the reference is the command again.
+  for (int n = 0; n < 20000; ++n) o = RejoinStep(m, T, true, 0.06, 0.0, 0.0, 0.06, 0.0, &s);
+  EXPECT_FALSE(s.active);
+  EXPECT_EQ(o.reference, 0.06);
+}
+
 TEST(VelocityLoop, SpeedFromAngleDifferencesAndPiWithConditionalIntegration) {
   DriveParams p;  // kp 0.25 A s/rad, ki 20 A/rad, limit 7 A
   const double T = 5e-4;
@@ -157,6 +237,27 @@ TEST(ForceLoop, FeedForwardThroughTheTransmissionPlusPiAndSpeedDamping) {
   s.xi = 6.999;
   (void)ForceLoopStep(m, load, tr, kt, T, 1e6, 0.0, 0.0, 0.0, 0.0, &s);
   EXPECT_EQ(s.xi, load.drive.current_limit);
+}
+
+TEST(Hall, SectorCentresAndSpeedFromEdges) {
+  // The centre of sector s is pi/3 (s + 1): in the sector, and its six-step commutation is the
+  // sector's.
+  for (int s = 0; s < 6; ++s) EXPECT_EQ(SixStepSector(HallSectorCentre(s)), s);
+  // 4 pole pairs, edges 1 ms apart forwards: w = (pi/3) / (4 * 1e-3) = 261.799... rad/s.
+  HallSpeedState h;
+  EXPECT_EQ(HallSpeedStep(4.0, 0.0, 2, &h), 0.0);    // first sector seen
+  EXPECT_EQ(HallSpeedStep(4.0, 0.5e-3, 3, &h), 0.0);  // first edge: no interval yet
+  EXPECT_NEAR(HallSpeedStep(4.0, 1.5e-3, 4, &h), kPi / 3 / 4e-3, 1e-9);
+  // Between edges the estimate holds until the next edge is late: at 1 ms + 2.5 ms since the
+  // edge the bound is (pi/3) / (4 * 2.5e-3) = 104.7 rad/s.
+  EXPECT_NEAR(HallSpeedStep(4.0, 2.0e-3, 4, &h), kPi / 3 / 4e-3, 1e-9);
+  EXPECT_NEAR(HallSpeedStep(4.0, 4.0e-3, 4, &h), kPi / 3 / (4 * 2.5e-3), 1e-9);
+  // Backwards (sector 4 -> 3) 0.5 ms after that: negative.
+  EXPECT_NEAR(HallSpeedStep(4.0, 4.5e-3, 3, &h), -kPi / 3 / (4 * 3e-3), 1e-9);
+  // A wrong edge (3 -> 5 skips a sector) gives no speed, and resets the timing.
+  EXPECT_EQ(HallSpeedStep(4.0, 5.0e-3, 5, &h), 0.0);
+  EXPECT_EQ(HallSpeedStep(4.0, 6.0e-3, 0, &h), 0.0);
+  EXPECT_NEAR(HallSpeedStep(4.0, 7.0e-3, 1, &h), kPi / 3 / 4e-3, 1e-9);
 }
 
 TEST(SixStep, SectorsFollowTheElectricalAngle) {

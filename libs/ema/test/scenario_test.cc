@@ -58,19 +58,21 @@ TEST(ScenarioEnums, MisspellingsNameTheAcceptedValues) {
 }
 
 TEST(FaultPresetTable, EachPresetExpandsToItsDocumentedFault) {
-  ASSERT_EQ(FaultPresets().size(), 8u);
+  ASSERT_EQ(FaultPresets().size(), 10u);
   EXPECT_EQ(FaultPresets().front().name, "power-loss");
   EXPECT_EQ(FaultPresets().back().keys, "signal: test.sensor.ram_position");
   const Scenario s = LoadScenarioString(R"(
 duration: 1
 faults:
   - {preset: power-loss, ema: load}
+  - {preset: drive-output-disabled}
   - {preset: winding-short, phase: c, severity: 0.3}
   - {preset: bearing-wear}
   - {preset: position-sensor, mode: drift, value: 2.0e-4}
   - {preset: jam, force: 5000}
   - {preset: backlash}
   - {preset: demagnetization, severity: 0.1}
+  - {preset: hall-sensor, mode: wrong-edge, value: 0.3}
   - {preset: stuck-sensor, signal: test.sensor.bus_current, value: 2}
 )",
                                         "presets.yaml");
@@ -80,18 +82,20 @@ faults:
     double value;
   };
   const Expected expected[] = {
-      {"load.drive.voltage_command", sim::FaultKind::kGain, 0.0},
+      {"load.supply.connected", sim::FaultKind::kGain, 0.0},
+      {"test.drive.voltage_command", sim::FaultKind::kGain, 0.0},
       {"test.motor.phase_c.turns_fraction", sim::FaultKind::kGain, 0.7},
       {"test.bearing.friction", sim::FaultKind::kOffset, 0.05},
       {"test.sensor.ram_position", sim::FaultKind::kDrift, 2.0e-4},
       {"test.screw.jam_force", sim::FaultKind::kOffset, 5000.0},
       {"test.screw.backlash", sim::FaultKind::kOffset, 5e-4},
       {"test.motor.flux_fraction", sim::FaultKind::kGain, 0.9},
+      {"test.sensor.hall_offset", sim::FaultKind::kOffset, 0.3},
       {"test.sensor.bus_current", sim::FaultKind::kStuck, 2.0},
   };
-  ASSERT_EQ(s.run.faults.size(), 8u);
-  ASSERT_EQ(s.bed.faults.size(), 8u);  // one slot per fault
-  for (std::size_t i = 0; i < 8; ++i) {
+  ASSERT_EQ(s.run.faults.size(), 10u);
+  ASSERT_EQ(s.bed.faults.size(), 10u);  // one slot per fault
+  for (std::size_t i = 0; i < 10; ++i) {
     const auto& f = s.run.faults[i];
     EXPECT_EQ(f.target, expected[i].target) << i;
     EXPECT_EQ(f.kind, expected[i].kind) << i;

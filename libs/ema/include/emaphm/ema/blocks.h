@@ -88,6 +88,50 @@ inline void MotorElectrical(const PhaseConstants& c, const double v[3], const do
   MotorElectrical(c, 1.0, v, i, omega, shape_values, out);
 }
 
+/// Time constant [s] with which the averaged cycle-by-cycle limiter returns a phase current that
+/// has passed the clamp to it (its comparator acts within the PWM period; 50 us is half a
+/// current-loop period, so the fixed 100 us step keeps it stable: h / tau = 2 < 2.78 for RK4).
+inline constexpr double kClampTimeConstant = 5.0e-5;
+
+/// Cycle-by-cycle current limit of the averaged inverter (the per-phase clamp, limit I_ph): a
+/// phase whose current is at or beyond the limit, and not already returning to it at the rate
+/// r_k = -(|i_k| - I_ph) sign(i_k) / tau, gets the terminal voltage that makes di_k/dt = r_k
+/// (with the star point of MotorElectrical; a = 1/L_k, b = sum_{j != k} 1/L_j, d_j the drives
+/// v_j - R_j i_j - e_j, so di_k/dt = a (b d_k - sum_{j != k} d_j / L_j) / (a + b)):
+///   v_k = R_k i_k + e_k + sum_{j != k} (d_j / L_j) / b + r_k (a + b) / (a b),
+/// bounded by the rails +-V/2 (beyond them the current cannot be held). At the limit (r_k = 0)
+/// the current is held. Phases are taken in order, each against the voltages left by the
+/// previous. Returns true if a phase was clamped; `v` is modified in place.
+inline bool ClampPhaseVoltages(const PhaseConstants& c, double r_scale, const double i[3],
+                               double omega, const double shape_values[3], double limit,
+                               double half_bus, double v[3]) {
+  bool clamped = false;
+  for (int k = 0; k < 3; ++k) {
+    if (std::fabs(i[k]) < limit) continue;
+    double drive[3];
+    double num = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      drive[j] = v[j] - c.r[j] * r_scale * i[j] - c.ke[j] * omega * shape_values[j];
+      num += drive[j] * c.inv_l[j];
+    }
+    const double di = (drive[k] - num * c.inv_sum_inv_l) * c.inv_l[k];
+    const double sign = i[k] > 0.0 ? 1.0 : -1.0;
+    const double rate = -(std::fabs(i[k]) - limit) * sign / kClampTimeConstant;
+    if (di * sign <= rate * sign) continue;  // already returning fast enough
+    double others = 0.0, b = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      if (j == k) continue;
+      others += drive[j] * c.inv_l[j];
+      b += c.inv_l[j];
+    }
+    const double a = c.inv_l[k];
+    const double target = v[k] - drive[k] + others / b + rate * (a + b) / (a * b);
+    v[k] = std::clamp(target, -half_bus, half_bus);
+    clamped = true;
+  }
+  return clamped;
+}
+
 /// Bearing friction torque opposing rotation:
 ///   tau = (coulomb + friction * tau_capacity) s(omega / omega_s) + viscous * omega.
 /// The coefficients are precomputed once per parameter change (the derivative's hot path).

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "emaphm/core/enum_names.h"
 #include "emaphm/core/waveforms.h"
@@ -30,41 +31,99 @@ struct CurrentLoopState {
   double xi[3] = {0.0, 0.0, 0.0};  ///< PI integrators [V]
 };
 
-/// One sample of the current loop, with DriveParams kp, ki, V = bus_voltage, w = emf_feedforward:
+/// What one current-loop sample computes before the inverter applies it.
+struct CurrentLoopOutput {
+  double v[3] = {0, 0, 0};  ///< terminal voltages to apply [V] (bus-limited, phase-clamped)
+  double e[3] = {0, 0, 0};  ///< current errors [A]
+  double u[3] = {0, 0, 0};  ///< PI outputs with the common mode removed, unlimited [V]
+  bool saturated = false;   ///< the bus limited the span (s < 1)
+};
+
+/// One sample of the current loop, with DriveParams kp, ki, w = emf_feedforward and V the bus
+/// voltage at the sample:
 ///   e_k = I* g_k(th) - i_k                   (g: commutation, th = measured electrical angle)
 ///   u_k = kp e_k + xi_k + w ke_nom w_meas f_k(th)          (f: back-EMF shape)
 ///   c = (max u + min u) / 2,  s = min(1, V / (max u - min u))  (common mode out, bus limit)
 ///   v_k = s (u_k - c)
-///   xi_k+ = clamp(xi_k + T (ki e_k + (ki / kp) (v_k - (u_k - c))), -V, V)  (back-calculation)
-/// Returns true while the bus saturates (s < 1). v[] are the terminal voltages [V] to apply.
-inline bool CurrentLoopStep(const DriveParams& p, BackEmfShape shape, double period,
-                            double ke_nominal, double i_cmd, const double i_meas[3],
-                            double omega_meas, double theta_e, CurrentLoopState* s, double v[3]) {
-  double u[3];
-  double e_k[3];
+/// The integrators are not touched: CurrentLoopIntegrate does it with the voltage actually
+/// applied (after faults on the command and the drive's enable). The per-phase current clamp is
+/// the inverter's, in continuous time (ClampPhaseVoltages, blocks.h).
+inline CurrentLoopOutput CurrentLoopCompute(const DriveParams& p, BackEmfShape shape,
+                                            double vbus, double ke_nominal, double i_cmd,
+                                            const double i_meas[3], double omega_meas,
+                                            double theta_e, const CurrentLoopState& s) {
+  CurrentLoopOutput o;
   double f_hat[3];
   double g[3];
   ShapesAndCommutation(shape, theta_e, f_hat, g);
   const double emf_scale = p.emf_feedforward * ke_nominal * omega_meas;
+  double raw[3];
   for (int k = 0; k < 3; ++k) {
-    const double ref = i_cmd * g[k];
-    e_k[k] = ref - i_meas[k];
-    u[k] = p.current_kp * e_k[k] + s->xi[k] + emf_scale * f_hat[k];
+    o.e[k] = i_cmd * g[k] - i_meas[k];
+    raw[k] = p.current_kp * o.e[k] + s.xi[k] + emf_scale * f_hat[k];
   }
-  const double hi = std::max({u[0], u[1], u[2]});
-  const double lo = std::min({u[0], u[1], u[2]});
+  const double hi = std::max({raw[0], raw[1], raw[2]});
+  const double lo = std::min({raw[0], raw[1], raw[2]});
   const double cm = 0.5 * (hi + lo);
   const double span = hi - lo;
-  const double vbus = p.bus_voltage;
   const double scale = span > vbus ? vbus / span : 1.0;
+  o.saturated = scale < 1.0;
+  for (int k = 0; k < 3; ++k) {
+    o.u[k] = raw[k] - cm;
+    o.v[k] = o.u[k] * scale;
+  }
+  return o;
+}
+
+/// The integrators' update by back-calculation on the voltage the inverter applied, v_a:
+///   xi_k+ = clamp(xi_k + T (ki e_k + (ki / kp) (v_a,k - u_k)), -V, V)
+/// Whatever keeps v_a from u (bus saturation, a fault on the command, a disabled inverter)
+/// pulls the integrator back instead of letting it wind up.
+inline void CurrentLoopIntegrate(const DriveParams& p, double period, double vbus,
+                                 const CurrentLoopOutput& o, const double v_applied[3],
+                                 CurrentLoopState* s) {
   const double kaw = p.current_ki / p.current_kp;
   for (int k = 0; k < 3; ++k) {
-    const double centred = u[k] - cm;
-    v[k] = centred * scale;
-    s->xi[k] += period * (p.current_ki * e_k[k] + kaw * (v[k] - centred));
+    s->xi[k] += period * (p.current_ki * o.e[k] + kaw * (v_applied[k] - o.u[k]));
     s->xi[k] = std::clamp(s->xi[k], -vbus, vbus);
   }
-  return scale < 1.0;
+}
+
+/// CurrentLoopCompute and CurrentLoopIntegrate with the computed voltages applied, on the bus
+/// p.bus_voltage. Returns true while the bus saturates. v[] are the terminal voltages [V].
+inline bool CurrentLoopStep(const DriveParams& p, BackEmfShape shape, double period,
+                            double ke_nominal, double i_cmd, const double i_meas[3],
+                            double omega_meas, double theta_e, CurrentLoopState* s, double v[3]) {
+  const CurrentLoopOutput o = CurrentLoopCompute(p, shape, p.bus_voltage, ke_nominal, i_cmd,
+                                                 i_meas, omega_meas, theta_e, *s);
+  CurrentLoopIntegrate(p, period, p.bus_voltage, o, o.v, s);
+  for (int k = 0; k < 3; ++k) v[k] = o.v[k];
+  return o.saturated;
+}
+
+// ---- Drive protection: undervoltage lockout and over-current trip ---------------------------
+
+struct DriveProtectionState {
+  bool undervoltage = false;  ///< locked out by a low bus
+  double trip_until = -1.0;   ///< [s] the over-current trip holds the inverter off until then
+  bool tripped = false;
+};
+
+/// One sample of the drive's protection at time t, bus voltage V and measured phase currents:
+///   undervoltage+ = V < V_uv  or (undervoltage and V < V_rel)          (hysteresis)
+///   trip: max_k |i_k| > I_trip (I_trip > 0) latches the inverter off until t + T_reset
+/// Returns true while the inverter is enabled (neither locked out nor tripped).
+inline bool DriveProtectionStep(const DriveParams& p, double t, double vbus,
+                                const double i_meas[3], DriveProtectionState* s) {
+  s->undervoltage = vbus < p.undervoltage_trip ||
+                    (s->undervoltage && vbus < p.undervoltage_release);
+  if (p.trip_current > 0.0 &&
+      std::max({std::fabs(i_meas[0]), std::fabs(i_meas[1]), std::fabs(i_meas[2])}) >
+          p.trip_current) {
+    s->trip_until = t + p.trip_reset_time;
+  }
+  s->tripped = t < s->trip_until;
+  return !s->undervoltage && !s->tripped;
 }
 
 // ---- Velocity loop (speed estimate, PI to the current command, current limit) --------------
@@ -80,20 +139,19 @@ struct VelocityLoopOutput {
   bool saturated = false;   ///< the limit clipped the command
 };
 
-/// One sample of the velocity loop, with DriveParams kp = speed_kp, ki = speed_ki,
-/// I = current_limit:
-///   w_meas = (th_meas - th_prev) / T,  th_prev+ = th_meas
+/// One sample of the velocity loop on a speed estimate w_meas [rad/s] (VelocityLoopStep makes
+/// it from the encoder angle; Hall commutation from the sector edges, HallSpeedStep), with
+/// DriveParams kp = speed_kp, ki = speed_ki, I = current_limit:
 ///   speed mode:   e = w* - w_meas,  u = kp e + xi,  I* = clamp(u, -I, I);
 ///                 xi+ = clamp(xi + T ki e, -I, I), the increment skipped while saturated
 ///                 unless e drives u back inside (conditional integration)
 ///   current mode: I* = clamp(i_demand, -I, I)  (the drive only limits the demand)
-inline VelocityLoopOutput VelocityLoopStep(const DriveParams& p, double period,
-                                           double theta_meas, bool current_mode,
-                                           double omega_cmd, double i_demand,
-                                           VelocityLoopState* s) {
+inline VelocityLoopOutput VelocityLoopFromSpeed(const DriveParams& p, double period,
+                                                double omega_meas, bool current_mode,
+                                                double omega_cmd, double i_demand,
+                                                VelocityLoopState* s) {
   VelocityLoopOutput out;
-  out.omega_meas = (theta_meas - s->theta_prev) / period;
-  s->theta_prev = theta_meas;
+  out.omega_meas = omega_meas;
   const double limit = p.current_limit;
   if (current_mode) {
     out.i_cmd = std::clamp(i_demand, -limit, limit);
@@ -109,6 +167,17 @@ inline VelocityLoopOutput VelocityLoopStep(const DriveParams& p, double period,
   }
   s->xi = std::clamp(s->xi, -limit, limit);
   return out;
+}
+
+/// VelocityLoopFromSpeed with the encoder estimate w_meas = (th_meas - th_prev) / T,
+/// th_prev+ = th_meas.
+inline VelocityLoopOutput VelocityLoopStep(const DriveParams& p, double period,
+                                           double theta_meas, bool current_mode,
+                                           double omega_cmd, double i_demand,
+                                           VelocityLoopState* s) {
+  const double omega_meas = (theta_meas - s->theta_prev) / period;
+  s->theta_prev = theta_meas;
+  return VelocityLoopFromSpeed(p, period, omega_meas, current_mode, omega_cmd, i_demand, s);
 }
 
 // ---- Master: position loop of the test EMA, force loop of the load EMA ---------------------
@@ -136,6 +205,56 @@ inline double PositionLoopStep(const MasterParams& m, ControlMode mode, double r
   }
   v_cmd = std::clamp(v_cmd, -m.max_velocity, m.max_velocity);
   return std::clamp(v_cmd / r, -omega_max, omega_max);
+}
+
+struct RejoinState {
+  double gap = 0.0;       ///< g = x_ref - x* [m]
+  double gap_rate = 0.0;  ///< dg/dt [m/s]
+  bool active = false;
+};
+
+struct RejoinOutput {
+  double reference = 0.0;  ///< x_ref [m]
+  double rate = 0.0;       ///< dx_ref/dt [m/s]
+  double acceleration = 0.0;  ///< d2x_ref/dt2 [m/s^2]
+};
+
+/// Bumpless re-join of the position reference after an outage, from the command x* (rate and
+/// acceleration) and the measured ram position and velocity (the drive's speed estimate times
+/// r); MasterParams tau = rejoin_time, w = 1 / tau:
+///   no authority:  g = x_meas - x*, dg/dt = v_meas - dx*/dt (the reference moves with the ram)
+///   restored:      d2g/dt2 = -2 w dg/dt - w^2 g   (critically damped: no step in the
+///                  reference's rate or position, back on the command within a few tau),
+///                  semi-implicit Euler per sample; inactive again once |g| < 1e-7 m and
+///                  |dg/dt| < 1e-6 m/s
+///   x_ref = x* + g,  dx_ref/dt = dx*/dt + dg/dt,  d2x_ref/dt2 = d2x*/dt2 + d2g/dt2.
+inline RejoinOutput RejoinStep(const MasterParams& m, double period, bool authority,
+                               double command, double command_rate, double command_acc,
+                               double x_meas, double v_meas, RejoinState* s) {
+  RejoinOutput out{command, command_rate, command_acc};
+  if (!authority) {
+    s->gap = x_meas - command;
+    s->gap_rate = v_meas - command_rate;
+    s->active = true;
+    out.reference = x_meas;
+    out.rate = v_meas;
+    out.acceleration = 0.0;
+    return out;
+  }
+  if (!s->active) return out;
+  const double w = 1.0 / m.rejoin_time;
+  const double acc = -2.0 * w * s->gap_rate - w * w * s->gap;
+  s->gap_rate += period * acc;
+  s->gap += period * s->gap_rate;
+  s->active = std::fabs(s->gap) >= 1e-7 || std::fabs(s->gap_rate) >= 1e-6;
+  if (!s->active) {
+    s->gap = s->gap_rate = 0.0;
+    return out;
+  }
+  out.reference = command + s->gap;
+  out.rate = command_rate + s->gap_rate;
+  out.acceleration = command_acc + acc;
+  return out;
 }
 
 struct ForceLoopState {
@@ -172,6 +291,54 @@ inline ForceLoopOutput ForceLoopStep(const MasterParams& m, const EmaParams& loa
   out.i_demand = m.force_feedforward * tau_ff / kt + m.force_kp * err + s->xi +
                  m.force_damping * (out.omega_ff - omega_meas);
   return out;
+}
+
+// ---- Hall sensors: six-step sectors and the speed from their edges --------------------------
+
+/// The electrical angle the drive commutates on in Hall sector s (three Hall sensors 120 deg
+/// apart, aligned with the six-step sectors of SixStepSector): the sector's centre,
+/// th_s = pi/3 (s + 1), where the six-step commutation g equals that of every angle in the sector.
+inline double HallSectorCentre(int sector) { return units::kPi / 3.0 * (sector + 1); }
+
+struct HallSpeedState {
+  int sector = -1;        ///< last sector seen (-1: none yet)
+  double t_edge = 0.0;    ///< [s] time of the last edge
+  double omega = 0.0;     ///< [rad/s] speed estimate
+  bool timed = false;     ///< t_edge is a real edge (the first sector seen is not)
+};
+
+/// One sample of the Hall speed estimate at time t in sector s, p pole pairs:
+///   edge to the next sector (s = s_prev +- 1 mod 6), after a timed edge:
+///       w = +-(pi/3) / (p (t - t_edge)),  t_edge = t     (60 electrical degrees per edge)
+///   any other edge (a skipped or wrong sector): w = 0, t_edge = t
+///   no edge: |w| <= (pi/3) / (p (t - t_edge))  (the next edge is already that late)
+/// Returns w [rad/s, mechanical].
+inline double HallSpeedStep(double pole_pairs, double t, int sector, HallSpeedState* s) {
+  constexpr double kEdge = units::kPi / 3.0;
+  if (s->sector < 0) {
+    s->sector = sector;
+    s->t_edge = t;
+    return s->omega = 0.0;
+  }
+  if (sector != s->sector) {
+    const int up = (s->sector + 1) % 6, down = (s->sector + 5) % 6;
+    const double dt = t - s->t_edge;
+    if ((sector == up || sector == down) && s->timed && dt > 0.0) {
+      s->omega = (sector == up ? kEdge : -kEdge) / (pole_pairs * dt);
+    } else {
+      s->omega = 0.0;
+    }
+    s->timed = sector == up || sector == down;
+    s->sector = sector;
+    s->t_edge = t;
+    return s->omega;
+  }
+  const double dt = t - s->t_edge;
+  if (dt > 0.0) {
+    const double bound = kEdge / (pole_pairs * dt);
+    s->omega = std::clamp(s->omega, -bound, bound);
+  }
+  return s->omega;
 }
 
 // ---- Motor-alone open loop: six-step commutation --------------------------------------------

@@ -30,16 +30,38 @@ struct MotorParams {
   PhaseParams phase_a, phase_b, phase_c;
 };
 
-/// Averaged inverter, current, velocity loops.
+/// Averaged inverter, current, velocity loops, current protection and undervoltage lockout.
 struct DriveParams {
-  double bus_voltage = 270.0;      ///< [V] DC bus
+  double bus_voltage = 270.0;      ///< [V] nominal DC bus: the supply's source voltage
   double current_limit = 7.0;      ///< [A] DC-equivalent current command saturation
+  /// [A] per-phase clamp: a phase whose measured current reaches it gets the opposite rail
+  double phase_current_limit = 8.0;
+  double trip_current = 0.0;       ///< [A] over-current trip threshold (0 = no trip)
+  double trip_reset_time = 0.1;    ///< [s] a trip latches the inverter off this long
+  double undervoltage_trip = 200.0;     ///< [V] bus below this disables the inverter
+  double undervoltage_release = 230.0;  ///< [V] bus above this re-enables it
   double current_kp = 6.0;         ///< [V/A] current PI proportional gain
   double current_ki = 7200.0;      ///< [V/(A*s)] current PI integral gain
   double emf_feedforward = 1.0;    ///< [1] weight of the back-EMF voltage feed-forward
   double speed_kp = 0.25;          ///< [A*s/rad] velocity PI proportional gain
   double speed_ki = 20.0;          ///< [A/rad] velocity PI integral gain
   double max_speed = 500.0;        ///< [rad/s] speed command saturation
+};
+
+/// The DC supply of one drive: an ideal source V_s (DriveParams::bus_voltage) behind an internal
+/// resistance R_s and a blocking diode, feeding the bus capacitance C, a bleed resistor and an
+/// optional brake chopper:
+///   C dV/dt = a max(0, V_s - V) / R_s - i_inv - V / R_bleed - (chopper on) V / R_ch,
+///   i_inv = sum_k v_k i_k / V  (lossless averaged inverter), a = connected.
+/// Defaults: see docs/model.md, "DC supply".
+struct SupplyParams {
+  double resistance = 0.25;        ///< [ohm] R_s: source + feeder + input filter
+  double capacitance = 1.0e-3;     ///< [F] C: DC-link capacitance
+  double bleed_resistance = 1.0e4;  ///< [ohm] R_bleed: discharge resistor across C
+  double connected = 1.0;          ///< [1] a: source availability (1 = on, 0 = lost)
+  double chopper_threshold = 310.0;  ///< [V] chopper on above this (0 = no chopper)
+  double chopper_hysteresis = 10.0;  ///< [V] chopper off below threshold - hysteresis
+  double chopper_resistance = 30.0;  ///< [ohm] R_ch: brake resistor
 };
 
 /// Motor bearings: tau = (coulomb + friction * tau_capacity) * s(omega / smoothing_speed)
@@ -103,11 +125,15 @@ struct SensorSet {
   SensorParams bus_current{0.02, 0.005};
   SensorParams winding_temperature{0.1, 0.05};
   SensorParams surface_temperature{0.1, 0.05};
+  /// [rad] electrical angle by which the Hall edges lead their nominal positions (a misplaced or
+  /// wrongly switching Hall sensor: the "wrong edge" fault)
+  double hall_offset = 0.0;
 };
 
 struct EmaParams {
   MotorParams motor;
   DriveParams drive;
+  SupplyParams supply;
   BearingParams bearing;
   GearboxParams gearbox;
   ScrewParams screw;
@@ -130,6 +156,9 @@ struct MasterParams {
   double force_ki = 0.03;         ///< [A/(N*s)] load EMA force loop integral gain
   double force_damping = 0.06;    ///< [A*s/rad] load motor speed error damping
   double force_feedforward = 1.0; ///< [1] weight of the force and inertia feed-forward
+  /// [s] after the test drive regains authority its position reference rejoins the command
+  /// from the measured position, critically damped with this time constant
+  double rejoin_time = 0.25;
 };
 
 /// Motor-alone open-loop test.

@@ -13,11 +13,12 @@
 // and its parameter values. One bed serves any number of runs, and a run on a shared bed is bit
 // for bit the run on a bed built for it.
 //
-// Continuous state (per EMA, 13 entries, names "<ema>.<name>"):
+// Continuous state (per EMA, 17 entries, names "<ema>.<name>"):
 //   motor.phase_{a,b,c}_current [A], motor.angle [rad], motor.speed [rad/s], ram.position [m],
 //   ram.velocity [m/s], motor.winding_temperature [K], motor.surface_temperature [K],
 //   energy.electrical, energy.copper, energy.friction, energy.output [J] (running integrals of the
-//   power terms, for the energy audit).
+//   power terms, for the energy audit), supply.bus_voltage [V] (the DC-link node),
+//   energy.source, energy.supply_loss, energy.chopper [J] (the supply's audit).
 // Discrete state (held between samples): sensor samples, controller states (controllers.h), the
 // applied phase voltages; it lives in BedContext as typed structs.
 //
@@ -64,6 +65,7 @@ enum EmaSignal : int {
   kSigVoltageCommand,
   kSigCurrentCommand,
   kSigSpeedCommand,
+  kSigHallSector,
   kNumEmaSignals
 };
 /// Bed-level slots follow the two EMAs' slots.
@@ -77,6 +79,7 @@ enum BedSignal : int {
 /// State indices within one EMA's 13-entry block.
 enum EmaState : int {
   kIa, kIb, kIc, kTheta, kOmega, kX, kV, kTw, kTs, kEElec, kECopper, kEFriction, kEOutput,
+  kVbus, kESource, kESupplyLoss, kEChopper,
   kEmaStates
 };
 
@@ -94,14 +97,24 @@ struct EmaDerived {
   double inv_mass = 0.0;                ///< 1 / m_ram [1/kg]
   double ram_mass_r2 = 0.0;             ///< m_ram r^2, the ram reflected to the motor [kg*m^2]
   double inv_smoothing_velocity = 0.0;  ///< 1 / v_s [s/m] (jam and end-stop smoothing)
+  double inv_r_source = 0.0;  ///< a / R_s, the source branch's conductance [1/ohm]
+  double inv_r_bleed = 0.0;   ///< 1 / R_bleed [1/ohm]
+  double inv_r_chopper = 0.0; ///< 1 / R_ch [1/ohm]
+  double inv_capacitance = 0.0;  ///< 1 / C [1/F]
   double r_path = 0.0;   ///< reduced fidelity: sector-averaged path resistance at T_ref [ohm]
   double ke_path = 0.0;  ///< reduced fidelity: sector-averaged path back-EMF constant [V*s/rad]
 };
 
 /// Held (discrete) state of one EMA's drive and sensors.
 struct EmaDiscrete {
-  double v[3] = {0, 0, 0};       ///< applied terminal voltages [V]
+  double v[3] = {0, 0, 0};       ///< terminal voltages applied at the last sample [V]
+  double m[3] = {0, 0, 0};       ///< the same as fractions of the bus then: v_k(t) = m_k V(t)
   CurrentLoopState current;
+  DriveProtectionState protection;
+  bool enabled = true;           ///< inverter enabled (no undervoltage lockout, no trip)
+  bool authority = true;         ///< enabled and its output not disabled by a fault
+  bool chopper_on = false;       ///< brake chopper conducting
+  double energy_inductance = 0.0;  ///< work of the inductance changes, -sum int i^2/2 dL [J]
   double i_cmd = 0.0;            ///< DC-equivalent current command after limit and faults [A]
   VelocityLoopState velocity;
   double omega_cmd = 0.0;        ///< [rad/s]
@@ -110,6 +123,8 @@ struct EmaDiscrete {
   bool speed_saturated = false;
   bool voltage_saturated = false;  ///< full fidelity: at the last current-loop sample
   int sector = -1;               ///< motor-alone six-step sector
+  int hall_sector = 0;           ///< Hall sensors' sector after faults (encoder: false)
+  HallSpeedState hall;           ///< speed from the Hall edges (encoder: false)
   // sensor samples
   double ram_position = 0.0, motor_angle = 0.0, phase_current[3] = {0, 0, 0};
   double bus_voltage = 0.0, bus_current = 0.0, winding_temperature = 0.0,
@@ -118,6 +133,7 @@ struct EmaDiscrete {
 
 struct MasterDiscrete {
   double position_cmd = 0.0;  ///< after faults [m]
+  RejoinState rejoin;         ///< the test EMA's position reference after an outage
   double load_cmd = 0.0;      ///< after faults [N]
   double load_cell = 0.0;     ///< load cell sample [N]
   ForceLoopState force;
@@ -226,6 +242,14 @@ class TestBed final : public sim::System {
   void VelocityLoop(int e, BedContext& c) const;
   void Master(BedContext& c) const;
   void Commutate(BedContext& c) const;
+  /// Hall sensors of EMA e (encoder: false): the sector after faults and the edge speed.
+  void SampleHalls(int e, BedContext& c) const;
+  /// Drive protection and the brake chopper of EMA e at a control sample.
+  void DriveStatus(int e, BedContext& c) const;
+  /// Reduced fidelity: the DC link over one step (exponential in the source branch).
+  void ReducedSupplyStep(int e, BedContext& c) const;
+  /// Flux-conserving current jump where a parameter fault changed an inductance (d(L i)/dt).
+  void ConserveFlux(BedContext& c, const PhaseConstants old[2]) const;
 
   // Outputs (test_bed_outputs.cc).
   void DoCalcOutputs(const sim::Context& context, double* y) const override;
