@@ -169,6 +169,7 @@ void TestBed::AddEvent(const std::string& name, double rate, EventType type, int
   if (type == EventType::kCurrentLoop) period_current_ = period;
   if (type == EventType::kVelocityLoop) period_velocity_ = period;
   if (type == EventType::kMaster) period_master_ = period;
+  if (type == EventType::kSampleAngle) period_angle_ = period;
 }
 
 // ---- Runs ---------------------------------------------------------------------------------

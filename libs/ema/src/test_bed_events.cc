@@ -42,7 +42,7 @@ void TestBed::CurrentLoop(int e, BedContext& c) const {
       p.drive, EmaOf(config_, e).back_emf, vbus, c.nominal_ke[e], d.i_cmd, d.phase_current,
       d.omega_meas,
       EmaOf(config_, e).encoder ? c.derived[e].pole_pairs * d.motor_angle
-                                : HallSectorCentre(d.hall_sector),
+                                : HallAngle(d.hall, c.derived[e].pole_pairs, c.time()),
       d.current);
   d.voltage_saturated = o.saturated;
   const int signal = e * kNumEmaSignals + kSigVoltageCommand;
@@ -55,12 +55,15 @@ void TestBed::CurrentLoop(int e, BedContext& c) const {
     commanded = commanded || o.v[k] != 0.0;
     output = output || d.v[k] != 0.0;
   }
-  // No authority: locked out, tripped, or an output held at zero against a non-zero command.
+  // No authority: locked out, tripped, or an output held at zero against a non-zero command
+  // (the drive sees its gates disabled). Then the integrators stop (output lost) or restart
+  // from zero (inverter disabled); with authority they integrate against the drive's own
+  // limiter (a partial gain on the output is invisible to it, and the PI compensates it).
   d.authority = d.enabled && (output || !commanded);
-  if (d.enabled) {
-    CurrentLoopIntegrate(p.drive, period_current_, vbus, o, d.v, &d.current);
-  } else {
+  if (!d.enabled) {
     d.current = CurrentLoopState{};
+  } else if (d.authority) {
+    CurrentLoopIntegrate(p.drive, period_current_, vbus, o, o.v, &d.current);
   }
 }
 
@@ -216,12 +219,27 @@ void TestBed::SampleHalls(int e, BedContext& c) const {
   EmaDiscrete& d = c.ema[e];
   const double* xe = c.continuous_state().data() + e * kEmaStates;
   const double pole_pairs = c.derived[e].pole_pairs;
-  const int truth =
-      SixStepSector(pole_pairs * xe[kTheta] + EmaOf(c.params, e).sensor.hall_offset);
-  const double y = Fault(c, e * kNumEmaSignals + kSigHallSector, c.time(), truth);
+  const double t = c.time();
+  const double angle = pole_pairs * xe[kTheta] + EmaOf(c.params, e).sensor.hall_offset;
+  const int truth = SixStepSector(angle);
+  const double y = Fault(c, e * kNumEmaSignals + kSigHallSector, t, truth);
   const long rounded = std::lround(std::isfinite(y) ? y : 0.0);
-  d.hall_sector = static_cast<int>(((rounded % 6) + 6) % 6);
-  (void)HallSpeedStep(pole_pairs, c.time(), d.hall_sector, &d.hall);
+  const int sector = static_cast<int>(((rounded % 6) + 6) % 6);
+  // The drive's capture timer dates an edge where the angle crossed the sector boundary
+  // between the two samples (linear in the angle), not at the sample that sees it.
+  double t_capture = t;
+  if (sector == truth && sector != d.hall.sector && d.hall.sector >= 0) {
+    const bool up = sector == (d.hall.sector + 1) % 6;
+    const double boundary = units::kPi / 6.0 + (up ? sector : sector + 1) * units::kPi / 3.0;
+    const double now = std::remainder(angle - boundary, kTwoPi);
+    const double before = std::remainder(d.hall_angle - boundary, kTwoPi);
+    if (now != before && (now >= 0.0) != (before >= 0.0)) {
+      t_capture = t - period_angle_ * now / (now - before);
+    }
+  }
+  d.hall_angle = angle;
+  d.hall_sector = sector;
+  (void)HallSpeedStep(pole_pairs, t, t_capture, sector, &d.hall);
 }
 
 void TestBed::DoApplyEvent(int event_index, sim::Context& context) const {

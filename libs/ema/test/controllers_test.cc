@@ -82,33 +82,6 @@ TEST(CurrentLoop, BusSaturationScalesTheVoltagesAndBacksOffTheIntegrators) {
   EXPECT_EQ(s.xi[0], 40.0);
 }
 
-TEST(CurrentLoop, NoWindupWhileTheOutputIsHeldAtZero) {
-  // An output held at zero (disabled inverter, gain 0 on the command): with v_a = 0 and
-  // u = kp e + xi + ff - c the update is xi+ = xi + T (ki e - (ki / kp) u)
-  // = xi - T (ki / kp) (xi + ff - c): the integrator relaxes to c - ff whatever the error,
-  // here 0 (no feed-forward, symmetric error e = (1, -1, 0) A, c = 0).
-  DriveParams p = Drive();
-  CurrentLoopState s;
-  const double zero[3] = {0.0, 0.0, 0.0};
-  for (int n = 0; n < 10000; ++n) {
-    const double i_meas[3] = {-1.0, 1.0, 0.0};
-    const CurrentLoopOutput o = CurrentLoopCompute(p, BackEmfShape::kTrapezoidal, 270.0, 0.25, 0.0,
-                                                   i_meas, 0.0, kPi / 3, s);
-    CurrentLoopIntegrate(p, 1e-4, 270.0, o, zero, &s);
-  }
-  EXPECT_NEAR(s.xi[0], 0.0, 1e-6);
-  EXPECT_NEAR(s.xi[1], 0.0, 1e-6);
-  // Applying the computed voltage instead (the old behaviour), the same error winds the
-  // integrators to the bus clamp: xi grows by T ki e = 0.72 V per sample.
-  CurrentLoopState w;
-  for (int n = 0; n < 10000; ++n) {
-    const double i_meas[3] = {-1.0, 1.0, 0.0};
-    double v[3];
-    (void)CurrentLoopStep(p, BackEmfShape::kTrapezoidal, 1e-4, 0.25, 0.0, i_meas, 0.0, kPi / 3, &w, v);
-  }
-  EXPECT_GT(std::fabs(w.xi[0]), 100.0);
-}
-
 TEST(DriveProtection, UndervoltageLockoutWithHysteresisAndALatchedTrip) {
   DriveParams p;  // lockout below 200 V, release above 230 V
   p.trip_current = 12.0;
@@ -258,6 +231,12 @@ TEST(Hall, SectorCentresAndSpeedFromEdges) {
   EXPECT_EQ(HallSpeedStep(4.0, 5.0e-3, 5, &h), 0.0);
   EXPECT_EQ(HallSpeedStep(4.0, 6.0e-3, 0, &h), 0.0);
   EXPECT_NEAR(HallSpeedStep(4.0, 7.0e-3, 1, &h), kPi / 3 / 4e-3, 1e-9);
+  // Between edges the angle advances from the crossed boundary (sector 1 starts at pi/2) at
+  // p w = pi/3 per ms, and stays inside the sector.
+  EXPECT_NEAR(HallAngle(h, 4.0, 7.5e-3), kPi / 2 + kPi / 6, 1e-9);
+  EXPECT_NEAR(HallAngle(h, 4.0, 9.0e-3), kPi / 2 + kPi / 3 - 1e-6, 1e-12);
+  HallSpeedState fresh;
+  EXPECT_EQ(HallAngle(fresh, 4.0, 0.0), HallSectorCentre(0));
 }
 
 TEST(SixStep, SectorsFollowTheElectricalAngle) {

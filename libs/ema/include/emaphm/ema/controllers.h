@@ -75,10 +75,10 @@ inline CurrentLoopOutput CurrentLoopCompute(const DriveParams& p, BackEmfShape s
   return o;
 }
 
-/// The integrators' update by back-calculation on the voltage the inverter applied, v_a:
+/// The integrators' update by back-calculation on the voltage the drive's limiter applies, v_a
+/// (CurrentLoopOutput::v, the bus saturation):
 ///   xi_k+ = clamp(xi_k + T (ki e_k + (ki / kp) (v_a,k - u_k)), -V, V)
-/// Whatever keeps v_a from u (bus saturation, a fault on the command, a disabled inverter)
-/// pulls the integrator back instead of letting it wind up.
+/// The test bed does not call it while the drive has no authority (TestBed::CurrentLoop).
 inline void CurrentLoopIntegrate(const DriveParams& p, double period, double vbus,
                                  const CurrentLoopOutput& o, const double v_applied[3],
                                  CurrentLoopState* s) {
@@ -307,22 +307,24 @@ struct HallSpeedState {
   bool timed = false;     ///< t_edge is a real edge (the first sector seen is not)
 };
 
-/// One sample of the Hall speed estimate at time t in sector s, p pole pairs:
+/// One sample of the Hall speed estimate at time t in sector s, p pole pairs, with t_c the
+/// edge's time from the drive's capture timer (t_c <= t; t_c = t without one):
 ///   edge to the next sector (s = s_prev +- 1 mod 6), after a timed edge:
-///       w = +-(pi/3) / (p (t - t_edge)),  t_edge = t     (60 electrical degrees per edge)
-///   any other edge (a skipped or wrong sector): w = 0, t_edge = t
+///       w = +-(pi/3) / (p (t_c - t_edge)),  t_edge = t_c     (60 electrical degrees per edge)
+///   any other edge (a skipped or wrong sector): w = 0, t_edge = t_c
 ///   no edge: |w| <= (pi/3) / (p (t - t_edge))  (the next edge is already that late)
 /// Returns w [rad/s, mechanical].
-inline double HallSpeedStep(double pole_pairs, double t, int sector, HallSpeedState* s) {
+inline double HallSpeedStep(double pole_pairs, double t, double t_capture, int sector,
+                            HallSpeedState* s) {
   constexpr double kEdge = units::kPi / 3.0;
   if (s->sector < 0) {
     s->sector = sector;
-    s->t_edge = t;
+    s->t_edge = t_capture;
     return s->omega = 0.0;
   }
   if (sector != s->sector) {
     const int up = (s->sector + 1) % 6, down = (s->sector + 5) % 6;
-    const double dt = t - s->t_edge;
+    const double dt = t_capture - s->t_edge;
     if ((sector == up || sector == down) && s->timed && dt > 0.0) {
       s->omega = (sector == up ? kEdge : -kEdge) / (pole_pairs * dt);
     } else {
@@ -330,7 +332,7 @@ inline double HallSpeedStep(double pole_pairs, double t, int sector, HallSpeedSt
     }
     s->timed = sector == up || sector == down;
     s->sector = sector;
-    s->t_edge = t;
+    s->t_edge = t_capture;
     return s->omega;
   }
   const double dt = t - s->t_edge;
@@ -339,6 +341,23 @@ inline double HallSpeedStep(double pole_pairs, double t, int sector, HallSpeedSt
     s->omega = std::clamp(s->omega, -bound, bound);
   }
   return s->omega;
+}
+inline double HallSpeedStep(double pole_pairs, double t, int sector, HallSpeedState* s) {
+  return HallSpeedStep(pole_pairs, t, t, sector, s);
+}
+
+/// The electrical angle the drive estimates between Hall edges at time t: from the boundary the
+/// last edge crossed, th = th_b + p w (t - t_edge), kept inside the current sector
+/// [pi/6 + s pi/3, pi/6 + (s + 1) pi/3] (1e-6 rad in from its ends, so the commutation stays the
+/// sector's); the sector centre HallSectorCentre(s) before the first timed edge or at w = 0.
+inline double HallAngle(const HallSpeedState& s, double pole_pairs, double t) {
+  const int sector = s.sector < 0 ? 0 : s.sector;
+  if (!s.timed || s.omega == 0.0) return HallSectorCentre(sector);
+  constexpr double kSector = units::kPi / 3.0;
+  const double start = units::kPi / 6.0 + sector * kSector;
+  const double entry = s.omega > 0.0 ? start : start + kSector;
+  return std::clamp(entry + pole_pairs * s.omega * (t - s.t_edge), start + 1e-6,
+                    start + kSector - 1e-6);
 }
 
 // ---- Motor-alone open loop: six-step commutation --------------------------------------------

@@ -125,6 +125,7 @@ struct EmaDiscrete {
   int sector = -1;               ///< motor-alone six-step sector
   int hall_sector = 0;           ///< Hall sensors' sector after faults (encoder: false)
   HallSpeedState hall;           ///< speed from the Hall edges (encoder: false)
+  double hall_angle = 0.0;       ///< electrical angle at the last Hall sample [rad]
   // sensor samples
   double ram_position = 0.0, motor_angle = 0.0, phase_current[3] = {0, 0, 0};
   double bus_voltage = 0.0, bus_current = 0.0, winding_temperature = 0.0,
@@ -262,6 +263,7 @@ class TestBed final : public sim::System {
   std::vector<EventEntry> event_entries_;
   std::vector<std::string> sensor_stream_names_;
   double period_current_ = 1e-4, period_velocity_ = 5e-4, period_master_ = 5e-4;
+  double period_angle_ = 1e-4;
 };
 
 }  // namespace emaphm::ema
