@@ -43,7 +43,9 @@ constexpr auto EnumNames(MotorTestMode) {
 struct EmaConfig {
   bool gearbox = true;
   BackEmfShape back_emf = BackEmfShape::kTrapezoidal;
-  bool encoder = true;  ///< motor angle sensor logged as <ema>.sensor.motor_angle
+  /// motor angle sensor logged as <ema>.sensor.motor_angle; without it the drive commutates from
+  /// Hall sensors and estimates speed from their edges (full fidelity; docs/model.md)
+  bool encoder = true;
 };
 
 /// Sample rates [Hz] of the digital controllers and sensors.
