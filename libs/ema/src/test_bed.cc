@@ -312,6 +312,15 @@ void TestBed::UpdateEmaDerived(BedContext& c) const {
     d.inv_r_bleed = 1.0 / p.supply.bleed_resistance;
     d.inv_r_chopper = 1.0 / p.supply.chopper_resistance;
     d.inv_capacitance = 1.0 / p.supply.capacitance;
+    if (config_.fidelity == Fidelity::kReduced) {
+      for (int source = 0; source < 2; ++source) {
+        for (int chopper = 0; chopper < 2; ++chopper) {
+          const double g_t = (source ? d.inv_r_source : 0.0) + d.inv_r_bleed +
+                             (chopper ? d.inv_r_chopper : 0.0);
+          d.link_decay[source][chopper] = std::exp(-period_velocity_ * g_t * d.inv_capacitance);
+        }
+      }
+    }
   }
 }
 

@@ -27,7 +27,9 @@ void TestBed::DriveStatus(int e, BedContext& c) const {
   const double* x = c.continuous_state().data();
   const double vbus = x[e * kEmaStates + kVbus];
   double i[3] = {d.phase_current[0], d.phase_current[1], d.phase_current[2]};
-  if (config_.fidelity == Fidelity::kReduced) ReducedCurrents(config_, c, e, x, i);
+  if (config_.fidelity == Fidelity::kReduced && p.drive.trip_current > 0.0) {
+    ReducedCurrents(config_, c, e, x, i);
+  }
   d.enabled = DriveProtectionStep(p.drive, c.time(), vbus, i, &d.protection);
   const double on = p.supply.chopper_threshold;
   d.chopper_on = on > 0.0 && (vbus > on || (d.chopper_on && vbus > on - p.supply.chopper_hysteresis));
@@ -123,14 +125,15 @@ void TestBed::ReducedSupplyStep(int e, BedContext& c) const {
   const double power = dv.r_path * thermal * dc * dc + dv.ke_path * dc * xe[kOmega];
   const double i_inv = v > 1e-6 ? power / v : 0.0;
   const double h = period_velocity_;
-  const double g_ch = c.ema[e].chopper_on ? dv.inv_r_chopper : 0.0;
-  auto advance = [&](double g) {
-    const double g_t = g + dv.inv_r_bleed + g_ch;
-    const double v_inf = (g * v_s - i_inv) / g_t;
-    return v_inf + (v - v_inf) * std::exp(-h * g_t * dv.inv_capacitance);
+  const int chopper = c.ema[e].chopper_on ? 1 : 0;
+  const double g_ch = chopper ? dv.inv_r_chopper : 0.0;
+  auto advance = [&](int source) {
+    const double g = source ? dv.inv_r_source : 0.0;
+    const double v_inf = (g * v_s - i_inv) / (g + dv.inv_r_bleed + g_ch);
+    return v_inf + (v - v_inf) * dv.link_decay[source][chopper];
   };
-  double next = advance(v < v_s ? dv.inv_r_source : 0.0);
-  if (next > v_s && v < v_s) next = advance(0.0) > v_s ? advance(0.0) : v_s;
+  double next = advance(v < v_s ? 1 : 0);
+  if (next > v_s && v < v_s) next = std::max(advance(0), v_s);
   next = std::max(next, 0.0);
   const double mid = 0.5 * (v + next);
   const double i_s = mid < v_s ? (v_s - mid) * dv.inv_r_source : 0.0;

@@ -101,6 +101,8 @@ struct EmaDerived {
   double inv_r_bleed = 0.0;   ///< 1 / R_bleed [1/ohm]
   double inv_r_chopper = 0.0; ///< 1 / R_ch [1/ohm]
   double inv_capacitance = 0.0;  ///< 1 / C [1/F]
+  /// Reduced fidelity: exp(-h G_t / C) over one step, [source conducting][chopper on]
+  double link_decay[2][2] = {{1.0, 1.0}, {1.0, 1.0}};
   double r_path = 0.0;   ///< reduced fidelity: sector-averaged path resistance at T_ref [ohm]
   double ke_path = 0.0;  ///< reduced fidelity: sector-averaged path back-EMF constant [V*s/rad]
 };
