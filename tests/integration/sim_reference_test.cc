@@ -117,15 +117,24 @@ TEST(SimReference, SineLoadStep) {
 TEST(SimReference, PowerLoss) {
   const RunResult r = RunNamed("power-loss");
   const TimeSeries& ts = r.series;
-  // Tracking holds until power is lost at 8 s.
-  EXPECT_LT((Window{ts, 1.0, 8.0}).MaxAbsDiff("cmd.position", "test.ram.position"), 0.3e-3);
-  // The load EMA back-drives the dead test EMA, which retracts although the command extends.
-  const Window dead{ts, 8.0, 12.0};
-  const double x8 = dead.At("test.ram.position", 8.0);
-  const double x12 = dead.At("test.ram.position", 11.99);
-  EXPECT_LT(x12, x8 - 2e-3);
-  EXPECT_GT(dead.At("cmd.position", 11.99), x12 + 1e-3);
-  EXPECT_LT((Window{ts, 8.5, 12.0}).Mean("test.motor.speed"), -1.0);
+  // The supply is lost at 8 s (power-loss preset: the source disconnected). The drive rides
+  // through on its DC link, still tracking, until its undervoltage lockout (200 V; about 0.55 s
+  // with 1 mF and this load); then the load EMA back-drives the dead test EMA, which retracts
+  // although the command extends (+33 mm commanded from the lockout to 10 s).
+  const auto& enabled = ts.Get("test.drive.enabled").values;
+  double t_lock = 0.0;
+  for (std::size_t i = 0; i < ts.size() && t_lock == 0.0; ++i) {
+    if (ts.time()[i] > 8.0 && enabled[i] == 0.0) t_lock = ts.time()[i];
+  }
+  EXPECT_GT(t_lock, 8.0);
+  EXPECT_LT(t_lock, 9.0);
+  EXPECT_LT((Window{ts, 1.0, t_lock}).MaxAbsDiff("cmd.position", "test.ram.position"), 0.3e-3);
+  const Window dead{ts, t_lock, 12.0};
+  const double x_lock = dead.At("test.ram.position", t_lock);
+  EXPECT_GT(dead.At("cmd.position", 10.0), x_lock + 0.02);
+  EXPECT_LT(dead.At("test.ram.position", 10.0), x_lock - 1e-3);
+  EXPECT_LT(dead.At("test.ram.position", 11.99), x_lock - 3e-3);
+  EXPECT_LT(dead.Mean("test.motor.speed"), -1.0);
   // Phase currents stay non-zero, induced by back-EMF through the inverter.
   EXPECT_GT((Window{ts, 8.5, 12.0}).RmsPhaseCurrent(), 0.1);
   // Normal tracking resumes after power returns.
