@@ -11,6 +11,7 @@
 #include "emaphm/design/graph.h"
 #include "emaphm/design/report.h"
 #include "emaphm/design/synth.h"
+#include "emaphm/workflow/simulator_links.h"
 
 namespace emaphm::cli {
 
@@ -68,7 +69,9 @@ int RunAnalyze(AnalyzeArgs a) {
 }
 
 int RunCheck(const std::string& path, bool quiet_warnings) {
-  const ModelCheck check = CheckModelFile(path);
+  ModelCheck check = CheckModelFile(path);
+  // The simulator links are checked against the simulator's own target list (libs/workflow).
+  workflow::CheckSimulatorLinks(check.model.model, &check.problems);
   const Problems& problems = check.problems;
   for (const InputError& e : problems.errors) std::fprintf(stderr, "error: %s\n", e.what());
   if (!quiet_warnings) {

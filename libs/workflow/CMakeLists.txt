@@ -1,1 +1,5 @@
-emaphm_add_library(NAME workflow DEPS emaphm::ema emaphm::diagnosis emaphm::core)
+# Campaigns: the one library over ema and diagnosis (and the design model they are linked to).
+# The fault-insertion store is SQLite (Debian libsqlite3-dev).
+find_package(SQLite3 REQUIRED)
+emaphm_add_library(NAME workflow DEPS emaphm::ema emaphm::diagnosis emaphm::design emaphm::core
+                   PRIVATE_DEPS SQLite::SQLite3)

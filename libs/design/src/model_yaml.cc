@@ -64,6 +64,10 @@ SimulatorLink ParseSimulatorLink(const Node& s) {
   }
   link.severity_min = range[0];
   link.severity_max = range[1];
+  link.mark = s.mark();
+  link.target_mark = s.Child("target").mark();
+  link.severity_mark = r.mark();
+  link.key = s.path();
   return link;
 }
 

@@ -57,6 +57,10 @@ struct SimulatorLink {
   std::string kind;           ///< gain | bias | offset | stuck | drift | noise
   double severity_min = 0.0;  ///< severity range realizing this mode (units of the target)
   double severity_max = 0.0;
+  SourceMark mark;           ///< of the `simulator:` map
+  SourceMark target_mark;    ///< of `target:` (where an unknown target is reported)
+  SourceMark severity_mark;  ///< of `severity_range:`
+  std::string key;           ///< dotted key path of the `simulator:` map
 };
 
 /// Time-to-failure law of a failure mode. Cumulative hazard H(t) (t in hours):
