@@ -304,4 +304,29 @@ std::vector<RunRecord> CampaignStore::ReadRuns() const {
   return out;
 }
 
+std::string ResultTablesText(const std::vector<RunRecord>& runs) {
+  std::string o;
+  for (const RunRecord& r : runs) {
+    o += fmt::format("{} {} {} {} {:.17g} {} {} {} {} {} [{}] {:.17g} {} {:.17g} {:.17g} {} {:.17g} "
+                     "{} {} {:.17g} {:.17g} {:.17g} {} {:.17g}\n",
+                     r.run.id, r.run.name, r.run.failure_mode, r.run.level, r.run.severity,
+                     r.envelope, r.run.replicate, r.run.seed, EnumName(r.status), r.message,
+                     [&] {
+                       std::string p;
+                       for (const auto& [k, v] : r.run.parameters) p += fmt::format("{}={:.17g} ", k, v);
+                       return p;
+                     }(),
+                     r.onset_s, r.expected_output, r.truth_severity, r.simulated_s, r.detected,
+                     r.detection_delay_s, r.isolated_output, r.isolated_correct,
+                     r.isolation_delay_s, r.estimated_severity, r.estimated_sigma, r.false_alarms,
+                     r.fault_free_s);
+    for (const Detection& d : r.detections) {
+      o += fmt::format("  {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", d.output,
+                       d.first_exceed_s, d.confirmed_s, d.cleared_s, d.confidence, d.severity,
+                       d.severity_sigma);
+    }
+  }
+  return o;
+}
+
 }  // namespace emaphm::workflow

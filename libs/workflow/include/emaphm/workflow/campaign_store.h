@@ -54,4 +54,9 @@ class CampaignStore {
   std::string path_;
 };
 
+/// The result tables as text without the timing columns (wall_s, simulate_s, diagnose_s), one
+/// line per run and per detection, numbers with 17 significant digits: two campaigns of one spec
+/// give the same text whatever their thread counts, ranks or interruptions.
+[[nodiscard]] std::string ResultTablesText(const std::vector<RunRecord>& runs);
+
 }  // namespace emaphm::workflow

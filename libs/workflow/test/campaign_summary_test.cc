@@ -1,0 +1,160 @@
+// Campaign scoring: the Wilson interval, the Poisson upper bound and the quantiles against
+// hand-worked values; one run's score against its detections; the summary's counts, confusion
+// matrix and severity errors on hand-made run records.
+#include "emaphm/workflow/campaign_summary.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace emaphm::workflow {
+namespace {
+
+TEST(CampaignStatistics, WilsonIntervalHandWorked) {
+  // k = 8, n = 10, z = 1.96: z^2 = 3.8415; denominator 1.38415; center (0.8 + 0.19207) / 1.38415
+  // = 0.71681; half 1.96 sqrt(0.016 + 0.0096037) / 1.38415 = 0.22657 -> [0.4902, 0.9433].
+  const auto a = WilsonInterval(8, 10);
+  EXPECT_NEAR(a[0], 0.4902, 1e-4);
+  EXPECT_NEAR(a[1], 0.9433, 1e-4);
+  // k = 0: lower 0, upper z^2 / (n + z^2) = 3.8415 / 13.8415 = 0.27753.
+  const auto b = WilsonInterval(0, 10);
+  EXPECT_DOUBLE_EQ(b[0], 0.0);
+  EXPECT_NEAR(b[1], 0.27753, 1e-5);
+  const auto c = WilsonInterval(10, 10);
+  EXPECT_NEAR(c[0], 1.0 - 0.27753, 1e-5);
+  EXPECT_DOUBLE_EQ(c[1], 1.0);
+  const auto none = WilsonInterval(0, 0);
+  EXPECT_EQ(none[0], 0.0);
+  EXPECT_EQ(none[1], 1.0);
+}
+
+TEST(CampaignStatistics, PoissonUpperBound) {
+  // P(X <= k; lambda) = 0.05: k = 0 -> -ln 0.05 = 2.99573; k = 1 -> 4.74386; k = 2 -> 6.29579
+  // (chi-square quantile chi2_0.95(2k + 2) / 2).
+  EXPECT_NEAR(PoissonUpper95(0), 2.995732, 1e-5);
+  EXPECT_NEAR(PoissonUpper95(1), 4.743865, 1e-5);
+  EXPECT_NEAR(PoissonUpper95(2), 6.295794, 1e-5);
+}
+
+TEST(CampaignStatistics, Quantiles) {
+  EXPECT_DOUBLE_EQ(Quantile({3, 1, 2}, 0.5), 2.0);
+  EXPECT_DOUBLE_EQ(Quantile({1, 2, 3, 4}, 0.5), 2.5);
+  EXPECT_NEAR(Quantile({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 0.9), 9.1, 1e-12);  // 1 + 0.9 * 9
+  EXPECT_TRUE(std::isnan(Quantile({}, 0.5)));
+}
+
+CampaignSpec Spec() {
+  CampaignSpec s;
+  s.onset.time = 5.0;
+  DiagnosisOutputLink w;
+  w.output = "winding_short";
+  w.failure_modes = {"motor.winding_short"};
+  w.algorithm = "diag.winding_estimator";
+  w.severity = {-1.0, 1.0};
+  s.outputs = {w};
+  return s;
+}
+
+TEST(CampaignScoring, ScoresOneRunAgainstTheInjectedTruth) {
+  RunRecord r;
+  r.run.failure_mode = "motor.winding_short";
+  r.run.severity = 0.8;  // truth 1 - 0.8 = 0.2
+  // A false alarm before onset, an unknown alarm, then the correct output twice.
+  const std::vector<Detection> d = {{"bearing_wear", 2.0, 2.5, 3.0, 0.9, 0.1, 0.0},
+                                    {"unknown", 5.5, 6.0, -1, 0.99, 0.0, 0.0},
+                                    {"winding_short", 6.0, 6.75, 8.0, 0.8, 0.17, 0.01},
+                                    {"winding_short", 9.0, 9.5, -1, 0.95, 0.21, 0.02}};
+  ScoreRun(Spec(), d, 20.0, &r);
+  EXPECT_EQ(r.false_alarms, 1);
+  EXPECT_DOUBLE_EQ(r.fault_free_s, 5.0);
+  EXPECT_TRUE(r.detected);
+  EXPECT_DOUBLE_EQ(r.detection_delay_s, 1.0);  // the unknown alarm, 6.0 - 5
+  EXPECT_EQ(r.isolated_output, "winding_short");
+  EXPECT_TRUE(r.isolated_correct);
+  EXPECT_DOUBLE_EQ(r.isolation_delay_s, 1.75);
+  EXPECT_DOUBLE_EQ(r.estimated_severity, 0.21);  // the last estimate of the correct output
+  EXPECT_DOUBLE_EQ(r.truth_severity, 0.2);
+
+  RunRecord h;  // healthy: every alarm is false, over the whole run
+  ScoreRun(Spec(), d, 20.0, &h);
+  EXPECT_EQ(h.false_alarms, 4);
+  EXPECT_DOUBLE_EQ(h.fault_free_s, 20.0);
+  EXPECT_FALSE(h.detected);
+
+  RunRecord m;  // inserted, only an unknown alarm: detected, isolated "unknown", not correct
+  m.run.failure_mode = "motor.winding_short";
+  m.run.severity = 0.9;
+  ScoreRun(Spec(), {d[1]}, 20.0, &m);
+  EXPECT_TRUE(m.detected);
+  EXPECT_EQ(m.isolated_output, "unknown");
+  EXPECT_FALSE(m.isolated_correct);
+  EXPECT_TRUE(std::isnan(m.estimated_severity));
+}
+
+RunRecord Fault(double severity, bool detected, double delay, double estimate, RunStatus st) {
+  RunRecord r;
+  r.run.failure_mode = "motor.winding_short";
+  r.run.severity = severity;
+  r.envelope = "nominal";
+  r.status = st;
+  r.detected = detected;
+  r.detection_delay_s = delay;
+  r.isolated_output = detected ? "winding_short" : "none";
+  r.isolated_correct = detected;
+  r.truth_severity = 1.0 - severity;
+  r.estimated_severity = estimate;
+  return r;
+}
+
+TEST(CampaignScoring, SummaryCountsRatesAndConfusion) {
+  std::vector<RunRecord> runs = {
+      Fault(0.8, true, 1.0, 0.25, RunStatus::kOk), Fault(0.8, true, 3.0, 0.15, RunStatus::kOk),
+      Fault(0.9, false, NAN, NAN, RunStatus::kOk), Fault(0.9, true, 2.0, 0.1, RunStatus::kOk),
+      Fault(0.9, false, NAN, NAN, RunStatus::kDiverged)};
+  RunRecord h;
+  h.envelope = "nominal";
+  h.fault_free_s = 1800.0;
+  h.false_alarms = 1;
+  h.detections = {{"bearing_wear", 1, 2, 3, 0.5, 0.1, 0.0}};
+  runs.push_back(h);
+  h.false_alarms = 0;
+  h.detections.clear();
+  runs.push_back(h);
+  const CampaignSummary s = SummarizeCampaign(runs, Spec().outputs);
+  ASSERT_EQ(s.modes.size(), 1u);
+  const DetectionFigures& f = s.modes[0].all;
+  EXPECT_EQ(f.runs, 5);
+  EXPECT_EQ(f.scored, 4);  // the diverged run is not scored
+  EXPECT_DOUBLE_EQ(f.detection_probability, 0.75);
+  EXPECT_DOUBLE_EQ(f.median_delay_s, 2.0);
+  EXPECT_NEAR(f.p90_delay_s, 2.8, 1e-12);  // 2 + 0.8 * (3 - 2)
+  // errors 0.25-0.2 = 0.05, 0.15-0.2 = -0.05, 0.1-0.1 = 0: RMSE sqrt(0.005/3), bias 0.
+  EXPECT_NEAR(f.severity_rmse, std::sqrt(0.005 / 3.0), 1e-12);
+  EXPECT_NEAR(f.severity_bias, 0.0, 1e-12);
+  ASSERT_EQ(s.modes[0].levels.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.modes[0].levels[0].first, 0.8);
+  EXPECT_DOUBLE_EQ(s.modes[0].levels[0].second.detection_probability, 1.0);
+  EXPECT_DOUBLE_EQ(s.modes[0].levels[1].second.detection_probability, 0.5);
+  // healthy: 1 alarm in 1 h; upper bound 4.744 per h.
+  EXPECT_DOUBLE_EQ(s.healthy.hours, 1.0);
+  EXPECT_DOUBLE_EQ(s.healthy.rate_per_h, 1.0);
+  EXPECT_NEAR(s.healthy.rate_upper_95_per_h, 4.743865, 1e-5);
+  EXPECT_EQ(s.by_status.at("diverged"), 1);
+  // confusion rows: the mode, healthy; columns: none, winding_short, bearing_wear, ...
+  ASSERT_EQ(s.confusion_rows.size(), 2u);
+  EXPECT_EQ(s.confusion[0][0], 1);  // missed
+  EXPECT_EQ(s.confusion[0][1], 3);  // isolated as winding_short
+  EXPECT_EQ(s.confusion[1][0], 1);  // healthy, no alarm
+  EXPECT_EQ(s.confusion[1][2], 1);  // healthy, bearing_wear alarm
+  const nlohmann::json j = CampaignSummaryToJson(s);
+  EXPECT_EQ(j["kind"], "emaphm.campaign_summary");
+  EXPECT_EQ(j["failure_modes"]["motor.winding_short"]["runs"], 5);
+  EXPECT_DOUBLE_EQ(j["failure_modes"]["motor.winding_short"]["detection_probability"], 0.75);
+  EXPECT_EQ(j["failure_modes"]["motor.winding_short"]["detection_interval"].size(), 2u);
+  EXPECT_DOUBLE_EQ(j["healthy"]["false_alarm_rate_upper_95_per_h"].get<double>(),
+                   s.healthy.rate_upper_95_per_h);
+  EXPECT_DOUBLE_EQ(j["algorithms"]["diag.winding_estimator"]["detection_probability"], 0.75);
+}
+
+}  // namespace
+}  // namespace emaphm::workflow
