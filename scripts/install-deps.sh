@@ -14,6 +14,7 @@ PACKAGES=(
   libhdf5-dev            # HDF5 output and input
   libceres-dev           # nonlinear least squares (diagnosis)
   libsundials-dev        # CVODE stiff/adaptive integrator
+  libsqlite3-dev         # fault-insertion campaign result stores (libs/workflow)
   libgtest-dev libgmock-dev   # unit tests
   libbenchmark-dev       # Google Benchmark
   hyperfine              # whole-command benchmarks

@@ -9,6 +9,7 @@
 #include "emaphm/core/atomic_file.h"
 #include "emaphm/core/error.h"
 #include "emaphm/design/graph.h"
+#include "emaphm/design/measured.h"
 #include "emaphm/design/report.h"
 #include "emaphm/design/synth.h"
 #include "emaphm/workflow/simulator_links.h"
@@ -49,6 +50,7 @@ struct AnalyzeArgs {
   std::string method = "auto";
   bool plain_greedy = false;
   bool no_sensor_tests = false;
+  std::string measured;  ///< campaign summary JSON
   AnalysisRequest request;
 };
 
@@ -64,7 +66,24 @@ int RunAnalyze(AnalyzeArgs a) {
   a.request.method = Parsed<TradeMethod>(a.method);
   a.request.lazy_greedy = !a.plain_greedy;
   a.request.sensors_as_tests = !a.no_sensor_tests;
-  Emit(a.output, Render(m, RunAnalyses(m, a.request), Parsed<ReportFormat>(a.format)));
+  if (a.measured.empty()) {
+    Emit(a.output, Render(m, RunAnalyses(m, a.request), Parsed<ReportFormat>(a.format)));
+    return 0;
+  }
+  const MeasuredFigures figures = LoadMeasuredFigures(a.measured);
+  const double t_op = a.request.operating_time_h > 0 ? a.request.operating_time_h
+                                                     : m.model.settings.operating_time_h;
+  const CompiledModel measured = ApplyMeasured(m, figures, t_op);
+  const std::string table = RenderMeasuredComparison(
+      CompareMeasured(m, measured, figures, a.request.sensors_as_tests), figures);
+  const ReportFormat format = Parsed<ReportFormat>(a.format);
+  const std::string report = Render(measured, RunAnalyses(measured, a.request), format);
+  if (format == ReportFormat::kTable) {
+    Emit(a.output, table + report);
+  } else {
+    std::fputs(table.c_str(), stderr);
+    Emit(a.output, report);
+  }
   return 0;
 }
 
@@ -132,6 +151,13 @@ void RegisterAnalyze(CLI::App* design, int& exit_code) {
       ->check(CLI::IsMember(Names<TradeMethod>()));
   analyze->add_flag("--plain-greedy", aa->plain_greedy,
                     "Re-evaluate every candidate at every greedy step (no lazy evaluation)");
+  analyze->add_option("--measured", aa->measured,
+                      "Campaign summary JSON (emaphm campaign summary --json): measured detection "
+                      "and false-alarm figures replace the declared ones");
+  analyze
+      ->add_option("--weight-false-alarm", q.weight_false_alarm,
+                   "Trade-study penalty per expected false alarm (overrides the model)")
+      ->check(CLI::NonNegativeNumber);
   analyze->add_flag("--no-sensor-tests", aa->no_sensor_tests,
                     "Only algorithms are tests (a sensor alone detects nothing)");
   analyze->callback([aa, &exit_code] { exit_code = RunAnalyze(*aa); });

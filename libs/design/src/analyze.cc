@@ -16,6 +16,7 @@ TradeOptions TradeOptionsFor(const ModelSettings& s, const AnalysisRequest& q) {
   TradeOptions o = TradeOptions::FromModel(s);
   if (q.budget_cost >= 0) o.budget_cost = q.budget_cost;
   if (q.budget_weight_kg >= 0) o.budget_weight_kg = q.budget_weight_kg;
+  if (q.weight_false_alarm >= 0) o.weight_false_alarm = q.weight_false_alarm;
   if (q.lead_time_h > 0) o.required_lead_time_h = q.lead_time_h;
   o.method = q.method;
   o.lazy_greedy = q.lazy_greedy;

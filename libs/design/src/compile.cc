@@ -374,6 +374,7 @@ class Compiler {
     const int32_t nt = ns + na;
     cm_->test_is_sensor.assign(nt, 0);
     cm_->test_pd.assign(nt, 1.0);
+    cm_->test_pfa.assign(nt, 0.0);
     cm_->test_cost.assign(nt, 0.0);
     cm_->test_weight_kg.assign(nt, 0.0);
     cm_->test_baseline.assign(nt, 0);
@@ -414,6 +415,7 @@ class Compiler {
       const Algorithm& alg = m.algorithms[a];
       const int32_t t = ns + a;
       cm_->test_pd[t] = alg.detection_probability;
+      cm_->test_pfa[t] = alg.false_alarm_probability;
       cm_->test_cost[t] = alg.cost;
       cm_->test_weight_kg[t] = alg.weight_kg;
       cm_->test_baseline[t] = alg.baseline ? 1 : 0;

@@ -86,10 +86,11 @@ void ParseTrade(const Node& t, ModelSettings* s) {
   s->budget_cost = NonNegative(t, "budget_cost", 0.0);
   s->budget_weight_kg = NonNegative(t, "budget_weight_kg", 0.0);
   if (auto w = t.Optional("weights")) {
-    w->CheckKeys({"detection", "isolation", "coverage"});
+    w->CheckKeys({"detection", "isolation", "coverage", "false_alarm"});
     s->weight_detection = NonNegative(*w, "detection", s->weight_detection);
     s->weight_isolation = NonNegative(*w, "isolation", s->weight_isolation);
     s->weight_coverage = NonNegative(*w, "coverage", s->weight_coverage);
+    s->weight_false_alarm = NonNegative(*w, "false_alarm", s->weight_false_alarm);
   }
 }
 

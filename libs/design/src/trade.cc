@@ -16,6 +16,7 @@ TradeOptions TradeOptions::FromModel(const ModelSettings& s) {
   o.weight_detection = s.weight_detection;
   o.weight_isolation = s.weight_isolation;
   o.weight_coverage = s.weight_coverage;
+  o.weight_false_alarm = s.weight_false_alarm;
   o.required_lead_time_h = s.required_lead_time_h;
   return o;
 }
@@ -23,6 +24,10 @@ TradeOptions TradeOptions::FromModel(const ModelSettings& s) {
 bool TradeOptions::IsValid(std::string* error) const {
   if (!(budget_cost >= 0) || !(budget_weight_kg >= 0)) {
     *error = "budgets must be >= 0 (0 = unlimited)";
+    return false;
+  }
+  if (!(weight_false_alarm >= 0)) {
+    if (error != nullptr) *error = "the false-alarm weight must be >= 0";
     return false;
   }
   if (!(weight_detection >= 0) || !(weight_isolation >= 0) || !(weight_coverage >= 0) ||

@@ -41,6 +41,9 @@ TradePoint Evaluator::Evaluate(const std::vector<uint8_t>& fitted) {
   }
   p.isolation = IsolatedWeight(words);
   for (int32_t t = 0; t < m_.num_tests(); ++t) {
+    if ((mask[t >> 6] >> (t & 63)) & 1U) p.false_alarm += m_.test_pfa[t];
+  }
+  for (int32_t t = 0; t < m_.num_tests(); ++t) {
     if (fitted[t] && !m_.test_baseline[t]) {  // budgets cover the chosen items only
       p.cost += m_.test_cost[t];
       p.weight_kg += m_.test_weight_kg[t];
@@ -84,7 +87,7 @@ double Evaluator::Weighted(double d_det, double d_iso, double d_cov) const {
 }
 
 double Evaluator::Objective(const TradePoint& p) const {
-  return Weighted(p.detection, p.isolation, p.coverage);
+  return Weighted(p.detection, p.isolation, p.coverage) - o_.weight_false_alarm * p.false_alarm;
 }
 
 bool WithinBudget(const TradeOptions& o, double cost, double weight) {

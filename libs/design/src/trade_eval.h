@@ -9,7 +9,8 @@
 namespace emaphm::design::detail {
 
 /// Evaluates fitted sets: J = (wd D + wi I + wc C) / (wd + wi + wc) with D the rate-weighted
-/// detection, I the weight of modes isolated to one mode, C the weighted prognostic coverage.
+/// detection, I the weight of modes isolated to one mode, C the weighted prognostic coverage;
+/// minus w_fa FA, FA the sum of the effective tests' false-alarm probabilities.
 class Evaluator {
  public:
   Evaluator(const CompiledModel& m, const Signatures& sig, const TradeOptions& o);

@@ -327,6 +327,7 @@ class Greedy {
     current->detection += last_det_;
     current->isolation += last_iso_;
     current->coverage += last_cov_;
+    current->false_alarm += last_fa_;
     for (int32_t t : move_) {
       current->cost += m_.test_cost[t];
       current->weight_kg += m_.test_weight_kg[t];
@@ -418,12 +419,14 @@ class Greedy {
   /// Objective increase when `tests` become effective; keeps the three components.
   double Gain(const std::vector<int32_t>& tests) {
     if (tests.empty()) {
-      last_det_ = last_iso_ = last_cov_ = 0.0;
+      last_det_ = last_iso_ = last_cov_ = last_fa_ = 0.0;
       return 0.0;
     }
     groups_.Gain(tests, &last_det_, &last_iso_);
     last_cov_ = coverage_.Gain(tests);
-    return ev_->Weighted(last_det_, last_iso_, last_cov_);
+    last_fa_ = 0.0;
+    for (const int32_t t : tests) last_fa_ += m_.test_pfa[t];
+    return ev_->Weighted(last_det_, last_iso_, last_cov_) - o_.weight_false_alarm * last_fa_;
   }
 
   /// Recomputes the effective mask, the groups and the coverage misses for `fitted`.
@@ -443,7 +446,7 @@ class Greedy {
   std::vector<Entry> heap_;
   std::vector<int32_t> move_, move_tests_;
   std::vector<uint8_t> tmp_fitted_;
-  double last_det_ = 0, last_iso_ = 0, last_cov_ = 0;
+  double last_det_ = 0, last_iso_ = 0, last_cov_ = 0, last_fa_ = 0;
 };
 
 }  // namespace

@@ -260,6 +260,9 @@ struct TradeOptions {
   double budget_cost = 0.0;       ///< 0 = unlimited
   double budget_weight_kg = 0.0;  ///< 0 = unlimited
   double weight_detection = 1.0, weight_isolation = 1.0, weight_coverage = 1.0;
+  /// w_fa: penalty per expected false alarm in the operating time, FA = sum of the effective
+  /// tests' false-alarm probabilities (0 = the objective ignores false alarms).
+  double weight_false_alarm = 0.0;
   TradeMethod method = TradeMethod::kAuto;
   int max_exact_candidates = 16;  ///< auto uses exact up to this many candidates (hard cap 24)
   double required_lead_time_h = 100.0;
@@ -273,7 +276,8 @@ struct TradePoint {
   std::vector<int32_t> selected;  ///< candidate tests chosen (test indices), ascending
   double cost = 0, weight_kg = 0;
   double detection = 0, isolation = 0, coverage = 0;  ///< rate-weighted fractions
-  double objective = 0;                               ///< (wd D + wi I + wc C) / (wd + wi + wc)
+  double false_alarm = 0;  ///< sum of the effective tests' false-alarm probabilities
+  double objective = 0;    ///< (wd D + wi I + wc C) / (wd + wi + wc) - w_fa FA
 };
 
 struct TradeResult {

@@ -98,6 +98,7 @@ struct CompiledModel {
   // Tests.
   std::vector<uint8_t> test_is_sensor;
   std::vector<double> test_pd;  ///< detection probability (sensors: 1)
+  std::vector<double> test_pfa;  ///< false-alarm probability in the operating time (sensors: 0)
   std::vector<double> test_cost, test_weight_kg;
   std::vector<uint8_t> test_baseline;
   std::vector<uint8_t> test_prognostic;

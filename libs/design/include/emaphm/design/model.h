@@ -197,6 +197,7 @@ struct ModelSettings {
   double budget_cost = 0.0;                          ///< 0 = unlimited
   double budget_weight_kg = 0.0;                     ///< 0 = unlimited
   double weight_detection = 1.0, weight_isolation = 1.0, weight_coverage = 1.0;
+  double weight_false_alarm = 0.0;  ///< trade penalty per expected false alarm in t (0 = off)
 };
 
 struct Model {

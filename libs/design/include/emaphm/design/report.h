@@ -48,6 +48,7 @@ struct AnalysisRequest {
   double lead_time_h = 0;            ///< required prognostic lead time [h]; 0 = the model's
   double budget_cost = -1;           ///< trade-study cost budget; < 0 = the model's (0 = none)
   double budget_weight_kg = -1;      ///< trade-study weight budget [kg]; < 0 = the model's
+  double weight_false_alarm = -1;    ///< trade-study false-alarm penalty; < 0 = the model's
   TradeMethod method = TradeMethod::kAuto;
   bool lazy_greedy = true;       ///< CELF lazy gains in the greedy trade study
   bool sensors_as_tests = true;  ///< a fitted sensor's own threshold check counts as a test
