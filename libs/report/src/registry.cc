@@ -6,7 +6,8 @@ const std::vector<const SectionType*>& SectionTypes() {
   // Report order. A new section type (campaign, prognostics) adds one line here.
   static const std::vector<const SectionType*> kTypes = {
       &kDesignSection,    &kSimulationSection, &kSimulationSummarySection,
-      &kDiagnosisSection, &kEvaluationSection, &kRigValidationSection};
+      &kDiagnosisSection, &kEvaluationSection, &kRigValidationSection,
+      &kCampaignSection};
   return kTypes;
 }
 

@@ -90,6 +90,7 @@ extern const SectionType kDiagnosisSection;
 extern const SectionType kEvaluationSection;
 extern const SectionType kDesignSection;
 extern const SectionType kRigValidationSection;
+extern const SectionType kCampaignSection;
 
 /// True for a per-window output of `emaphm diagnose run` (metadata content).
 [[nodiscard]] bool IsDiagnosisSeries(const TimeSeries& ts);
