@@ -83,6 +83,37 @@ TEST_F(ReportTest, RigValidationFlagsTheDetectorAboveItsFalseAlarmTarget) {
   EXPECT_EQ(conf[0]["row"], "good · a");
 }
 
+// A campaign summary (emaphm campaign summary --json): one point per mode and level with its
+// interval, and the confusion matrix as row shares.
+constexpr const char* kCampaign = R"({"kind": "emaphm.campaign_summary", "campaign": "c",
+  "runs": {"planned": 6, "stored": 6},
+  "failure_modes": {"motor.winding_short": {"runs_scored": 4, "detection_probability": 0.75,
+      "detection_interval": [0.3, 0.95], "isolation_probability": 0.5, "median_delay_s": 1.0,
+      "p90_delay_s": 1.5, "severity_rmse": 0.01,
+      "levels": [{"severity": 0.9, "runs_scored": 2, "detection_probability": 0.5,
+                  "detection_interval": [0.09, 0.91]},
+                 {"severity": 0.8, "runs_scored": 2, "detection_probability": 1.0,
+                  "detection_interval": [0.34, 1.0]}]}},
+  "healthy": {"runs": 2, "hours": 0.01, "false_alarms": 0, "false_alarm_rate_per_h": 0,
+              "false_alarm_rate_upper_95_per_h": 299.6},
+  "confusion": {"rows": ["motor.winding_short", "healthy"], "columns": ["none", "winding_short"],
+                "counts": [[1, 3], [2, 0]]}})";
+
+TEST_F(ReportTest, CampaignSectionPlotsDetectionAgainstSeverityAndTheConfusion) {
+  const Report r = BuildReport({Write("campaign.json", kCampaign)}, {});
+  ASSERT_EQ(r.figures.size(), 2u);
+  const auto pts = Spec(r, "campaign-detection")["data"]["values"];
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_EQ(pts[0]["mode"], "motor.winding_short");
+  EXPECT_EQ(pts[0]["severity"], 0.9);
+  EXPECT_EQ(pts[0]["pd"], 0.5);
+  EXPECT_EQ(pts[1]["hi"], 1.0);
+  const auto conf = Spec(r, "campaign-confusion")["data"]["values"];
+  ASSERT_EQ(conf.size(), 4u);
+  EXPECT_EQ(conf[1]["fraction"], 0.75);  // 3 of 4 isolated as winding_short
+  EXPECT_EQ(conf[2]["fraction"], 1.0);   // healthy: both runs without alarm
+}
+
 TEST_F(ReportTest, SameInputsGiveTheSameBytes) {
   const std::string p = Write("rig.json", kRig);
   const Report a = BuildReport({p}, {});

@@ -34,13 +34,13 @@ std::string Resolve(const yaml::Node& n, const std::string& base) {
   return full;
 }
 
-design::Model LoadModel(const yaml::Node& n, const std::string& path) {
+// The model, compiled and with its simulator links checked: the first problem is thrown.
+design::Model LoadModel(const std::string& path) {
   design::Problems problems;
   design::Model model = design::LoadModelFile(path, &problems);
   if (problems.ok()) (void)design::Compile(model, &problems);
   CheckSimulatorLinks(model, &problems);
   if (!problems.ok()) throw problems.errors.front();
-  (void)n;
   return model;
 }
 
@@ -206,7 +206,7 @@ CampaignSpec LoadCampaignSpec(const std::string& path) {
   spec.name = root.Get<std::string>("name", fs::path(path).stem().string());
   spec.seed = root.Get<uint64_t>("seed", 1);
   spec.model_path = Resolve(root.Child("model"), base);
-  spec.model = LoadModel(root.Child("model"), spec.model_path);
+  spec.model = LoadModel(spec.model_path);
   ParseDiagnosis(root, base, &spec);
   ParseModes(root, &spec);
   if (spec.modes.empty()) throw root.Error("the campaign inserts no failure mode");

@@ -111,6 +111,8 @@ nlohmann::json HealthyJson(const HealthyFigures& h) {
           {"hours", h.hours},
           {"false_alarms", h.false_alarms},
           {"false_positive_runs", h.runs_with_alarm},
+          {"false_positive_rate",
+           JsonNumber(h.scored > 0 ? static_cast<double>(h.runs_with_alarm) / h.scored : NAN)},
           {"false_alarm_rate_per_h", JsonNumber(h.rate_per_h)},
           {"false_alarm_rate_upper_95_per_h", JsonNumber(h.rate_upper_95_per_h)}};
 }
