@@ -23,6 +23,7 @@ int RunCli(int argc, const char* const* argv) {
   RegisterValidate(app, exit_code);
   RegisterReport(app, exit_code);
   RegisterPrognose(app, exit_code);
+  RegisterCampaign(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,6 +14,7 @@ void RegisterDiagnose(CLI::App& app, int& exit_code);  // diagnose ...        (d
 void RegisterValidate(CLI::App& app, int& exit_code);  // validate ...        (validate_cmd.cc)
 void RegisterReport(CLI::App& app, int& exit_code);    // report              (report_cmd.cc)
 void RegisterPrognose(CLI::App& app, int& exit_code);  // prognose ...        (prognose_cmd.cc)
+void RegisterCampaign(CLI::App& app, int& exit_code);  // campaign run|summary (campaign_cmd.cc)
 
 /// Runs the CLI in-process (used by main and by integration tests). Returns the exit code.
 int RunCli(int argc, const char* const* argv);

@@ -92,6 +92,7 @@ extern const SectionType kDesignSection;
 extern const SectionType kPrognosticsSection;
 extern const SectionType kPrognosticsEvaluationSection;
 extern const SectionType kRigValidationSection;
+extern const SectionType kCampaignSection;
 
 /// True for a per-window output of `emaphm diagnose run` (metadata content).
 [[nodiscard]] bool IsDiagnosisSeries(const TimeSeries& ts);

@@ -57,6 +57,10 @@ struct SimulatorLink {
   std::string kind;           ///< gain | bias | offset | stuck | drift | noise
   double severity_min = 0.0;  ///< severity range realizing this mode (units of the target)
   double severity_max = 0.0;
+  SourceMark mark;           ///< of the `simulator:` map
+  SourceMark target_mark;    ///< of `target:` (where an unknown target is reported)
+  SourceMark severity_mark;  ///< of `severity_range:`
+  std::string key;           ///< dotted key path of the `simulator:` map
 };
 
 /// Time-to-failure law of a failure mode. Cumulative hazard H(t) (t in hours):
@@ -193,6 +197,7 @@ struct ModelSettings {
   double budget_cost = 0.0;                          ///< 0 = unlimited
   double budget_weight_kg = 0.0;                     ///< 0 = unlimited
   double weight_detection = 1.0, weight_isolation = 1.0, weight_coverage = 1.0;
+  double weight_false_alarm = 0.0;  ///< trade penalty per expected false alarm in t (0 = off)
 };
 
 struct Model {
