@@ -16,6 +16,7 @@ PACKAGES=(
   libsundials-dev        # CVODE stiff/adaptive integrator
   libgtest-dev libgmock-dev   # unit tests
   libbenchmark-dev       # Google Benchmark
+  libgraphviz-dev        # `emaphm design graph -o model.svg`: SVG layout through libgvc
   hyperfine              # whole-command benchmarks
   chromium               # headless browser for the HTML report's tests (tests/browser)
 )

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include "cli_util.h"
 #include "commands.h"
 #include "emaphm/core/error.h"
 
@@ -22,11 +23,19 @@ int RunCli(int argc, const char* const* argv) {
   RegisterDiagnose(app, exit_code);
   RegisterValidate(app, exit_code);
   RegisterReport(app, exit_code);
+  RegisterInspect(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // CLI11 returns 0 for --help/--version; usage errors become exit code 2, named precisely
+    // where CLI11's own message would not (unknown or missing commands and options).
+    if (e.get_exit_code() != 0) {
+      if (const auto what = DescribeUsageError(app, argc, argv)) {
+        std::fprintf(stderr, "emaphm: error: %s\n", what->c_str());
+        return 2;
+      }
+    }
     const int code = app.exit(e);
-    // CLI11 returns 0 for --help/--version; usage errors become exit code 2.
     return code == 0 ? 0 : 2;
   } catch (const InputError& e) {
     std::fprintf(stderr, "emaphm: error: %s\n", e.what());

@@ -13,6 +13,7 @@ void RegisterDesign(CLI::App& app, int& exit_code);    // design ...          (d
 void RegisterDiagnose(CLI::App& app, int& exit_code);  // diagnose ...        (diagnose_cmd.cc)
 void RegisterValidate(CLI::App& app, int& exit_code);  // validate ...        (validate_cmd.cc)
 void RegisterReport(CLI::App& app, int& exit_code);    // report              (report_cmd.cc)
+void RegisterInspect(CLI::App& app, int& exit_code);   // inspect, convert    (inspect_cmd.cc)
 
 /// Runs the CLI in-process (used by main and by integration tests). Returns the exit code.
 int RunCli(int argc, const char* const* argv);

@@ -142,7 +142,8 @@ void RegisterGraph(CLI::App* design, int& exit_code) {
       design->add_subcommand("graph", "Write the functional model and failure propagation as DOT");
   graph->add_option("model", *graph_model, "Design model YAML file")->required();
   graph->add_option("--view", *graph_view, "functional, propagation or both")
-      ->check(CLI::IsMember(Names<GraphView>()));
+      ->check(CLI::IsMember(Names<GraphView>()))
+      ->capture_default_str();
   graph->add_option("-o,--output", *graph_out, "Write to FILE (atomically) instead of stdout");
   graph->callback([graph_model, graph_view, graph_out, &exit_code] {
     const CompiledModel m = LoadAndCompile(*graph_model);

@@ -3,18 +3,22 @@
 // files, and prints.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "cli_util.h"
 #include "commands.h"
+#include "set_args.h"
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/diagnosis_json.h"
+#include "emaphm/diagnosis/evaluation.h"
 #include "emaphm/io/channel_map.h"
 #include "emaphm/io/csv.h"
 #include "emaphm/io/hdf5.h"
@@ -30,6 +34,7 @@ namespace dx = emaphm::diagnosis;
 struct DiagnoseArgs {
   std::string config;
   std::vector<std::string> data;
+  std::string run_data;  // diagnose run: exactly one file
   std::string output;
   std::string format;
   std::string summary_json;
@@ -39,6 +44,8 @@ struct DiagnoseArgs {
   uint64_t first_seed = 1;
   std::vector<std::string> sets;
   std::vector<std::string> disperse;
+  bool allow_faults = false;
+  bool json_stdout = false;  // diagnose evaluate --json
 };
 
 struct Loaded {
@@ -47,6 +54,7 @@ struct Loaded {
 };
 
 Loaded LoadConfig(const std::string& path) {
+  RequireFileKind(path, FileKind::kYaml, "a diagnosis config (YAML)");
   Loaded l;
   l.config = dx::LoadDiagnosisConfig(path);
   if (l.config.channel_map) {
@@ -79,7 +87,53 @@ dx::Calibration LoadCalibration(const Loaded& l, const std::string& override_pat
                      "no calibration file: set 'calibration:' in the config or pass "
                      "--calibration (write one with 'emaphm diagnose calibrate')");
   }
+  if (override_path.empty() && !std::filesystem::exists(path)) {
+    throw InputError(l.config.calibration_mark, "calibration",
+                     fmt::format("calibration file not found: looked for {} (the 'calibration:' "
+                                 "path is relative to the config file's directory, {}); pass "
+                                 "--calibration FILE, or write one with 'emaphm diagnose "
+                                 "calibrate'",
+                                 path, std::filesystem::path(l.config.source).parent_path().string()));
+  }
   return dx::CalibrationFromJson(ReadJsonFile(path), path);
+}
+
+// Calibration on a run with an active fault sets thresholds that hide that fault: refuse such
+// runs (the simulator's fault-truth channels say so) unless the user insists.
+void CheckHealthy(const std::string& path, const TimeSeries& ts, bool allow_faults) {
+  const std::vector<dx::ActiveFault> active = dx::ActiveFaults(ts);
+  if (active.empty()) return;
+  std::string list;
+  for (const auto& f : active) {
+    list += fmt::format("{}{} = {:g} from t = {:g} s", list.empty() ? "" : "; ", f.channel, f.value,
+                        f.first_time);
+  }
+  const std::string msg = fmt::format(
+      "{}: not a healthy run: {} fault-truth channel(s) active ({}); calibrating on it would set "
+      "thresholds that hide the fault",
+      path, active.size(), list);
+  if (!allow_faults) throw InputError(msg + " (--allow-faults to calibrate anyway)");
+  std::fprintf(stderr, "emaphm: WARNING: %s\n", msg.c_str());
+}
+
+// A calibrated parameter far from the config's nominal value means the training data are not
+// those of a healthy unit of this design (or the config does not describe it).
+void WarnFarFromNominal(const dx::ReducedModelParams& nominal, const dx::ReducedModelParams& m) {
+  struct Item {
+    const char* name;
+    double nominal, value, tolerance;
+  };
+  const Item items[] = {{"torque_constant", nominal.torque_constant, m.torque_constant, 0.1},
+                        {"resistance_ref", nominal.resistance_ref, m.resistance_ref, 0.3}};
+  for (const Item& it : items) {
+    const double rel = it.value / it.nominal - 1.0;
+    if (std::abs(rel) > it.tolerance) {
+      std::fprintf(stderr,
+                   "emaphm: WARNING: calibrated %s %.4g is %+.0f%% from the config's %.4g (more "
+                   "than %.0f%%): are the runs healthy, and does the config describe this unit?\n",
+                   it.name, it.value, 100.0 * rel, it.nominal, 100.0 * it.tolerance);
+    }
+  }
 }
 
 std::string OutputFormat(const std::string& output, const std::string& format) {
@@ -98,8 +152,14 @@ std::string OutputFormat(const std::string& output, const std::string& format) {
 
 int RunCalibrate(const DiagnoseArgs& a) {
   const Loaded l = LoadConfig(a.config);
+  RefuseToOverwriteInput("-o", a.output, a.data);
+  RefuseToOverwriteInput("-o", a.output, {a.config});
   std::vector<dx::SampleData> runs;
-  for (const auto& p : a.data) runs.push_back(LoadRun(l, p, nullptr));
+  for (const auto& p : a.data) {
+    TimeSeries raw;
+    runs.push_back(LoadRun(l, p, &raw));
+    CheckHealthy(p, raw, a.allow_faults);
+  }
   dx::Calibration cal;
   const dx::CalibrationSummary summary =
       dx::Calibrate(runs, l.config.model, l.config.options, &cal);
@@ -108,6 +168,7 @@ int RunCalibrate(const DiagnoseArgs& a) {
                  summary.BriefReport().c_str());
     return 1;
   }
+  WarnFarFromNominal(l.config.model, cal.model);
   nlohmann::json j = dx::CalibrationToJson(cal);
   j["healthy_files"] = a.data;
   WriteJsonAtomically(a.output, j);
@@ -137,15 +198,16 @@ int RunRun(const DiagnoseArgs& a) {
   const Loaded l = LoadConfig(a.config);
   const dx::Calibration cal = LoadCalibration(l, a.calibration);
   const std::string fmt_out = OutputFormat(a.output, a.format);
-  if (a.data.size() != 1) throw InputError("diagnose run takes exactly one data file");
-  const dx::SampleData d = LoadRun(l, a.data[0], nullptr);
+  RefuseToOverwriteInput("-o", a.output, {a.run_data, a.config});
+  RefuseToOverwriteInput("--summary-json", a.summary_json, {a.run_data, a.config, a.output});
+  const dx::SampleData d = LoadRun(l, a.run_data, nullptr);
   dx::DiagnosisResult res = dx::Diagnose(d, cal, l.config.options);
   TimeSeries out = dx::ResultToTimeSeries(res);
-  out.metadata()["input"] = a.data[0];
+  out.metadata()["input"] = a.run_data;
   out.metadata()["config"] = a.config;
   out.metadata()["version"] = EMAPHM_VERSION;
   nlohmann::json summary = dx::SummaryToJson(res, cal);
-  summary["input"] = a.data[0];
+  summary["input"] = a.run_data;
   summary["config"] = a.config;
   if (fmt_out == "h5") {
     io::WriteTimeSeriesHdf5(a.output, out);
@@ -166,6 +228,45 @@ int RunRun(const DiagnoseArgs& a) {
   return 0;
 }
 
+// "0.75" or "-" for a JSON null / absent number.
+std::string Num(const nlohmann::json& j, const char* fmt_spec) {
+  if (!j.is_number()) return "-";
+  return fmt::format(fmt::runtime(fmt_spec), j.get<double>());
+}
+
+// The evaluation's headline figures, one line per mode (the JSON report has everything).
+void PrintEvaluation(const nlohmann::json& j) {
+  const auto& fa = j["false_alarms"];
+  std::printf("evaluated %d run(s): %.3g h of operation, %.3g h of it fault-free\n",
+              j.value("runs", 0), j.value("simulated_hours", 0.0),
+              j.value("healthy_hours", 0.0));
+  std::printf("  %-16s %14s %10s %14s %22s\n", "mode", "false alarms/h", "detected",
+              "mean delay s", "severity RMSE % FS");
+  std::printf("  %-16s %14s %10s %14s %22s\n", "", "(fault-free)", "onsets", "",
+              "mild / moderate-severe");
+  for (const char* m : {"winding_short", "bearing_wear", "position_sensor"}) {
+    const auto& dd = j["detection_delay"][m];
+    const auto& sv = j["severity"][m];
+    const int onsets = dd.value("onsets", 0), missed = dd.value("missed", 0);
+    std::printf("  %-16s %14s %10s %14s %22s\n", m, Num(fa[m]["per_hour"], "{:.3g}").c_str(),
+                fmt::format("{}/{}", onsets - missed, onsets).c_str(),
+                Num(dd["all"]["mean_s"], "{:.2f}").c_str(),
+                fmt::format("{} / {}", Num(sv["rmse_mild_pct_fs"], "{:.1f}"),
+                            Num(sv["rmse_moderate_severe_pct_fs"], "{:.1f}"))
+                    .c_str());
+  }
+  const auto& any = fa["any_mode_in_healthy_time"];
+  std::printf("  any mode in fault-free time: %d false alarm(s) in %.3g h (%s per hour)\n",
+              any.value("count", 0), any.value("healthy_hours", 0.0),
+              Num(any["per_hour"], "{:.3g}").c_str());
+  const auto& iso = j["isolation"];
+  std::printf("  isolation: %d of %d detected single-fault windows correct (%s %%)\n",
+              iso.value("correct_windows", 0), iso.value("detected_windows", 0),
+              iso["accuracy_of_detected"].is_number()
+                  ? fmt::format("{:.1f}", 100.0 * iso["accuracy_of_detected"].get<double>()).c_str()
+                  : "-");
+}
+
 int RunEvaluate(const DiagnoseArgs& a) {
   const Loaded l = LoadConfig(a.config);
   workflow::DiagnosisSetup setup;
@@ -177,6 +278,8 @@ int RunEvaluate(const DiagnoseArgs& a) {
     throw InputError(SourceMark{a.config, 0, 0}, "evaluation", err);
   workflow::EvaluationPlan plan;
   if (!a.scenario.empty()) {
+    RequireFileKind(a.scenario, FileKind::kYaml, "a scenario (YAML)");
+    CheckSetArguments(a.sets);
     workflow::CampaignOptions co;
     co.scenario = a.scenario;
     co.runs = a.runs;
@@ -189,6 +292,10 @@ int RunEvaluate(const DiagnoseArgs& a) {
     throw InputError("diagnose evaluate needs data files or --scenario");
   }
   plan.recorded = a.data;
+  if (!a.scenario.empty()) {
+    std::fprintf(stderr, "diagnose evaluate: simulating and diagnosing %d run(s) of %s%s\n", a.runs,
+                 a.scenario.c_str(), StderrIsTerminal() ? "" : " (progress shown on a terminal)");
+  }
   Progress simulated("diagnose evaluate"), recorded("diagnose evaluate");
   const auto progress = [&](const workflow::Progress& p) {
     (p.stage == "simulated" ? simulated : recorded).Update(static_cast<double>(p.done) / p.total);
@@ -204,9 +311,16 @@ int RunEvaluate(const DiagnoseArgs& a) {
   nlohmann::json j = workflow::EvaluationSummaryToJson(summary, setup.evaluation);
   j["config"] = a.config;
   if (!a.output.empty()) WriteJsonAtomically(a.output, j);
-  nlohmann::json brief = j;
-  brief.erase("runs_detail");
-  std::printf("%s", FormatJson(brief).c_str());
+  if (a.json_stdout) {
+    nlohmann::json brief = j;
+    brief.erase("runs_detail");
+    std::printf("%s", FormatJson(brief).c_str());
+  } else {
+    PrintEvaluation(j);
+    std::printf(a.output.empty() ? "full report: -o FILE.json (or --json for stdout)\n"
+                                 : "wrote %s (full report, JSON)\n",
+                a.output.c_str());
+  }
   return 0;
 }
 
@@ -226,6 +340,8 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
       ->required()
       ->check(CLI::ExistingFile);
   cal->add_option("-o,--output", args->output, "calibration file to write (JSON)")->required();
+  cal->add_flag("--allow-faults", args->allow_faults,
+                "calibrate even on runs whose fault-truth channels show an active fault");
   cal->callback([args, &exit_code] { exit_code = RunCalibrate(*args); });
 
   auto* run = diag->add_subcommand("run",
@@ -234,11 +350,11 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
   run->add_option("config", args->config, "diagnosis config (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("data", args->data, "run to diagnose (HDF5 or CSV)")
+  run->add_option("data", args->run_data, "run to diagnose (HDF5 or CSV)")
       ->required()
       ->check(CLI::ExistingFile);
   run->add_option("-o,--output", args->output, "per-window results (.h5 or .csv)")->required();
-  run->add_option("--format", args->format, "output format: h5 or csv (default: from -o)");
+  run->add_option("--format", args->format, "output format: h5 or csv (hdf5 = h5; default: from the -o extension)");
   run->add_option("--summary-json", args->summary_json, "write the summary as JSON");
   run->add_option("--calibration", args->calibration, "calibration file (overrides the config)");
   run->callback([args, &exit_code] { exit_code = RunRun(*args); });
@@ -255,12 +371,16 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
                  "also simulate this scenario in memory for --runs seeds and evaluate each run")
       ->check(CLI::ExistingFile);
   ev->add_option("--runs", args->runs, "number of seeded runs of --scenario")
-      ->check(CLI::Range(1, 1000000));
-  ev->add_option("--first-seed", args->first_seed, "seed of the first run of --scenario");
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  ev->add_option("--first-seed", args->first_seed, "seed of the first run of --scenario")
+      ->capture_default_str();
   ev->add_option("--set", args->sets, "scenario override key=value (repeatable)");
   ev->add_option("--disperse", args->disperse,
                  "parameter dispersion key=relative_sigma per run (repeatable)");
-  ev->add_option("-o,--output", args->output, "write the report as JSON");
+  ev->add_option("-o,--output", args->output, "write the full report as JSON");
+  ev->add_flag("--json", args->json_stdout,
+               "print the report as JSON on stdout instead of the summary table");
   ev->add_option("--calibration", args->calibration, "calibration file (overrides the config)");
   ev->callback([args, &exit_code] { exit_code = RunEvaluate(*args); });
 }

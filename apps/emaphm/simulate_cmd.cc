@@ -17,6 +17,7 @@
 #include "emaphm/ema/scenario.h"
 #include "emaphm/io/csv.h"
 #include "emaphm/io/hdf5.h"
+#include "set_args.h"
 #include "stream_output.h"
 
 namespace emaphm::cli {
@@ -37,7 +38,7 @@ std::string ResolveFormat(const SimulateOptions& o) {
   if (!o.format.empty()) {
     if (o.format == "hdf5" || o.format == "h5") return "hdf5";
     if (o.format == "csv") return "csv";
-    throw InputError(fmt::format("--format: unknown format '{}' (expected hdf5 or csv)", o.format));
+    throw InputError(fmt::format("--format: unknown format '{}' (expected h5 or csv)", o.format));
   }
   const auto dot = o.output.rfind('.');
   const std::string ext = dot == std::string::npos ? "" : o.output.substr(dot + 1);
@@ -65,7 +66,10 @@ int RunSimulate(const SimulateOptions& o) {
   const std::string format = o.output.empty() ? "" : ResolveFormat(o);
   if (!o.output.empty()) CheckWritable(o.output, "-o");
   if (!o.summary_json.empty()) CheckWritable(o.summary_json, "--summary-json");
-  ema::Scenario scenario = ema::LoadScenarioFile(o.scenario, o.sets);
+  RequireFileKind(o.scenario, FileKind::kYaml, "a scenario (YAML)");
+  CheckSetArguments(o.sets);
+  ema::Scenario scenario;
+  AttributeSetErrors(o.sets, [&] { scenario = ema::LoadScenarioFile(o.scenario, o.sets); });
   if (!o.channels.empty()) scenario.channel_patterns = o.channels;
   Progress progress("simulate " + scenario.name);
   // Stream the rows to the output file as they are produced (memory independent of the
@@ -99,7 +103,10 @@ int RunSimulate(const SimulateOptions& o) {
                 scenario.sim.duration);
     std::printf("%s", result.summary.Report().c_str());
     if (ok && !o.output.empty()) {
-      std::printf("wrote %zu channels x %zu samples to %s\n", stream->channels(), stream->rows(),
+      std::error_code ec;
+      const auto bytes = std::filesystem::file_size(o.output, ec);
+      std::printf("wrote %zu channels x %zu samples (%s) to %s\n", stream->channels(),
+                  stream->rows(), ec ? "size unknown" : FormatBytes(bytes).c_str(),
                   o.output.c_str());
     }
   }
@@ -110,6 +117,7 @@ int RunTargets(const std::string& scenario_path) {
   ema::BedConfiguration configuration = ema::BedConfiguration::kTestBed;
   ema::BedParams params;
   if (!scenario_path.empty()) {
+    RequireFileKind(scenario_path, FileKind::kYaml, "a scenario (YAML)");
     const auto s = ema::LoadScenarioFile(scenario_path);
     configuration = s.bed.configuration;
     params = s.params;
@@ -143,7 +151,7 @@ void RegisterSimulate(CLI::App& app, int& exit_code) {
   CLI::App* sim = app.add_subcommand("simulate", "Simulate a test-bed scenario (YAML)");
   sim->add_option("scenario", opts->scenario, "Scenario file (YAML)")->required();
   sim->add_option("-o,--output", opts->output, "Output file (.h5 or .csv)");
-  sim->add_option("--format", opts->format, "Output format: hdf5 or csv (default: from -o)");
+  sim->add_option("--format", opts->format, "Output format: h5 or csv (hdf5 = h5; default: from the -o extension)");
   sim->add_option("--set", opts->sets, "Override a scenario value: key=value (repeatable)");
   sim->add_option("--channels", opts->channels,
                   "Channel glob patterns to write (default: the scenario's logging.channels)")

@@ -1,6 +1,8 @@
 // yaml::Document: reading and editing the flat tree (parsing is in yaml_parse.cc).
 #include "emaphm/core/yaml_document.h"
 
+#include "emaphm/core/file_kind.h"
+
 #include <fmt/format.h>
 
 #include <fstream>
@@ -15,6 +17,11 @@ SyntaxError::SyntaxError(SourceMark mark, std::string problem)
 Document::Document() { nodes_.push_back(NodeData{}); }
 
 Document Document::LoadFile(const std::string& path) {
+  const FileKind kind = DetectFileKind(path);
+  if (kind == FileKind::kDirectory || kind == FileKind::kHdf5) {
+    throw InputError(SourceMark{path, 0, 0}, "",
+                     fmt::format("is {}; expected a YAML file", DescribeFileKind(kind)));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(SourceMark{path, 0, 0}, "", "cannot open file");
   std::stringstream ss;

@@ -49,24 +49,34 @@ double Mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
-// Kinematics x_meas = s theta + x_0 by linear least squares over all bins.
-void FitKinematics(const std::vector<Bin>& all, ReducedModelParams* m) {
-  double st = 0, sx = 0, stt = 0, stx = 0;
-  const double n = static_cast<double>(all.size());
-  for (const Bin& b : all) {
-    st += b.theta;
-    sx += b.x_meas;
-    stt += b.theta * b.theta;
-    stx += b.theta * b.x_meas;
+// Kinematics x_meas = s theta + x_0,r by linear least squares: s common to all runs, x_0,r per
+// run (the encoder counts from zero at each power-up), i.e. s from the within-run covariance of
+// theta and x_meas. The stored x_0 is the mean of the runs' offsets (used only with
+// position_reference: calibration).
+void FitKinematics(const std::vector<std::vector<Bin>>& runs, ReducedModelParams* m) {
+  double stx = 0, stt = 0, n_all = 0;
+  std::vector<double> mean_t, mean_x;
+  for (const std::vector<Bin>& r : runs) {
+    double st = 0, sx = 0;
+    for (const Bin& b : r) {
+      st += b.theta;
+      sx += b.x_meas;
+    }
+    const double n = std::max<double>(static_cast<double>(r.size()), 1.0);
+    mean_t.push_back(st / n);
+    mean_x.push_back(sx / n);
+    for (const Bin& b : r) {
+      stt += (b.theta - mean_t.back()) * (b.theta - mean_t.back());
+      stx += (b.theta - mean_t.back()) * (b.x_meas - mean_x.back());
+    }
+    n_all += static_cast<double>(r.size());
   }
-  const double det = n * stt - st * st;
-  if (det > 1e-12 * n * stt && stt > 0.0) {
-    m->position_scale = (n * stx - st * sx) / det;
-    m->position_offset = (sx - m->position_scale * st) / n;
-  } else {
-    m->position_scale = m->Scale();
-    m->position_offset = (sx - m->position_scale * st) / n;
+  m->position_scale = stt > 1e-12 * n_all && stt > 0.0 ? stx / stt : m->Scale();
+  double x0 = 0.0;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    x0 += mean_x[r] - m->position_scale * mean_t[r];
   }
+  m->position_offset = x0 / static_cast<double>(runs.size());
 }
 
 // Ceres' outcome of one pass, folded into the summary (the worst pass decides the status).
@@ -143,8 +153,8 @@ CalibrationSummary FitTorqueAndPower(const std::vector<const Bin*>& valid,
   return summary;
 }
 
-FitQuality Quality(const ReducedModelParams& m, const std::vector<Bin>& all,
-                   const std::vector<const Bin*>& valid) {
+FitQuality Quality(const ReducedModelParams& m, const std::vector<std::vector<Bin>>& run_bins,
+                   const std::vector<double>& run_offsets, const std::vector<const Bin*>& valid) {
   const ModelState s = NominalState(m);
   std::vector<double> yt, yp, yx;
   double ss_t = 0, ss_p = 0, ss_x = 0;
@@ -154,9 +164,15 @@ FitQuality Quality(const ReducedModelParams& m, const std::vector<Bin>& all,
     ss_t += std::pow(TorqueResidual(m, s, *b), 2);
     ss_p += std::pow(PowerResidual(m, s, *b), 2);
   }
-  for (const Bin& b : all) {
-    yx.push_back(b.x_meas);
-    ss_x += std::pow(PositionResidual(m, s, b), 2);
+  std::size_t n_x = 0;
+  for (std::size_t r = 0; r < run_bins.size(); ++r) {
+    ReducedModelParams mr = m;
+    mr.position_offset = run_offsets[r];
+    for (const Bin& b : run_bins[r]) {
+      yx.push_back(b.x_meas);
+      ss_x += std::pow(PositionResidual(mr, s, b), 2);
+      ++n_x;
+    }
   }
   auto r2 = [](const std::vector<double>& y, double ss) {
     const double mu = Mean(y);
@@ -171,7 +187,7 @@ FitQuality Quality(const ReducedModelParams& m, const std::vector<Bin>& all,
   fit.r2_position = r2(yx, ss_x);
   fit.rms_torque = std::sqrt(ss_t / static_cast<double>(valid.size()));
   fit.rms_power = std::sqrt(ss_p / static_cast<double>(valid.size()));
-  fit.rms_position = std::sqrt(ss_x / static_cast<double>(all.size()));
+  fit.rms_position = std::sqrt(ss_x / static_cast<double>(n_x));
   return fit;
 }
 
@@ -201,7 +217,8 @@ void HealthyStatistics(const std::vector<SampleData>& runs, const DiagnosisOptio
   std::array<std::vector<double>, kNumIndicators> vals;
   for (const SampleData& d : runs) {
     cal->healthy_seconds += d.t.back() - d.t.front();
-    for (const WindowEstimate& e : EstimateWindows(d, cal->model, cal->scales, options)) {
+    const ReducedModelParams m = ReferencedModel(d, cal->model, options.extract);
+    for (const WindowEstimate& e : EstimateWindows(d, m, cal->scales, options)) {
       ++cal->healthy_windows;
       const IndicatorValues iv = ComputeIndicators(cal->model, e);
       for (int i = 0; i < kNumIndicators; ++i) {
@@ -251,15 +268,16 @@ CalibrationSummary Calibrate(const std::vector<SampleData>& runs, const ReducedM
   if (runs.empty()) throw InputError("calibration needs at least one healthy run");
   Calibration cal;
   ReducedModelParams m = initial;
-  std::vector<Bin> all;
+  std::vector<std::vector<Bin>> run_bins;
   for (const SampleData& d : runs) {
     const Layout l = MakeLayout(d, options.window);
-    auto b = MakeBins(d, 0, d.size(), l.bin_samples, l.guard_samples);
-    all.insert(all.end(), b.begin(), b.end());
+    run_bins.push_back(MakeBins(d, 0, d.size(), l.bin_samples, l.guard_samples));
   }
   std::vector<const Bin*> valid;
-  for (const Bin& b : all) {
-    if (b.electrical_valid) valid.push_back(&b);
+  for (const std::vector<Bin>& r : run_bins) {
+    for (const Bin& b : r) {
+      if (b.electrical_valid) valid.push_back(&b);
+    }
   }
   if (valid.size() < 50) {
     throw InputError(
@@ -267,13 +285,17 @@ CalibrationSummary Calibrate(const std::vector<SampleData>& runs, const ReducedM
                     "healthy runs; at least 50 are needed",
                     valid.size()));
   }
-  FitKinematics(all, &m);
+  FitKinematics(run_bins, &m);
   const CalibrationSummary summary = FitTorqueAndPower(valid, options.calibration, &m);
   if (summary.status == CalibrationStatus::kFailure) {
     calibration->model = m;
     return summary;
   }
-  cal.fit = Quality(m, all, valid);
+  std::vector<double> run_offsets;
+  for (const SampleData& d : runs) {
+    run_offsets.push_back(ReferencedModel(d, m, options.extract).position_offset);
+  }
+  cal.fit = Quality(m, run_bins, run_offsets, valid);
   m.efficiency_drive_tracked_ref = TrackedEfficiencyReference(runs, m, options);
   cal.model = m;
   cal.scales.torque = std::max(cal.fit.rms_torque, 1e-9);

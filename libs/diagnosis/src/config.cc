@@ -61,7 +61,8 @@ void ParseModel(const yaml::Node& n, ReducedModelParams* m) {
 }
 
 void ParseInput(const yaml::Node& n, ExtractOptions* x) {
-  n.CheckKeys({"skip_nan", "current_method", "back_emf", "pole_pairs", "angle_offset"});
+  n.CheckKeys({"skip_nan", "current_method", "back_emf", "pole_pairs", "angle_offset",
+               "position_reference", "position_reference_time"});
   x->skip_nan = n.Get<bool>("skip_nan", false);
   if (auto m = n.Optional("current_method")) x->current_method = m->AsEnum<CurrentMethod>();
   if (auto m = n.Optional("back_emf")) x->back_emf = m->AsEnum<BackEmfShape>();
@@ -70,6 +71,10 @@ void ParseInput(const yaml::Node& n, ExtractOptions* x) {
     if (x->pole_pairs < 1) throw n.Child("pole_pairs").Error("must be >= 1");
   }
   Number(n, "angle_offset", &x->angle_offset);
+  if (auto m = n.Optional("position_reference")) {
+    x->position_reference = m->AsEnum<PositionReference>();
+  }
+  Positive(n, "position_reference_time", &x->position_reference_time);
 }
 
 void ParseWindow(const yaml::Node& n, WindowOptions* w) {

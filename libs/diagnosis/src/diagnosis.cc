@@ -73,8 +73,10 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const Reduce
   return out;
 }
 
-DiagnosisResult Diagnose(const SampleData& data, const Calibration& cal,
+DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
                          const DiagnosisOptions& options) {
+  Calibration cal = calibration;
+  cal.model = ReferencedModel(data, calibration.model, options.extract);
   DiagnosisResult res;
   res.samples = data.size();
   res.duration = data.t.back() - data.t.front();

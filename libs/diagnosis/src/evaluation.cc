@@ -279,4 +279,23 @@ EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
   return tot;
 }
 
+std::vector<ActiveFault> ActiveFaults(const TimeSeries& ts) {
+  std::vector<ActiveFault> out;
+  for (const Channel& c : ts.channels()) {
+    if (c.name.rfind("fault.", 0) != 0) continue;
+    const std::string tail = c.name.substr(c.name.rfind('.') + 1);
+    const bool indexed = !tail.empty() && tail.find_first_not_of("0123456789") == std::string::npos;
+    const std::string base = indexed ? c.name.substr(0, c.name.rfind('.')) : c.name;
+    const bool gain = base.size() >= 5 && base.compare(base.size() - 5, 5, ".gain") == 0;
+    const double neutral = gain ? 1.0 : 0.0;
+    for (std::size_t k = 0; k < c.values.size(); ++k) {
+      if (std::abs(c.values[k] - neutral) > 1e-9) {
+        out.push_back({c.name, ts.time()[k], c.values[k]});
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace emaphm::diagnosis

@@ -51,8 +51,8 @@ std::vector<double> ChannelSi(const TimeSeries& ts, const std::string& name,
   const Channel* c = ts.Find(name);
   if (c == nullptr) {
     throw InputError(SourceMark{source, 0, 0}, name,
-                     fmt::format("missing channel (the diagnosis needs it; map it in the "
-                                 "config's 'channels' section)"));
+                     "missing channel (the diagnosis needs it; map it in the config's "
+                     "'channel_map' section)");
   }
   const std::string unit = c->unit.empty() ? std::string("1") : c->unit;
   const auto info = LookupUnit(unit);
@@ -91,6 +91,18 @@ SampleData ExtractSamples(const TimeSeries& ts, const SignalNames& names,
                        fmt::format("time is not strictly increasing at row {} (t = {} after {})", k,
                                    ts.time()[k], ts.time()[k - 1]));
     }
+  }
+  std::vector<std::string> missing;
+  for (const auto& [name, unit] : names.Required()) {
+    if (ts.Find(name) == nullptr) missing.push_back(name);
+  }
+  if (missing.size() > 1) {
+    std::string list;
+    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+    throw InputError(SourceMark{src, 0, 0}, missing.front(),
+                     fmt::format("{} channels the diagnosis needs are missing: {} (map them in "
+                                 "the config's 'channel_map' section)",
+                                 missing.size(), list));
   }
   std::vector<std::vector<double>> cols;
   std::vector<std::string> col_names;
@@ -151,6 +163,27 @@ SampleData ExtractSamples(const TimeSeries& ts, const SignalNames& names,
   if (nan_skipped != nullptr) *nan_skipped = skipped;
   if (d.size() < 2) throw InputError(SourceMark{src, 0, 0}, "time", "fewer than 2 valid samples");
   return d;
+}
+
+double RunStartPositionOffset(const SampleData& data, const ReducedModelParams& model,
+                              double duration) {
+  if (data.size() == 0) return model.position_offset;
+  const double s = model.Scale(), t_end = data.t.front() + duration;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < data.size() && (n == 0 || data.t[k] <= t_end); ++k, ++n) {
+    sum += data.x_meas[k] - s * data.theta[k];
+  }
+  return sum / static_cast<double>(n);
+}
+
+ReducedModelParams ReferencedModel(const SampleData& data, const ReducedModelParams& model,
+                                   const ExtractOptions& options) {
+  ReducedModelParams m = model;
+  if (options.position_reference == PositionReference::kRunStart) {
+    m.position_offset = RunStartPositionOffset(data, model, options.position_reference_time);
+  }
+  return m;
 }
 
 std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t end,

@@ -1,5 +1,7 @@
 #include "emaphm/io/channel_map.h"
 
+#include "emaphm/core/file_kind.h"
+
 #include <cmath>
 
 #include <fmt/format.h>
@@ -187,6 +189,13 @@ TimeSeries ApplyChannelMap(const ChannelMap& map, const TimeSeries& source,
 
 TimeSeries LoadTimeSeries(const std::string& path, const ChannelMap* map,
                           const ApplyOptions& options) {
+  const FileKind kind = DetectFileKind(path);
+  if (kind == FileKind::kDirectory || kind == FileKind::kYaml || kind == FileKind::kJson ||
+      kind == FileKind::kHtml) {
+    throw InputError(SourceMark{path, 0, 0}, "",
+                     fmt::format("is {}; expected a time-series file (HDF5 or CSV)",
+                                 DescribeFileKind(kind)));
+  }
   if (IsHdf5File(path)) {
     TimeSeries raw = ReadTimeSeriesHdf5(path);
     if (map != nullptr) return ApplyChannelMap(*map, raw, path, options);

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -291,7 +293,7 @@ class CsvWriter final : public TimeSeriesWriter {
             const std::map<std::string, std::string>& metadata, const WriterOptions& options)
       : out_(path), channels_(std::move(channels)), format_(options.csv) {
     file_ = std::fopen(out_.temp_path().c_str(), "wb");
-    if (!file_) throw std::runtime_error("cannot write " + out_.temp_path());
+    if (!file_) throw WriteError();
     block_ = std::max<std::size_t>(1, options.block_rows);
     text_ = CsvHeader(channels_, metadata, format_.delimiter());
     text_.reserve(block_ * (channels_.size() + 1) * 24);
@@ -326,7 +328,7 @@ class CsvWriter final : public TimeSeriesWriter {
     const bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
     const bool closed = std::fclose(file_) == 0;
     file_ = nullptr;
-    if (!ok || !closed) throw std::runtime_error("cannot write " + out_.temp_path());
+    if (!ok || !closed) throw WriteError();
     out_.Commit();
   }
 
@@ -334,9 +336,13 @@ class CsvWriter final : public TimeSeriesWriter {
   [[nodiscard]] const std::vector<ChannelSpec>& channels() const override { return channels_; }
 
  private:
+  [[nodiscard]] std::runtime_error WriteError() const {
+    return std::runtime_error(
+        fmt::format("cannot write '{}': {}", out_.target(), std::strerror(errno)));
+  }
   void Flush() {
     if (!text_.empty() && std::fwrite(text_.data(), 1, text_.size(), file_) != text_.size()) {
-      throw std::runtime_error("cannot write " + out_.temp_path());
+      throw WriteError();
     }
     text_.clear();
     pending_ = 0;

@@ -177,7 +177,7 @@ class Hdf5Writer final : public TimeSeriesWriter {
     const std::size_t chunk = block_;
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     file_ = H5Fcreate(out_.temp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
-    Require(file_ >= 0, "create file " + out_.temp_path());
+    Require(file_ >= 0, "cannot create '" + out_.target() + "'");
     WriteStringAttribute(file_, "format", kFormat);
     WriteStringAttribute(file_, "format_version", "1");
     datasets_.reserve(channels_.size() + 1);

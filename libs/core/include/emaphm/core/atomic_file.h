@@ -10,7 +10,15 @@ namespace emaphm {
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 
 /// A temporary path beside `target`; Commit() renames it onto the target. If Commit() was not
-/// called, the destructor removes the temporary file.
+/// called, the destructor removes the temporary file; so does SIGINT or SIGTERM once
+/// InstallTemporaryFileCleanup() has run. The constructor creates the (empty) temporary file, so
+/// an unwritable target fails at once with "cannot write '<target>': <OS reason>"
+/// (std::runtime_error).
+/// Installs SIGINT and SIGTERM handlers that unlink every live temporary file of an
+/// AtomicOutputFile, then re-raise the signal with its default action (the process still ends
+/// as interrupted). Async-signal-safe: the handler reads a fixed registry of at most 64 paths.
+void InstallTemporaryFileCleanup();
+
 class AtomicOutputFile {
  public:
   explicit AtomicOutputFile(std::string target);
@@ -27,6 +35,7 @@ class AtomicOutputFile {
  private:
   std::string target_;
   std::string temp_;
+  int slot_ = -1;  // index in the signal-cleanup registry, -1 if not registered
   bool committed_ = false;
 };
 

@@ -56,4 +56,14 @@ struct EvaluationTotals {
                                            const DiagnosisOptions& options,
                                            const EvaluationOptions& eval);
 
+/// A fault-truth channel fault.<target>.<kind>[.<index>] that leaves its neutral value (1 for
+/// gain, 0 for every other kind) by more than 1e-9 somewhere in the run.
+struct ActiveFault {
+  std::string channel;
+  double first_time = 0.0;  ///< [s] first sample off neutral
+  double value = 0.0;       ///< the channel's value there
+};
+/// The active fault-truth channels of a run (empty for recorded data, which has none).
+[[nodiscard]] std::vector<ActiveFault> ActiveFaults(const TimeSeries& ts);
+
 }  // namespace emaphm::diagnosis

@@ -108,6 +108,18 @@ constexpr auto EnumNames(CurrentMethod) {
                     EnumEntry{CurrentMethod::kCommandSign, "command_sign"}};
 }
 
+/// Where the kinematic offset x_0 of x = s theta + x_0 comes from. The motor angle sensor counts
+/// from zero at power-up (an incremental encoder; the simulator's motor angle starts at 0
+/// whatever the ram position), so x_0 is the ram position when the run began: a property of the
+/// run, not of the actuator. kRunStart references it on each run, as a drive homes an incremental
+/// encoder on its absolute position sensor at power-up; kCalibration uses the calibration runs'
+/// value (valid only when every run starts where they did).
+enum class PositionReference { kRunStart, kCalibration };
+constexpr auto EnumNames(PositionReference) {
+  return std::array{EnumEntry{PositionReference::kRunStart, "run_start"},
+                    EnumEntry{PositionReference::kCalibration, "calibration"}};
+}
+
 struct ExtractOptions {
   CurrentMethod current_method = CurrentMethod::kAngle;
   BackEmfShape back_emf = BackEmfShape::kTrapezoidal;
@@ -115,6 +127,11 @@ struct ExtractOptions {
   double angle_offset = 0.0;  ///< [rad] electrical angle phi_0 of phase a's back-EMF zero
   /// Samples with a NaN in any used channel are dropped (and counted) instead of rejected.
   bool skip_nan = false;
+  PositionReference position_reference = PositionReference::kRunStart;
+  /// [s] span at the start of a run over which x_0 = mean(x_meas - s theta) is referenced. A
+  /// position-sensor bias already present in this span is absorbed into x_0 (not observable
+  /// without an absolute angle reference); a bias that appears later is measured against it.
+  double position_reference_time = 1.0;
   /// File name used in error messages.
   std::string source_name = "<data>";
 };
@@ -125,6 +142,16 @@ struct ExtractOptions {
 [[nodiscard]] SampleData ExtractSamples(const TimeSeries& ts, const SignalNames& names,
                                         const ExtractOptions& options,
                                         std::size_t* nan_skipped = nullptr);
+
+/// x_0 of one run: the mean of x_meas - s theta over the samples within `duration` of the first
+/// one [m] (the run-start position reference; s = model.Scale()).
+[[nodiscard]] double RunStartPositionOffset(const SampleData& data, const ReducedModelParams& model,
+                                            double duration);
+/// The model with position_offset referenced on this run when options.position_reference is
+/// kRunStart (unchanged otherwise).
+[[nodiscard]] ReducedModelParams ReferencedModel(const SampleData& data,
+                                                 const ReducedModelParams& model,
+                                                 const ExtractOptions& options);
 
 /// Bin-averaged quantities entering the reduced model's equations.
 struct Bin {
