@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "graph_svg.h"
 #include "emaphm/core/atomic_file.h"
 #include "emaphm/core/error.h"
 #include "emaphm/design/graph.h"
@@ -139,15 +140,20 @@ void RegisterGraph(CLI::App* design, int& exit_code) {
   auto graph_view = std::make_shared<std::string>("both");
   auto graph_out = std::make_shared<std::string>();
   CLI::App* graph =
-      design->add_subcommand("graph", "Write the functional model and failure propagation as DOT");
+      design->add_subcommand("graph", "Write the functional model and failure propagation as Graphviz DOT, or as SVG "
+      "(laid out in-process) when -o ends in .svg");
   graph->add_option("model", *graph_model, "Design model YAML file")->required();
   graph->add_option("--view", *graph_view, "functional, propagation or both")
       ->check(CLI::IsMember(Names<GraphView>()))
       ->capture_default_str();
-  graph->add_option("-o,--output", *graph_out, "Write to FILE (atomically) instead of stdout");
+  graph->add_option("-o,--output", *graph_out,
+                    "Write to FILE (atomically) instead of stdout: .svg = SVG, else DOT");
   graph->callback([graph_model, graph_view, graph_out, &exit_code] {
     const CompiledModel m = LoadAndCompile(*graph_model);
-    Emit(*graph_out, ToDot(m, Parsed<GraphView>(*graph_view)));
+    const std::string dot = ToDot(m, Parsed<GraphView>(*graph_view));
+    const bool svg = graph_out->size() > 4 &&
+                     graph_out->compare(graph_out->size() - 4, 4, ".svg") == 0;
+    Emit(*graph_out, svg ? RenderDotToSvg(dot) : dot);
     exit_code = 0;
   });
 }

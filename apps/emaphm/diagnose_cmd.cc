@@ -93,7 +93,11 @@ dx::Calibration LoadCalibration(const Loaded& l, const std::string& override_pat
                                  "path is relative to the config file's directory, {}); pass "
                                  "--calibration FILE, or write one with 'emaphm diagnose "
                                  "calibrate'",
-                                 path, std::filesystem::path(l.config.source).parent_path().string()));
+                                 std::filesystem::absolute(path).lexically_normal().string(),
+                                 std::filesystem::absolute(l.config.source)
+                                     .parent_path()
+                                     .lexically_normal()
+                                     .string()));
   }
   return dx::CalibrationFromJson(ReadJsonFile(path), path);
 }

@@ -8,4 +8,7 @@ add_test(NAME newuser_tour
 add_test(NAME newuser_mistakes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mistakes_test.sh $<TARGET_FILE:emaphm>
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(newuser_tour newuser_mistakes PROPERTIES TIMEOUT 600)
+add_test(NAME newuser_healthy_scenarios
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/healthy_test.sh $<TARGET_FILE:emaphm>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(newuser_tour newuser_mistakes newuser_healthy_scenarios PROPERTIES TIMEOUT 600)

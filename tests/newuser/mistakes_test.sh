@@ -56,8 +56,7 @@ run "$E" diagnose run "$DC" sensors.csv -o d.h5
 expect_rc 2 "missing channels"
 expect_out "channel_map" "missing channels"
 expect_no_out "'channels' section" "missing channels"
-expect_out "test.drive.bus_current" "missing channels (all listed)"
-expect_out "bed.sensor.load_cell" "missing channels (all listed)"
+expect_out "bed.sensor.load_cell, test.drive.current_command" "missing channels (all listed)"
 
 # --- a copied config: say where the calibration was looked for and why ----------------------
 cp "$DC" copied.yaml
