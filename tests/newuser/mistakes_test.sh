@@ -89,7 +89,10 @@ expect_no_out ".d.json.tmp" "unwritable -o"
 # --- Ctrl-C (SIGINT) and SIGTERM leave no hidden temporary file -------------------------------
 for sig in INT TERM; do
   mkdir -p "sig-$sig"
-  "$E" simulate "$LG" -o "sig-$sig/long.h5" --set duration=3600 >/dev/null 2>&1 &
+  # A background job of a script starts with SIGINT ignored (and emaphm keeps an ignored
+  # signal ignored, as nohup expects): give it the default disposition, as a terminal would.
+  env --default-signal=INT,TERM "$E" simulate "$LG" -o "sig-$sig/long.h5" --set duration=3600 \
+    >/dev/null 2>&1 &
   pid=$!
   for _ in $(seq 1 100); do  # wait until the temporary output exists (at most 10 s)
     ls -A "sig-$sig" | grep -q '^\.long\.h5\.tmp' && break

@@ -59,8 +59,9 @@ done
 for c in "${cmds[@]}"; do
   echo "+ $c"
   start=$(date +%s.%N)
-  out=$(eval "$c" 2>&1)
+  eval "$c" > "$work/step.log" 2>&1  # in this shell: the tour's E=... assignment holds
   rc=$?
+  out=$(cat "$work/step.log")
   printf '%s\n' "$out" | tail -n 4 | sed 's/^/    /'
   printf '    (%.1f s)\n' "$(echo "$(date +%s.%N) - $start" | bc)"
   if [ "$rc" != 0 ]; then
