@@ -1,8 +1,14 @@
 #include "emaphm/core/atomic_file.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -48,6 +54,50 @@ TEST(AtomicFileTest, UncommittedOutputIsRemovedAndTargetUntouched) {
 
 TEST(AtomicFileTest, UnwritableDirectoryThrows) {
   EXPECT_THROW(WriteFileAtomically("/nonexistent-dir/x/out.txt", "x"), std::runtime_error);
+}
+
+TEST(AtomicFileTest, UnwritableTargetNamesTheTargetAndTheOsReason) {
+  const fs::path dir = TempDir();
+  const std::string target = (dir / "no-such-dir" / "out.txt").string();
+  try {
+    AtomicOutputFile out(target);
+    FAIL() << "no error for " << target;
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write '" + target + "': No such file or directory");
+  }
+  try {
+    WriteFileAtomically(dir.string(), "x");  // a directory as the target
+    FAIL() << "no error for a directory";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write '" + dir.string() + "'"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+// SIGTERM with the cleanup installed: the forked child dies by the signal (re-raised with the
+// default action) and its live temporary file is gone; the committed one stays.
+TEST(AtomicFileTest, SignalRemovesLiveTemporaryFilesAndStillKills) {
+  const fs::path dir = TempDir();
+  const std::string live = (dir / "live.h5").string(), done = (dir / "done.txt").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    InstallTemporaryFileCleanup();
+    WriteFileAtomically(done, "ok");
+    AtomicOutputFile out(live);
+    std::ofstream(out.temp_path()) << "partial";
+    ::raise(SIGTERM);
+    ::_exit(0);  // not reached
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(WTERMSIG(status), SIGTERM);
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"done.txt"});
+  fs::remove_all(dir);
 }
 
 }  // namespace
