@@ -110,4 +110,56 @@ for sig in INT TERM; do
   [ "$status" -gt 128 ] || { echo "FAIL: SIG$sig: exit status $status, expected death by signal"; fails=$((fails + 1)); }
 done
 
+# --- --help: one file for diagnose run, one --format wording, defaults shown, no internal names --
+run "$E" diagnose run --help
+expect_no_out "data TEXT:FILE ..." "diagnose run --help (takes exactly one file)"
+fmt_diag=$(printf '%s\n' "$out" | grep -- '--format')
+run "$E" simulate --help
+fmt_sim=$(printf '%s\n' "$out" | grep -- '--format')
+[ "$(echo "${fmt_sim#*TEXT}" | tr A-Z a-z)" = "$(echo "${fmt_diag#*TEXT}" | tr A-Z a-z)" ] || { echo "FAIL: --format help differs: '$fmt_sim' vs '$fmt_diag'"; fails=$((fails + 1)); }
+run "$E" diagnose evaluate --help
+expect_out "--runs INT:INT in [1 - 1000000]=1" "evaluate --runs default shown"
+expect_out "--first-seed UINT=1" "evaluate --first-seed default shown"
+run "$E" design graph --help
+expect_out '{functional,propagation,both}=both' "design graph --view default shown"
+run "$E" validate cranfield --help
+expect_no_out "CycleFeatureNames" "validate --help names no internal function"
+
+# --- diagnose evaluate: a human summary, not 180 lines of JSON --------------------------------
+run "$E" diagnose evaluate "$DC" ws.h5 -o ev.json
+expect_rc 0 "diagnose evaluate"
+expect_out "winding_short" "diagnose evaluate summary"
+expect_out "isolation:" "diagnose evaluate summary"
+expect_out "wrote ev.json" "diagnose evaluate summary"
+[ "$(printf '%s\n' "$out" | wc -l)" -le 15 ] || { echo "FAIL: diagnose evaluate printed $(printf '%s\n' "$out" | wc -l) lines"; fails=$((fails + 1)); }
+
+# --- inspect and convert: look inside an output without extra tools ---------------------------
+run "$E" inspect small.h5
+expect_rc 0 "inspect"
+expect_out "2001 samples" "inspect: sample count"
+expect_out "1000 Hz" "inspect: rate"
+expect_out "emaphm.version:" "inspect: metadata"
+expect_out "scenario.name: landing-gear" "inspect: metadata"
+ram=$(printf '%s\n' "$out" | grep ' test.sensor.ram_position ')
+[ -n "$ram" ] && [ "$(echo "$ram" | awk '{print $2}')" = m ] || { echo "FAIL: inspect: ram position row '$ram'"; fails=$((fails + 1)); }
+for key in emaphm.version scenario.name scenario.file; do  # docs/formats.md names the real keys
+  grep -qF "\`$key\`" "$SRC/docs/formats.md" || { echo "FAIL: docs/formats.md lacks $key"; fails=$((fails + 1)); }
+  expect_out "$key:" "inspect shows $key"
+done
+run "$E" convert small.h5 -o sensors2.csv --channels 'test.sensor.*'
+expect_rc 0 "convert h5 -> csv"
+run "$E" convert sensors2.csv -o back.h5
+expect_rc 0 "convert csv -> h5"
+run "$E" inspect back.h5
+[ "$(printf '%s\n' "$out" | grep ' test.sensor.ram_position ')" = "$ram" ] || { echo "FAIL: convert round trip changed the ram position statistics"; fails=$((fails + 1)); }
+
+# --- design graph renders SVG in-process -------------------------------------------------------
+run "$E" design graph "$SRC/examples/models/ema-generic.yaml" -o model.svg
+expect_rc 0 "design graph -o model.svg"
+head -c 300 model.svg | grep -q '<svg' || { echo "FAIL: model.svg is not SVG"; fails=$((fails + 1)); }
+
+# --- simulate says what it wrote, with its size ------------------------------------------------
+run "$E" simulate "$LG" -o sized.h5 --set duration=1
+expect_out "kB) to sized.h5" "simulate prints the bytes written"
+
 finish
