@@ -23,6 +23,9 @@ input:
   back_emf: trapezoidal      # or sinusoidal
   pole_pairs: 4
   angle_offset: 0.0          # rad, electrical angle of phase a at encoder zero
+  position_reference: run_start  # x_0 of x = s*theta + x_0 from each run's first second (the
+                             # encoder counts from 0 at power-up); or: calibration
+  position_reference_time: 1.0 # s
 window:
   length: 1.0                # s
   step: 0.25                 # s (75% overlap)
