@@ -309,7 +309,8 @@ int RunEvaluate(const DiagnoseArgs& a) {
     run.samples = LoadRun(l, path, &run.series);
     return run;
   };
-  const workflow::EvaluationSummary summary = workflow::Evaluate(plan, setup, load, progress);
+  workflow::EvaluationSummary summary;
+  AttributeSetErrors(a.sets, [&] { summary = workflow::Evaluate(plan, setup, load, progress); });
   simulated.Finish();
   recorded.Finish();
   nlohmann::json j = workflow::EvaluationSummaryToJson(summary, setup.evaluation);
