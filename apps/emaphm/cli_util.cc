@@ -48,8 +48,9 @@ std::optional<std::string> DescribeUsageError(const CLI::App& app, int argc,
   for (int i = 1; i < argc; ++i) {
     const std::string tok = argv[i];
     if (tok == "--") break;
-    const bool negative_number = tok.size() > 1 && tok[0] == '-' &&
-                                 (std::isdigit(static_cast<unsigned char>(tok[1])) || tok[1] == '.');
+    const bool negative_number =
+        tok.size() > 1 && tok[0] == '-' &&
+        (std::isdigit(static_cast<unsigned char>(tok[1])) || tok[1] == '.');
     if (tok.size() > 1 && tok[0] == '-' && !negative_number) {
       const std::string name = tok.substr(0, tok.find('='));
       const CLI::Option* opt = cur->get_option_no_throw(name);

@@ -2,7 +2,6 @@
 // Small helpers shared by the command files: terminal detection and a progress line.
 
 #include <CLI/CLI.hpp>
-
 #include <cstdint>
 #include <cstdio>
 #include <optional>

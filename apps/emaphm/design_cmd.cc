@@ -6,12 +6,12 @@
 #include <vector>
 
 #include "commands.h"
-#include "graph_svg.h"
 #include "emaphm/core/atomic_file.h"
 #include "emaphm/core/error.h"
 #include "emaphm/design/graph.h"
 #include "emaphm/design/report.h"
 #include "emaphm/design/synth.h"
+#include "graph_svg.h"
 
 namespace emaphm::cli {
 
@@ -139,8 +139,9 @@ void RegisterGraph(CLI::App* design, int& exit_code) {
   auto graph_model = std::make_shared<std::string>();
   auto graph_view = std::make_shared<std::string>("both");
   auto graph_out = std::make_shared<std::string>();
-  CLI::App* graph =
-      design->add_subcommand("graph", "Write the functional model and failure propagation as Graphviz DOT, or as SVG "
+  CLI::App* graph = design->add_subcommand(
+      "graph",
+      "Write the functional model and failure propagation as Graphviz DOT, or as SVG "
       "(laid out in-process) when -o ends in .svg");
   graph->add_option("model", *graph_model, "Design model YAML file")->required();
   graph->add_option("--view", *graph_view, "functional, propagation or both")
@@ -151,8 +152,8 @@ void RegisterGraph(CLI::App* design, int& exit_code) {
   graph->callback([graph_model, graph_view, graph_out, &exit_code] {
     const CompiledModel m = LoadAndCompile(*graph_model);
     const std::string dot = ToDot(m, Parsed<GraphView>(*graph_view));
-    const bool svg = graph_out->size() > 4 &&
-                     graph_out->compare(graph_out->size() - 4, 4, ".svg") == 0;
+    const bool svg =
+        graph_out->size() > 4 && graph_out->compare(graph_out->size() - 4, 4, ".svg") == 0;
     Emit(*graph_out, svg ? RenderDotToSvg(dot) : dot);
     exit_code = 0;
   });

@@ -12,7 +12,6 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "set_args.h"
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
 #include "emaphm/diagnosis/config.h"
@@ -24,6 +23,7 @@
 #include "emaphm/io/hdf5.h"
 #include "emaphm/workflow/campaign.h"
 #include "emaphm/workflow/campaign_json.h"
+#include "set_args.h"
 
 namespace emaphm::cli {
 
@@ -88,16 +88,15 @@ dx::Calibration LoadCalibration(const Loaded& l, const std::string& override_pat
                      "--calibration (write one with 'emaphm diagnose calibrate')");
   }
   if (override_path.empty() && !std::filesystem::exists(path)) {
-    throw InputError(l.config.calibration_mark, "calibration",
-                     fmt::format("calibration file not found: looked for {} (the 'calibration:' "
-                                 "path is relative to the config file's directory, {}); pass "
-                                 "--calibration FILE, or write one with 'emaphm diagnose "
-                                 "calibrate'",
-                                 std::filesystem::absolute(path).lexically_normal().string(),
-                                 std::filesystem::absolute(l.config.source)
-                                     .parent_path()
-                                     .lexically_normal()
-                                     .string()));
+    throw InputError(
+        l.config.calibration_mark, "calibration",
+        fmt::format(
+            "calibration file not found: looked for {} (the 'calibration:' "
+            "path is relative to the config file's directory, {}); pass "
+            "--calibration FILE, or write one with 'emaphm diagnose "
+            "calibrate'",
+            std::filesystem::absolute(path).lexically_normal().string(),
+            std::filesystem::absolute(l.config.source).parent_path().lexically_normal().string()));
   }
   return dx::CalibrationFromJson(ReadJsonFile(path), path);
 }
@@ -242,10 +241,9 @@ std::string Num(const nlohmann::json& j, const char* fmt_spec) {
 void PrintEvaluation(const nlohmann::json& j) {
   const auto& fa = j["false_alarms"];
   std::printf("evaluated %d run(s): %.3g h of operation, %.3g h of it fault-free\n",
-              j.value("runs", 0), j.value("simulated_hours", 0.0),
-              j.value("healthy_hours", 0.0));
-  std::printf("  %-16s %14s %10s %14s %22s\n", "mode", "false alarms/h", "detected",
-              "mean delay s", "severity RMSE % FS");
+              j.value("runs", 0), j.value("simulated_hours", 0.0), j.value("healthy_hours", 0.0));
+  std::printf("  %-16s %14s %10s %14s %22s\n", "mode", "false alarms/h", "detected", "mean delay s",
+              "severity RMSE % FS");
   std::printf("  %-16s %14s %10s %14s %22s\n", "", "(fault-free)", "onsets", "",
               "mild / moderate-severe");
   for (const char* m : {"winding_short", "bearing_wear", "position_sensor"}) {
@@ -359,7 +357,8 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
       ->required()
       ->check(CLI::ExistingFile);
   run->add_option("-o,--output", args->output, "per-window results (.h5 or .csv)")->required();
-  run->add_option("--format", args->format, "output format: h5 or csv (hdf5 = h5; default: from the -o extension)");
+  run->add_option("--format", args->format,
+                  "output format: h5 or csv (hdf5 = h5; default: from the -o extension)");
   run->add_option("--summary-json", args->summary_json, "write the summary as JSON");
   run->add_option("--calibration", args->calibration, "calibration file (overrides the config)");
   run->callback([args, &exit_code] { exit_code = RunRun(*args); });

@@ -29,9 +29,9 @@ TimeSeries ReadSeries(const std::string& path) {
   const FileKind kind = DetectFileKind(path);
   if (kind == FileKind::kHdf5) return io::ReadTimeSeriesHdf5(path);
   if (kind == FileKind::kCsv || kind == FileKind::kOther) return io::ReadTimeSeriesCsv(path);
-  throw InputError(SourceMark{path, 0, 0}, "",
-                   fmt::format("is {}; expected a time-series file (HDF5 or CSV)",
-                               DescribeFileKind(kind)));
+  throw InputError(
+      SourceMark{path, 0, 0}, "",
+      fmt::format("is {}; expected a time-series file (HDF5 or CSV)", DescribeFileKind(kind)));
 }
 
 struct Stats {
@@ -153,8 +153,9 @@ void RegisterInspect(CLI::App& app, int& exit_code) {
   auto path = std::make_shared<std::string>();
   auto full = std::make_shared<bool>(false);
   CLI::App* inspect = app.add_subcommand(
-      "inspect", "Show a time-series file: channels with units, samples, rate, metadata, and "
-                 "each channel's min, max and mean");
+      "inspect",
+      "Show a time-series file: channels with units, samples, rate, metadata, and "
+      "each channel's min, max and mean");
   inspect->add_option("file", *path, "time-series file (HDF5 or CSV)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -170,8 +171,9 @@ void RegisterInspect(CLI::App& app, int& exit_code) {
   convert->add_option("-o,--output", ca->output, "file to write (.h5 or .csv)")->required();
   convert->add_option("--format", ca->format,
                       "output format: h5 or csv (hdf5 = h5; default: from the -o extension)");
-  convert->add_option("--channels", ca->channels,
-                      "channel glob patterns to keep, comma separated (default: all)")
+  convert
+      ->add_option("--channels", ca->channels,
+                   "channel glob patterns to keep, comma separated (default: all)")
       ->delimiter(',');
   convert->callback([ca, &exit_code] { exit_code = RunConvert(*ca); });
 }

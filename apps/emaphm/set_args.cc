@@ -39,8 +39,10 @@ void CheckSetArguments(const std::vector<std::string>& sets) {
       throw InputError(fmt::format("--set {}: expected key=value (e.g. --set duration=30)", set));
     }
     std::string key = set.substr(0, eq);
-    if (key.rfind("parameters.", 0) == 0) key = key.substr(11);
-    else if (!prefixes.count(key.substr(0, key.find('.')))) continue;  // a scenario key path
+    if (key.rfind("parameters.", 0) == 0)
+      key = key.substr(11);
+    else if (!prefixes.count(key.substr(0, key.find('.'))))
+      continue;  // a scenario key path
     if (table.Find(key) >= 0) continue;
     const std::string near = yaml::ClosestMatch(key, table.Names());
     throw InputError(fmt::format(
@@ -59,8 +61,8 @@ void AttributeSetErrors(const std::vector<std::string>& sets, const std::functio
     const std::string err_key = DottedPath(e.key());
     for (auto it = sets.rbegin(); it != sets.rend(); ++it) {  // the last --set of a key wins
       const std::string key = KeyOf(*it);
-      const bool same = err_key == key || err_key == "parameters." + key ||
-                        key.rfind(err_key + ".", 0) == 0;
+      const bool same =
+          err_key == key || err_key == "parameters." + key || key.rfind(err_key + ".", 0) == 0;
       if (same) throw InputError(fmt::format("--set {}: '{}': {}", *it, e.key(), e.detail()));
     }
     throw;

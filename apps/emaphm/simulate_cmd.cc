@@ -1,4 +1,5 @@
 // `emaphm simulate SCENARIO -o run.h5|run.csv` and `emaphm targets [SCENARIO]`.
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -6,8 +7,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "cli_util.h"
 #include "commands.h"
@@ -151,7 +150,8 @@ void RegisterSimulate(CLI::App& app, int& exit_code) {
   CLI::App* sim = app.add_subcommand("simulate", "Simulate a test-bed scenario (YAML)");
   sim->add_option("scenario", opts->scenario, "Scenario file (YAML)")->required();
   sim->add_option("-o,--output", opts->output, "Output file (.h5 or .csv)");
-  sim->add_option("--format", opts->format, "Output format: h5 or csv (hdf5 = h5; default: from the -o extension)");
+  sim->add_option("--format", opts->format,
+                  "Output format: h5 or csv (hdf5 = h5; default: from the -o extension)");
   sim->add_option("--set", opts->sets, "Override a scenario value: key=value (repeatable)");
   sim->add_option("--channels", opts->channels,
                   "Channel glob patterns to write (default: the scenario's logging.channels)")

@@ -102,7 +102,8 @@ void RegisterValidate(CLI::App& app, int& exit_code) {
   cmd->add_option("--channel-map", args->channel_map_path,
                   "YAML channel map for the CSV columns (default: bundled map)");
   cmd->add_option("--features-csv", args->features_csv,
-                  "also write every cycle's features to this CSV (one row per cycle, one named column per feature)");
+                  "also write every cycle's features to this CSV (one row per cycle, one named "
+                  "column per feature)");
   cmd->add_flag("--skip-bad-cycles", args->skip_bad_cycles,
                 "skip cycles that cannot be segmented (counted on stderr) instead of failing");
   cmd->add_flag("-q,--quiet", args->quiet, "do not print the table");

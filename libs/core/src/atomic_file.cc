@@ -1,6 +1,7 @@
 #include "emaphm/core/atomic_file.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -11,8 +12,6 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace emaphm {
 
@@ -84,8 +83,8 @@ AtomicOutputFile::AtomicOutputFile(std::string target) : target_(std::move(targe
     Unregister(slot_);
     std::error_code ec;
     const bool is_dir = fs::is_directory(target_, ec);
-    throw std::runtime_error(fmt::format("cannot write '{}': {}", target_,
-                                         is_dir ? "it is a directory" : why));
+    throw std::runtime_error(
+        fmt::format("cannot write '{}': {}", target_, is_dir ? "it is a directory" : why));
   }
   ::close(fd);
 }

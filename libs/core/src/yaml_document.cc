@@ -1,12 +1,12 @@
 // yaml::Document: reading and editing the flat tree (parsing is in yaml_parse.cc).
 #include "emaphm/core/yaml_document.h"
 
-#include "emaphm/core/file_kind.h"
-
 #include <fmt/format.h>
 
 #include <fstream>
 #include <sstream>
+
+#include "emaphm/core/file_kind.h"
 
 namespace emaphm::yaml {
 

@@ -14,7 +14,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(FileKind, DirectorySignatureAndExtension) {
-  const fs::path dir = fs::temp_directory_path() / ("emaphm_file_kind_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("emaphm_file_kind_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   auto write = [&](const std::string& name, const std::string& bytes) {
     std::ofstream(dir / name, std::ios::binary) << bytes;

@@ -115,7 +115,8 @@ TEST(PositionReference, ABiasAppearingLaterIsMeasured) {
   o.extract = eo;
   const DiagnosisResult r = Diagnose(run, s.cal, o);
   bool detected = false;
-  for (const auto& e : r.events) detected |= e.mode == kModePositionSensor && e.confirmed_time > 4.0;
+  for (const auto& e : r.events)
+    detected |= e.mode == kModePositionSensor && e.confirmed_time > 4.0;
   EXPECT_TRUE(detected);
   EXPECT_NEAR(MaxAbsBias(r), 1e-3, 1e-4);
   // ActiveFaults sees the truth channel from 4 s.

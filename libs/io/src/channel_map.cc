@@ -1,11 +1,10 @@
 #include "emaphm/io/channel_map.h"
 
-#include "emaphm/core/file_kind.h"
+#include <fmt/format.h>
 
 #include <cmath>
 
-#include <fmt/format.h>
-
+#include "emaphm/core/file_kind.h"
 #include "emaphm/core/units.h"
 #include "emaphm/io/hdf5.h"
 
@@ -192,9 +191,9 @@ TimeSeries LoadTimeSeries(const std::string& path, const ChannelMap* map,
   const FileKind kind = DetectFileKind(path);
   if (kind == FileKind::kDirectory || kind == FileKind::kYaml || kind == FileKind::kJson ||
       kind == FileKind::kHtml) {
-    throw InputError(SourceMark{path, 0, 0}, "",
-                     fmt::format("is {}; expected a time-series file (HDF5 or CSV)",
-                                 DescribeFileKind(kind)));
+    throw InputError(
+        SourceMark{path, 0, 0}, "",
+        fmt::format("is {}; expected a time-series file (HDF5 or CSV)", DescribeFileKind(kind)));
   }
   if (IsHdf5File(path)) {
     TimeSeries raw = ReadTimeSeriesHdf5(path);

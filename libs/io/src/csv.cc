@@ -1,8 +1,10 @@
 #include "emaphm/io/csv.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
-#include <charconv>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -10,8 +12,6 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "emaphm/core/atomic_file.h"
 #include "emaphm/core/error.h"

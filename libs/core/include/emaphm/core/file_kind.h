@@ -12,14 +12,11 @@ namespace emaphm {
 
 enum class FileKind { kMissing, kDirectory, kHdf5, kYaml, kJson, kCsv, kHtml, kOther };
 constexpr auto EnumNames(FileKind) {
-  return std::array{EnumEntry{FileKind::kMissing, "missing"},
-                    EnumEntry{FileKind::kDirectory, "directory"},
-                    EnumEntry{FileKind::kHdf5, "HDF5"},
-                    EnumEntry{FileKind::kYaml, "YAML"},
-                    EnumEntry{FileKind::kJson, "JSON"},
-                    EnumEntry{FileKind::kCsv, "CSV"},
-                    EnumEntry{FileKind::kHtml, "HTML"},
-                    EnumEntry{FileKind::kOther, "other"}};
+  return std::array{
+      EnumEntry{FileKind::kMissing, "missing"}, EnumEntry{FileKind::kDirectory, "directory"},
+      EnumEntry{FileKind::kHdf5, "HDF5"},       EnumEntry{FileKind::kYaml, "YAML"},
+      EnumEntry{FileKind::kJson, "JSON"},       EnumEntry{FileKind::kCsv, "CSV"},
+      EnumEntry{FileKind::kHtml, "HTML"},       EnumEntry{FileKind::kOther, "other"}};
 }
 
 /// kMissing if nothing exists at `path`, kDirectory for a directory, kHdf5 if the file starts
