@@ -17,6 +17,7 @@ PACKAGES=(
   libsqlite3-dev         # fault-insertion campaign result stores (libs/workflow)
   libgtest-dev libgmock-dev   # unit tests
   libbenchmark-dev       # Google Benchmark
+  libgraphviz-dev        # `emaphm design graph -o model.svg`: SVG layout through libgvc
   hyperfine              # whole-command benchmarks
   chromium               # headless browser for the HTML report's tests (tests/browser)
 )

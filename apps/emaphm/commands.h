@@ -15,6 +15,7 @@ void RegisterValidate(CLI::App& app, int& exit_code);  // validate ...        (v
 void RegisterReport(CLI::App& app, int& exit_code);    // report              (report_cmd.cc)
 void RegisterPrognose(CLI::App& app, int& exit_code);  // prognose ...        (prognose_cmd.cc)
 void RegisterCampaign(CLI::App& app, int& exit_code);  // campaign run|summary (campaign_cmd.cc)
+void RegisterInspect(CLI::App& app, int& exit_code);   // inspect, convert    (inspect_cmd.cc)
 
 /// Runs the CLI in-process (used by main and by integration tests). Returns the exit code.
 int RunCli(int argc, const char* const* argv);

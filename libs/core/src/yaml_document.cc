@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "emaphm/core/file_kind.h"
+
 namespace emaphm::yaml {
 
 SyntaxError::SyntaxError(SourceMark mark, std::string problem)
@@ -15,6 +17,11 @@ SyntaxError::SyntaxError(SourceMark mark, std::string problem)
 Document::Document() { nodes_.push_back(NodeData{}); }
 
 Document Document::LoadFile(const std::string& path) {
+  const FileKind kind = DetectFileKind(path);
+  if (kind == FileKind::kDirectory || kind == FileKind::kHdf5) {
+    throw InputError(SourceMark{path, 0, 0}, "",
+                     fmt::format("is {}; expected a YAML file", DescribeFileKind(kind)));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(SourceMark{path, 0, 0}, "", "cannot open file");
   std::stringstream ss;

@@ -1,9 +1,10 @@
 #include "emaphm/io/channel_map.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
 
+#include <cmath>
+
+#include "emaphm/core/file_kind.h"
 #include "emaphm/core/units.h"
 #include "emaphm/io/hdf5.h"
 
@@ -187,6 +188,13 @@ TimeSeries ApplyChannelMap(const ChannelMap& map, const TimeSeries& source,
 
 TimeSeries LoadTimeSeries(const std::string& path, const ChannelMap* map,
                           const ApplyOptions& options) {
+  const FileKind kind = DetectFileKind(path);
+  if (kind == FileKind::kDirectory || kind == FileKind::kYaml || kind == FileKind::kJson ||
+      kind == FileKind::kHtml) {
+    throw InputError(
+        SourceMark{path, 0, 0}, "",
+        fmt::format("is {}; expected a time-series file (HDF5 or CSV)", DescribeFileKind(kind)));
+  }
   if (IsHdf5File(path)) {
     TimeSeries raw = ReadTimeSeriesHdf5(path);
     if (map != nullptr) return ApplyChannelMap(*map, raw, path, options);
