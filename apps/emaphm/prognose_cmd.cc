@@ -17,6 +17,7 @@
 #include "emaphm/io/hdf5.h"
 #include "emaphm/prognostics/report_json.h"
 #include "emaphm/prognostics/run.h"
+#include "emaphm/workflow/run_to_failure.h"
 
 namespace emaphm::cli {
 
@@ -32,8 +33,9 @@ struct PrognoseArgs {
   std::string summary_json;
   std::optional<double> truth_eol;
   bool synthetic = false;
+  std::string scenario;
   int runs = 100;
-  uint64_t first_seed = 1;
+  std::optional<uint64_t> first_seed;
   int threads = 1;
   std::string json;
 };
@@ -96,18 +98,26 @@ int RunRun(const PrognoseArgs& a) {
 }
 
 int RunEvaluate(const PrognoseArgs& a) {
-  if (!a.synthetic) {
+  if (a.synthetic == !a.scenario.empty()) {
     throw InputError(
-        "prognose evaluate: only --synthetic (trajectories generated from the degradation laws) "
-        "is available; simulator run-to-failure scenarios (--scenario) are not implemented yet");
+        "prognose evaluate: give either --synthetic (trajectories generated from the degradation "
+        "laws) or --scenario RTF.yaml (simulated run-to-failure)");
   }
   RequireWritableDirectory(a.json, "--json");
   const pg::PrognosticsConfig config = pg::LoadPrognosticsConfig(a.config);
-  const pg::EvaluationSummary s =
-      pg::EvaluateConfigSynthetic(config, a.runs, a.first_seed, a.threads);
-  nlohmann::json j = pg::EvaluationToJson(s, config);
+  nlohmann::json j;
+  if (a.synthetic) {
+    const uint64_t first_seed = a.first_seed.value_or(1);
+    j = pg::EvaluationToJson(pg::EvaluateConfigSynthetic(config, a.runs, first_seed, a.threads),
+                             config);
+    j["first_seed"] = first_seed;
+  } else {
+    workflow::RtfScenario rtf = workflow::LoadRunToFailureScenario(a.scenario);
+    if (a.first_seed) rtf.seed = *a.first_seed;
+    j = workflow::RunToFailureToJson(
+        workflow::EvaluateRunToFailure(config, rtf, a.runs, rtf.seed, a.threads), config, rtf);
+  }
   j["config"] = a.config;
-  j["first_seed"] = a.first_seed;
   WriteJsonAtomically(a.json, j);
   nlohmann::json brief = j;
   brief.erase("per_run");
@@ -145,8 +155,14 @@ void RegisterPrognose(CLI::App& app, int& exit_code) {
   ev->add_flag(
       "--synthetic", args->synthetic,
       "trajectories generated from the degradation laws (the config's evaluation section)");
+  ev->add_option("--scenario", args->scenario,
+                 "simulated run-to-failure scenario (RTF YAML: missions, health checks, end of "
+                 "life)")
+      ->check(CLI::ExistingFile);
   ev->add_option("--runs", args->runs, "number of trajectories")->check(CLI::Range(1, 10000000));
-  ev->add_option("--first-seed", args->first_seed, "seed of the first trajectory");
+  ev->add_option("--first-seed", args->first_seed,
+                 "seed of the first trajectory (--synthetic, default 1); with --scenario the "
+                 "spec seed (default: the scenario's seed)");
   ev->add_option("--threads", args->threads, "worker threads (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   ev->add_option("--json", args->json, "report (JSON)")->required();

@@ -1,1 +1,2 @@
-emaphm_add_library(NAME workflow DEPS emaphm::ema emaphm::diagnosis emaphm::core)
+emaphm_add_library(NAME workflow DEPS emaphm::ema emaphm::diagnosis emaphm::prognostics emaphm::degradation
+                   emaphm::core)

@@ -208,4 +208,13 @@ TrajectoryMetrics EvaluateTrajectory(std::span<const RulPrediction> predictions,
   return m;
 }
 
+double WarningLeadTime(std::span<const RulPrediction> predictions, double end_of_life,
+                       double required_lead, double quantile) {
+  for (const RulPrediction& p : predictions) {
+    if (p.time >= end_of_life) break;
+    if (p.Quantile(quantile) <= required_lead) return end_of_life - p.time;
+  }
+  return 0.0;
+}
+
 }  // namespace emaphm::prognostics

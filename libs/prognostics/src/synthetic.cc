@@ -150,11 +150,14 @@ RunEvaluation EvaluateOne(const PrognoserModel& base, PrognoserData* data,
   return r;
 }
 
-EvaluationSummary Aggregate(std::vector<RunEvaluation> per_run, const EvaluationOptions& o) {
+}  // namespace
+
+EvaluationSummary AggregateEvaluations(std::vector<RunEvaluation> per_run,
+                                       const MetricOptions& metrics) {
   EvaluationSummary s;
   s.runs = static_cast<int>(per_run.size());
-  s.lambdas = o.metrics.lambdas;
-  s.coverage_levels = o.metrics.coverage_levels;
+  s.lambdas = metrics.lambdas;
+  s.coverage_levels = metrics.coverage_levels;
   std::vector<double> ph, cra, conv;
   std::vector<std::vector<double>> ra(s.lambdas.size());
   std::vector<int> pass(s.lambdas.size(), 0);
@@ -187,7 +190,29 @@ EvaluationSummary Aggregate(std::vector<RunEvaluation> per_run, const Evaluation
   return s;
 }
 
-}  // namespace
+void ForEachRun(const PrognoserModel& model, int runs, int threads,
+                const std::function<void(int run, PrognoserData* data)>& work) {
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&] {
+    PrognoserData data(model);
+    for (int r = next++; r < runs; r = next++) {
+      try {
+        work(r, &data);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  const int n = std::max(1, std::min(threads, runs));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < n; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
 
 EvaluationSummary EvaluateSynthetic(const PrognoserModel& model, const dg::Usage& true_usage,
                                     const EvaluationOptions& options) {
@@ -195,27 +220,11 @@ EvaluationSummary EvaluateSynthetic(const PrognoserModel& model, const dg::Usage
   if (!options.IsValid(&err)) throw InputError(fmt::format("evaluation: {}", err));
   if (!true_usage.IsValid(&err)) throw InputError(fmt::format("evaluation usage: {}", err));
   std::vector<RunEvaluation> per_run(static_cast<std::size_t>(options.runs));
-  std::atomic<int> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto worker = [&] {
-    PrognoserData data(model);
-    for (int r = next++; r < options.runs; r = next++) {
-      try {
-        per_run[r] = EvaluateOne(model, &data, true_usage, options, options.first_seed + r);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  const int threads = std::min(options.threads, options.runs);
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-  return Aggregate(std::move(per_run), options);
+  ForEachRun(model, options.runs, options.threads, [&](int r, PrognoserData* data) {
+    per_run[static_cast<std::size_t>(r)] =
+        EvaluateOne(model, data, true_usage, options, options.first_seed + r);
+  });
+  return AggregateEvaluations(std::move(per_run), options.metrics);
 }
 
 }  // namespace emaphm::prognostics

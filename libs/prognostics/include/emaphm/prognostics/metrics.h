@@ -113,4 +113,11 @@ struct TrajectoryMetrics {
                                                    double end_of_life,
                                                    const MetricOptions& options);
 
+/// Warning lead time [s] for a required lead L: t_EoL - t_w, t_w the time of the first
+/// prediction before t_EoL whose RUL quantile `quantile` (the lower bound of the reported
+/// interval) is <= L; 0 when no prediction before t_EoL gives that warning. The warning is
+/// timely when the lead is >= L.
+[[nodiscard]] double WarningLeadTime(std::span<const RulPrediction> predictions,
+                                     double end_of_life, double required_lead, double quantile);
+
 }  // namespace emaphm::prognostics

@@ -17,6 +17,7 @@
 // whatever the thread count.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "emaphm/prognostics/tracking.h"
@@ -83,6 +84,18 @@ struct EvaluationSummary {
 [[nodiscard]] EvaluationSummary EvaluateSynthetic(const PrognoserModel& model,
                                                   const degradation::Usage& true_usage,
                                                   const EvaluationOptions& options);
+
+/// Aggregates per-run results as EvaluateSynthetic does: pass fractions and RA medians per
+/// lambda over the evaluated runs, coverage pooled over every prediction, medians of PH, CRA and
+/// convergence.
+[[nodiscard]] EvaluationSummary AggregateEvaluations(std::vector<RunEvaluation> per_run,
+                                                     const MetricOptions& metrics);
+
+/// Calls work(r, data) for every r in [0, runs) on `threads` threads, each thread with its own
+/// PrognoserData of `model`; runs are handed out in order, results must be stored by r. The
+/// first exception thrown by a run is rethrown after all threads have stopped.
+void ForEachRun(const PrognoserModel& model, int runs, int threads,
+                const std::function<void(int run, PrognoserData* data)>& work);
 
 /// Median of the values, NaNs dropped (+-inf count in the order); NaN if nothing is left.
 [[nodiscard]] double Median(std::vector<double> values);
