@@ -22,7 +22,7 @@ health_check:
   interval: 1800                  # s of cycling between health checks
 end_of_life:                      # FMECA: the first of these ends the unit's life
   severity: 0.1                   # extra friction, fraction of the torque capacity
-  current_limit_fraction: 0.02    # functional: > 2 % of the check at the drive current limit
+  current_limit_fraction: 0.05    # functional: > 5 % of the check at the drive current limit
   tracking_tolerance: 0.002       # functional: position error above 2 mm on the check
   required_lead: 14400            # s: a warning is timely 4 h (8 checks) before the end of life
 max_service_time: 600000

@@ -23,7 +23,7 @@ health_check:
   interval: 1800
 end_of_life:
   severity: 0.3                   # shorted fraction of phase a's turns
-  current_limit_fraction: 0.02
+  current_limit_fraction: 0.05
   tracking_tolerance: 0.002
   required_lead: 7200             # s
 max_service_time: 600000

@@ -10,7 +10,7 @@ duration: 10
 seed: 1
 solver: {method: rk4, step: 5.0e-4}
 logging:
-  rate: 100                       # the thermal network is binned at 0.1 s
+  rate: 100                       # the thermal network is binned at 0.5 s
   channels: ["test.energy.copper", "test.motor.winding_temperature", "bed.load_cell.force",
              "test.ram.velocity"]
 parameters:

@@ -33,8 +33,11 @@ ema::ParameterSetting Target(const dg::ProgressionModel& m, const dg::Progressio
   return {dg::FaultTarget(m.mechanism), dg::FaultTargetValue(m, s)};
 }
 
-// Warm-up of the thermal network before a mission's steady-state stress is taken [s]: six
-// surface time constants C_s / (h A) of the nominal network.
+// Segments of the usage characterisation (RunToFailureBench::mission_usage).
+constexpr int kCharacterisationSegments = 1000;
+
+// Warm-up of the thermal network before the characterisation [s]: six surface time constants
+// C_s / (h A) of the nominal network.
 double WarmUp(const ema::ThermalParams& p) {
   return 6.0 * p.surface_capacitance / (p.convection * p.area);
 }
@@ -74,20 +77,43 @@ RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
                      "a shorted fraction must be <= 1");
   }
   impl_ = std::make_unique<Impl>(scenario_);
+  // Usage characterisation on the healthy unit: each mission simulated once, then a sequence of
+  // kCharacterisationSegments segments drawn from the profile with the thermal state carried
+  // over (after a warm-up); a mission's stress is its mean over the segments that drew it.
   const dg::ProgressionState healthy = dg::StateFromSeverity(progression_, 0.0, 0.0);
-  RandomStream seeds(scenario.seed, "rtf.nominal");
-  mission_usage_.mission_duration = scenario.segment_time;
+  RandomStream seeds(scenario.seed, "rtf.nominal"), draws(scenario.seed, "rtf.nominal.usage");
+  std::vector<MissionRun> nominal;
   for (std::size_t j = 0; j < scenario.missions.size(); ++j) {
-    const MissionRun run = impl_->RunMission(j, Target(progression_, healthy), seeds.NextU64(),
-                                             scenario.thermal_step);
-    const ThermalSetting& th = impl_->thermal[j];
-    ThermalState state{th.ambient, th.ambient, th.ambient};
-    (void)CarryThermal(run, th, WarmUp(th.params), progression_, &state);
+    nominal.push_back(impl_->RunMission(j, Target(progression_, healthy), seeds.NextU64(),
+                                        scenario.thermal_step));
+  }
+  const double ambient = impl_->thermal.front().ambient;
+  ThermalState state{ambient, ambient, ambient};
+  const std::size_t n = scenario.missions.size();
+  std::vector<double> af(n, 0.0), winding(n, 0.0);
+  std::vector<int> count(n, 0);
+  const int warm_up = static_cast<int>(
+      std::ceil(WarmUp(impl_->thermal.front().params) / scenario.segment_time));
+  for (int k = 0; k < warm_up + kCharacterisationSegments; ++k) {
+    const std::size_t j = DrawMission(scenario.missions, draws.Uniform());
     const double start = state.winding;
     const dg::Stress stress =
-        CarryThermal(run, th, scenario.segment_time, progression_, &state);
-    mission_usage_.segments.push_back(EquivalentSegment(progression_, scenario.missions[j],
-                                                        stress, 0.5 * (start + state.winding)));
+        CarryThermal(nominal[j], impl_->thermal[j], scenario.segment_time, progression_, &state);
+    if (k < warm_up) continue;
+    af[j] += stress.thermal_acceleration;
+    winding[j] += 0.5 * (start + state.winding);
+    ++count[j];
+  }
+  mission_usage_.mission_duration = scenario.segment_time;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (count[j] == 0) {
+      throw InputError(SourceMark{scenario.source, 0, 0}, "missions",
+                       fmt::format("mission '{}' was never drawn in {} characterisation segments",
+                                   scenario.missions[j].name, kCharacterisationSegments));
+    }
+    const dg::Stress mean{af[j] / count[j], nominal[j].ram_power};
+    mission_usage_.segments.push_back(
+        EquivalentSegment(progression_, scenario.missions[j], mean, winding[j] / count[j]));
   }
 }
 

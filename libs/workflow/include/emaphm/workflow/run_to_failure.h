@@ -76,7 +76,7 @@ struct RtfScenario {
   double check_interval = 3600.0;    ///< [s] a multiple of segment_time
   RtfEndOfLife end_of_life;
   double max_service_time = 1.0e6;  ///< [s] a unit not failed by then has no end of life
-  double thermal_step = 0.1;        ///< [s] step of the carried thermal network
+  double thermal_step = 0.5;        ///< [s] bin and step of the carried thermal network
   /// The prognoser is told the stress of each check interval (usage monitoring).
   bool measured_usage = true;
   /// The prognoser's future use: the missions' stress on the healthy unit (`missions`) or the
@@ -107,8 +107,11 @@ class RunToFailureBench {
   [[nodiscard]] const RtfScenario& scenario() const { return scenario_; }
   [[nodiscard]] const degradation::ProgressionModel& progression() const { return progression_; }
   [[nodiscard]] double end_of_life_severity() const { return threshold_; }
-  /// The missions' mean stress on the healthy unit from the thermal steady state, as a usage
-  /// (one segment per mission, mission_duration = segment_time): the prognoser's future use.
+  /// The prognoser's future use, characterised on the healthy unit: each mission simulated once,
+  /// then 1000 segments drawn from the profile with the thermal state carried over (after a
+  /// warm-up of six surface time constants); mission j's stress is its mean over the segments
+  /// that drew it, as a usage segment with AF(T) = <AF> and F = <P> at v = 1 m/s
+  /// (mission_duration = segment_time).
   [[nodiscard]] const degradation::Usage& mission_usage() const { return mission_usage_; }
 
   struct Impl;
