@@ -2,6 +2,8 @@
 // most 5 ms). Data: a synthetic-law trajectory of each bundled example (examples/prognostics),
 // replayed measurement by measurement; the filter restarts at the start of life when the
 // trajectory ends (outside the timed region).
+// Also the run-to-failure target: a simulated 24 h trajectory with its health checks and
+// diagnosis in at most 30 s on one core (BM_RunToFailure24h).
 //   ./build/bench/prognostics_bench --benchmark_min_time=1
 #include <benchmark/benchmark.h>
 
@@ -9,6 +11,7 @@
 
 #include "emaphm/prognostics/config.h"
 #include "emaphm/prognostics/synthetic.h"
+#include "emaphm/workflow/run_to_failure.h"
 
 namespace pg = emaphm::prognostics;
 namespace dg = emaphm::degradation;
@@ -105,6 +108,39 @@ void BM_EvaluateOneTrajectory(benchmark::State& state) {
   state.SetLabel(kExamples[state.range(0)]);
 }
 BENCHMARK(BM_EvaluateOneTrajectory)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+// A simulated 24 h of the bundled run-to-failure scenarios (examples/prognostics/rtf-*.yaml):
+// 144 reduced-fidelity cycles (600 s of service each, thermal state carried) and 48
+// full-fidelity 3 s health checks diagnosed with the bundled calibration, then tracked by the
+// prognoser. The end-of-life threshold is raised out of reach so every iteration is the whole
+// 24 h; the bench (test beds, calibration, usage characterisation) is built outside the loop.
+void BM_RunToFailure24h(benchmark::State& state) {
+  const bool insulation = state.range(0) == 1;
+  const std::string dir = std::string(EMAPHM_SOURCE_DIR) + "/examples/prognostics/";
+  pg::PrognosticsConfig c =
+      pg::LoadPrognosticsConfig(dir + (insulation ? "winding-insulation.yaml" : "bearing-wear.yaml"));
+  emaphm::workflow::RtfScenario s = emaphm::workflow::LoadRunToFailureScenario(
+      dir + (insulation ? "rtf-winding-insulation.yaml" : "rtf-bearing-wear.yaml"));
+  s.max_service_time = 86400.0;
+  s.end_of_life.severity = 0.99;
+  s.end_of_life.current_limit_fraction = s.end_of_life.tracking_tolerance = 1e9;
+  const emaphm::workflow::RunToFailureBench bench(s, c);
+  pg::PrognoserOptions po = c.prognoser;
+  po.end_of_life_severity = bench.end_of_life_severity();
+  const pg::PrognoserModel model = pg::MakePrognoserModel(c.progression, bench.mission_usage(), po);
+  pg::PrognoserData data(model);
+  uint64_t seed = 1;
+  int checks = 0;
+  for (auto _ : state) {
+    const emaphm::workflow::RtfTrajectory tr = emaphm::workflow::SimulateRunToFailure(bench, seed++);
+    const pg::TrackingResult t = pg::Track(model, &data, tr.series, c.tracking);
+    benchmark::DoNotOptimize(t.predictions.size());
+    checks = tr.checks;
+  }
+  state.counters["checks"] = checks;
+  state.SetLabel(insulation ? "insulation" : "bearing wear");
+}
+BENCHMARK(BM_RunToFailure24h)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 

@@ -12,6 +12,7 @@ description: bearing wear to 10 % extra friction under landing-gear retract/exte
 duty:
   scenario: rtf/duty.yaml
   segment_time: 600               # s of cycling each simulated 10 s cycle stands for
+  settle_time: 10                 # s: the first simulated cycle starts from rest (left out)
 missions:                         # the operating profile: each segment draws one
   - {name: heavy,  fraction: 0.3, set: ["profiles.load.final=7000"]}
   - {name: normal, fraction: 0.5, set: ["profiles.load.final=5000"]}

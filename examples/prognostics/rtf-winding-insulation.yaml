@@ -11,6 +11,7 @@ description: winding insulation ageing and inter-turn short growth under retract
 duty:
   scenario: rtf/duty.yaml
   segment_time: 600
+  settle_time: 10
 missions:
   - {name: hot_bay_heavy, fraction: 0.3,
      set: ["profiles.load.final=7000", "bed.ambient_temperature=323.15"]}

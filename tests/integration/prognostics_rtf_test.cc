@@ -61,7 +61,7 @@ filter: {particles: 300}
 prediction: {samples: 300, interval: 1800}
 )";
 
-constexpr const char* kScenario = R"(duty: {scenario: @EX@/prognostics/rtf/duty.yaml, segment_time: 600}
+constexpr const char* kScenario = R"(duty: {scenario: @EX@/prognostics/rtf/duty.yaml, segment_time: 600, settle_time: 10}
 missions:
   - {name: heavy, fraction: 0.5, set: ["profiles.load.final=7000"]}
   - {name: light, fraction: 0.5, set: ["profiles.load.final=3000"]}

@@ -61,29 +61,35 @@ int SeverityMode(dg::Mechanism m) {
 
 }  // namespace
 
-MissionRun SummariseMission(const TimeSeries& ts, double thermal_step,
+MissionRun SummariseMission(const TimeSeries& ts, double thermal_step, double settle,
                             const std::string& scenario) {
   const std::vector<double>& t = ts.time();
-  if (t.size() < 2) throw std::runtime_error(scenario + ": the mission run logged < 2 rows");
+  if (t.size() < 2 || t.back() - t.front() <= settle) {
+    throw InputError(fmt::format("{}: the mission run is not longer than duty.settle_time ({} s)",
+                                 scenario, settle));
+  }
   const auto& energy = ChannelValues(ts, kCopperEnergy, scenario);
   const auto& tw = ChannelValues(ts, kWindingTemperature, scenario);
   const auto& force = ChannelValues(ts, kLoadForce, scenario);
   const auto& velocity = ChannelValues(ts, kRamVelocity, scenario);
   MissionRun m;
-  m.duration = t.back() - t.front();
+  const double start = t.front() + settle;
+  m.duration = t.back() - start;
   const int bins = std::max(1, static_cast<int>(std::lround(m.duration / thermal_step)));
   m.step = m.duration / bins;
   m.heat.resize(static_cast<std::size_t>(bins));
   m.winding_temperature.resize(static_cast<std::size_t>(bins));
   for (int b = 0; b < bins; ++b) {
-    const double a = t.front() + b * m.step, z = a + m.step;
+    const double a = start + b * m.step, z = a + m.step;
     m.heat[b] = (Interpolate(t, energy, z) - Interpolate(t, energy, a)) / m.step;
     m.winding_temperature[b] = Interpolate(t, tw, 0.5 * (a + z));
   }
-  double work = 0.0;  // integral of |F v| dt, trapezoid
+  double work = 0.0;  // integral of |F v| dt over [start, end], trapezoid
   for (std::size_t i = 1; i < t.size(); ++i) {
-    work += 0.5 * (t[i] - t[i - 1]) *
-            (std::abs(force[i] * velocity[i]) + std::abs(force[i - 1] * velocity[i - 1]));
+    if (t[i] <= start) continue;
+    const double a = std::max(t[i - 1], start);
+    const double pa = std::abs(Interpolate(t, force, a) * Interpolate(t, velocity, a));
+    work += 0.5 * (t[i] - a) * (std::abs(force[i] * velocity[i]) + pa);
   }
   m.ram_power = work / m.duration;
   return m;
@@ -162,7 +168,8 @@ RunToFailureBench::Impl::Impl(const RtfScenario& s) {
 RunToFailureBench::Impl::~Impl() = default;
 
 MissionRun RunToFailureBench::Impl::RunMission(std::size_t j, const ema::ParameterSetting& target,
-                                               uint64_t seed, double thermal_step) const {
+                                               uint64_t seed, double thermal_step,
+                                               double settle) const {
   const ema::ScenarioRunner& runner = *missions[j];
   ema::RunSetup setup = runner.scenario().run;
   setup.seed = seed;
@@ -176,7 +183,7 @@ MissionRun RunToFailureBench::Impl::RunMission(std::size_t j, const ema::Paramet
     throw std::runtime_error(fmt::format("{}: mission run (seed {}) failed: {}",
                                          runner.scenario().file, seed, r.summary.sim.message));
   }
-  return SummariseMission(r.series, thermal_step, runner.scenario().file);
+  return SummariseMission(r.series, thermal_step, settle, runner.scenario().file);
 }
 
 HealthCheck RunToFailureBench::Impl::RunCheck(const ema::ParameterSetting& target, uint64_t seed,

@@ -71,9 +71,10 @@ RtfScenario LoadRunToFailureScenario(const std::string& path) {
   RtfScenario s;
   s.source = path;
   const yaml::Node duty = root.Child("duty");
-  duty.CheckKeys({"scenario", "segment_time"});
+  duty.CheckKeys({"scenario", "segment_time", "settle_time"});
   s.duty_scenario = ResolveFile(duty.Child("scenario"), base);
   s.segment_time = duty.RequirePositive("segment_time");
+  if (duty.Has("settle_time")) s.settle_time = duty.RequireInRange("settle_time", 0.0, 1e6);
   ParseMissions(root.Child("missions"), &s);
   const yaml::Node check = root.Child("health_check");
   check.CheckKeys({"scenario", "diagnosis", "interval"});

@@ -85,7 +85,7 @@ RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
   std::vector<MissionRun> nominal;
   for (std::size_t j = 0; j < scenario.missions.size(); ++j) {
     nominal.push_back(impl_->RunMission(j, Target(progression_, healthy), seeds.NextU64(),
-                                        scenario.thermal_step));
+                                        scenario.thermal_step, scenario.settle_time));
   }
   const double ambient = impl_->thermal.front().ambient;
   ThermalState state{ambient, ambient, ambient};
@@ -141,7 +141,8 @@ RtfTrajectory SimulateRunToFailure(const RunToFailureBench& bench, uint64_t seed
     const double t0 = static_cast<double>(k) * sc.segment_time;
     const std::size_t j = DrawMission(sc.missions, use.Uniform());
     const MissionRun run =
-        impl.RunMission(j, Target(model, state), segment_seeds.NextU64(), sc.thermal_step);
+        impl.RunMission(j, Target(model, state), segment_seeds.NextU64(), sc.thermal_step,
+                        sc.settle_time);
     ++tr.segments;
     const dg::Stress stress = CarryThermal(run, impl.thermal[j], sc.segment_time, model, &thermal);
     tr.peak_winding_temperature = thermal.peak_winding;

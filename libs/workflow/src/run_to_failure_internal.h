@@ -34,9 +34,10 @@ struct ThermalSetting {
   double reference_temperature = 293.15;  ///< [K]
 };
 
-/// Bins a mission run: heat from the copper-energy channel, P = <|F v|> (trapezoid).
+/// Bins a mission run from `settle` [s] after its start to its end: heat from the copper-energy
+/// channel, P = <|F v|> (trapezoid).
 [[nodiscard]] MissionRun SummariseMission(const TimeSeries& ts, double thermal_step,
-                                          const std::string& scenario);
+                                          double settle, const std::string& scenario);
 
 /// Integrates the thermal network over `service_time` of back-to-back repetitions of `m`
 /// from `state` (RK4 at the bin width) and returns the segment's mean stress {<AF>, <P>}.
@@ -57,7 +58,7 @@ struct RunToFailureBench::Impl {
   explicit Impl(const RtfScenario& scenario);
   ~Impl();
   [[nodiscard]] MissionRun RunMission(std::size_t mission, const ema::ParameterSetting& target,
-                                      uint64_t seed, double thermal_step) const;
+                                      uint64_t seed, double thermal_step, double settle) const;
   [[nodiscard]] HealthCheck RunCheck(const ema::ParameterSetting& target, uint64_t seed,
                                      degradation::Mechanism mechanism) const;
 

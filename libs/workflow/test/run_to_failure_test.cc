@@ -147,14 +147,21 @@ TEST(RunToFailureMission, SummaryOfAHandMadeRun) {
   add("test.motor.winding_temperature", [](double t) { return 300.0 + t; });
   add("bed.load_cell.force", [](double) { return -1000.0; });
   add("test.ram.velocity", [](double t) { return t < 1.0 ? 0.01 : -0.01; });
-  const MissionRun m = SummariseMission(ts, 0.1, "hand-made");
+  const MissionRun m = SummariseMission(ts, 0.1, 0.0, "hand-made");
   EXPECT_DOUBLE_EQ(m.duration, 2.0);
   ASSERT_EQ(m.heat.size(), 20u);
   for (double q : m.heat) EXPECT_NEAR(q, 10.0, 1e-9);
   EXPECT_NEAR(m.winding_temperature[3], 300.35, 1e-9);
   EXPECT_NEAR(m.ram_power, 10.0, 1e-9);
+  // Settled after 0.5 s: 1.5 s left, 15 bins, the first centred at 0.55 s.
+  const MissionRun settled = SummariseMission(ts, 0.1, 0.5, "hand-made");
+  EXPECT_DOUBLE_EQ(settled.duration, 1.5);
+  ASSERT_EQ(settled.heat.size(), 15u);
+  EXPECT_NEAR(settled.winding_temperature[0], 300.55, 1e-9);
+  EXPECT_NEAR(settled.ram_power, 10.0, 1e-9);
+  EXPECT_THROW((void)SummariseMission(ts, 0.1, 2.0, "hand-made"), InputError);
   ts.channels().pop_back();
-  EXPECT_THROW((void)SummariseMission(ts, 0.1, "hand-made"), InputError);
+  EXPECT_THROW((void)SummariseMission(ts, 0.1, 0.0, "hand-made"), InputError);
 }
 
 class RunToFailureFile : public ::testing::Test {

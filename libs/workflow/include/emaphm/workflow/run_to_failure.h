@@ -6,7 +6,7 @@
 // sequence of service segments of length T_seg. In segment k a mission j is drawn from the
 // operating profile (fractions as probabilities) and simulated once in reduced fidelity
 // (ema::ScenarioRunner, its RunSetup carrying the current fault-target value
-// degradation::FaultTargetValue). From that run:
+// degradation::FaultTargetValue). From that run, after its settle time (start from rest):
 //   heat q(tau) = d E_copper / d tau, ram power P(tau) = |F_load_cell(tau) v_ram(tau)|;
 // the segment stands for T_seg / d_j back-to-back repetitions of the mission. The winding
 // temperature over the segment is the bed's own two-node network (ema::ThermalDerivatives)
@@ -71,6 +71,9 @@ struct RtfScenario {
   std::string duty_scenario;         ///< reduced-fidelity scenario of one mission
   std::vector<RtfMission> missions;  ///< fractions sum to 1
   double segment_time = 900.0;       ///< [s] T_seg, service time one simulated mission stands for
+  /// [s] start of each mission run left out of its stress (start-up from rest, load ramp): the
+  /// part after it is the repeated cycle.
+  double settle_time = 0.0;
   std::string check_scenario;        ///< full-fidelity health-check scenario
   std::string diagnosis_config;      ///< diagnosis config with its calibration
   double check_interval = 3600.0;    ///< [s] a multiple of segment_time
