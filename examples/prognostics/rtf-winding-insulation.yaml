@@ -10,7 +10,7 @@
 description: winding insulation ageing and inter-turn short growth under retract/extend cycling
 duty:
   scenario: rtf/duty.yaml
-  segment_time: 600
+  segment_time: 1200
   settle_time: 10
 missions:
   - {name: hot_bay_heavy, fraction: 0.3,
@@ -21,7 +21,7 @@ missions:
 health_check:
   scenario: rtf/health-check.yaml
   diagnosis: ../diagnosis/landing-gear.yaml
-  interval: 1800
+  interval: 3600
 end_of_life:
   severity: 0.3                   # shorted fraction of phase a's turns
   current_limit_fraction: 0.05
