@@ -117,8 +117,8 @@ BENCHMARK(BM_EvaluateOneTrajectory)->DenseRange(0, 2)->Unit(benchmark::kMillisec
 void BM_RunToFailure24h(benchmark::State& state) {
   const bool insulation = state.range(0) == 1;
   const std::string dir = std::string(EMAPHM_SOURCE_DIR) + "/examples/prognostics/";
-  pg::PrognosticsConfig c =
-      pg::LoadPrognosticsConfig(dir + (insulation ? "winding-insulation.yaml" : "bearing-wear.yaml"));
+  pg::PrognosticsConfig c = pg::LoadPrognosticsConfig(
+      dir + (insulation ? "winding-insulation.yaml" : "bearing-wear.yaml"));
   emaphm::workflow::RtfScenario s = emaphm::workflow::LoadRunToFailureScenario(
       dir + (insulation ? "rtf-winding-insulation.yaml" : "rtf-bearing-wear.yaml"));
   s.max_service_time = 86400.0;
@@ -132,7 +132,8 @@ void BM_RunToFailure24h(benchmark::State& state) {
   uint64_t seed = 1;
   int checks = 0;
   for (auto _ : state) {
-    const emaphm::workflow::RtfTrajectory tr = emaphm::workflow::SimulateRunToFailure(bench, seed++);
+    const emaphm::workflow::RtfTrajectory tr =
+        emaphm::workflow::SimulateRunToFailure(bench, seed++);
     const pg::TrackingResult t = pg::Track(model, &data, tr.series, c.tracking);
     benchmark::DoNotOptimize(t.predictions.size());
     checks = tr.checks;

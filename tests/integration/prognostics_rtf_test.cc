@@ -61,7 +61,8 @@ filter: {particles: 300}
 prediction: {samples: 300, interval: 1800}
 )";
 
-constexpr const char* kScenario = R"(duty: {scenario: @EX@/prognostics/rtf/duty.yaml, segment_time: 600, settle_time: 10}
+constexpr const char* kScenario =
+    R"(duty: {scenario: @EX@/prognostics/rtf/duty.yaml, segment_time: 600, settle_time: 10}
 missions:
   - {name: heavy, fraction: 0.5, set: ["profiles.load.final=7000"]}
   - {name: light, fraction: 0.5, set: ["profiles.load.final=3000"]}
@@ -85,7 +86,8 @@ class RtfCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, std::string text) {
-    for (std::size_t p; (p = text.find("@EX@")) != std::string::npos;) text.replace(p, 4, kExamples);
+    for (std::size_t p; (p = text.find("@EX@")) != std::string::npos;)
+      text.replace(p, 4, kExamples);
     const std::string path = (dir_ / name).string();
     std::ofstream(path) << text;
     return path;
@@ -135,10 +137,10 @@ TEST_F(RtfCli, SameBytesWhateverTheThreadCount) {
   EXPECT_EQ(j["source"], "simulated run-to-failure trajectories");
   EXPECT_EQ(j["runs"], 3);
   EXPECT_EQ(j["evaluated_runs"], 3);
-  for (const char* key : {"alpha_lambda_pass_fraction", "relative_accuracy_median",
-                          "interval_coverage", "prognostic_horizon_fraction_median",
-                          "cumulative_relative_accuracy_median", "convergence_median",
-                          "end_of_life_causes", "warning", "per_run"}) {
+  for (const char* key :
+       {"alpha_lambda_pass_fraction", "relative_accuracy_median", "interval_coverage",
+        "prognostic_horizon_fraction_median", "cumulative_relative_accuracy_median",
+        "convergence_median", "end_of_life_causes", "warning", "per_run"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["end_of_life_causes"]["severity"], 3);

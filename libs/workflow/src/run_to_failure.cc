@@ -46,10 +46,10 @@ const std::vector<double>& ChannelValues(const TimeSeries& ts, const char* name,
                                          const std::string& scenario) {
   const Channel* c = ts.Find(name);
   if (c == nullptr) {
-    throw InputError(fmt::format("{}: the mission run does not log '{}' (add it to "
-                                 "logging.channels; run-to-failure needs {}, {}, {} and {})",
-                                 scenario, name, kCopperEnergy, kWindingTemperature, kLoadForce,
-                                 kRamVelocity));
+    throw InputError(
+        fmt::format("{}: the mission run does not log '{}' (add it to "
+                    "logging.channels; run-to-failure needs {}, {}, {} and {})",
+                    scenario, name, kCopperEnergy, kWindingTemperature, kLoadForce, kRamVelocity));
   }
   return c->values;
 }
@@ -100,8 +100,8 @@ dg::Stress CarryThermal(const MissionRun& m, const ThermalSetting& th, double se
   const ema::ThermalCoefficients c = ema::MakeThermalCoefficients(th.params);
   const auto heat_at = [&](std::size_t b, double t_w) {
     return m.heat[b] * (1.0 + th.temperature_coefficient * (t_w - th.reference_temperature)) /
-           (1.0 + th.temperature_coefficient *
-                      (m.winding_temperature[b] - th.reference_temperature));
+           (1.0 +
+            th.temperature_coefficient * (m.winding_temperature[b] - th.reference_temperature));
   };
   const auto af = [&](double t_w) {
     return model.mechanism == dg::Mechanism::kInsulation
@@ -135,9 +135,8 @@ dg::Stress CarryThermal(const MissionRun& m, const ThermalSetting& th, double se
   return {af_sum / service_time, m.ram_power};
 }
 
-double AdvanceSegment(const dg::ProgressionModel& model, const dg::Stress& stress,
-                      double duration, const double* scales, double threshold,
-                      dg::ProgressionState* state) {
+double AdvanceSegment(const dg::ProgressionModel& model, const dg::Stress& stress, double duration,
+                      const double* scales, double threshold, dg::ProgressionState* state) {
   const double to_end = dg::TimeToSeverity(model, stress, *state, scales, threshold);
   if (to_end <= duration) {
     dg::Advance(model, stress, to_end, scales, state);
@@ -149,8 +148,8 @@ double AdvanceSegment(const dg::ProgressionModel& model, const dg::Stress& stres
 
 RunToFailureBench::Impl::Impl(const RtfScenario& s) {
   for (const RtfMission& m : s.missions) {
-    missions.push_back(std::make_unique<ema::ScenarioRunner>(
-        ema::LoadScenarioFile(s.duty_scenario, m.overrides)));
+    missions.push_back(
+        std::make_unique<ema::ScenarioRunner>(ema::LoadScenarioFile(s.duty_scenario, m.overrides)));
     const ema::BedParams& p = missions.back()->scenario().params;
     thermal.push_back({p.test.thermal, p.ambient_temperature, p.test.motor.temperature_coefficient,
                        p.test.motor.reference_temperature});
@@ -161,8 +160,8 @@ RunToFailureBench::Impl::Impl(const RtfScenario& s) {
     throw InputError(SourceMark{s.diagnosis_config, 0, 0}, "calibration",
                      "run-to-failure health checks need the config's calibration file");
   }
-  calibration = dx::CalibrationFromJson(ReadJsonFile(diagnosis.calibration_path),
-                                        diagnosis.calibration_path);
+  calibration =
+      dx::CalibrationFromJson(ReadJsonFile(diagnosis.calibration_path), diagnosis.calibration_path);
 }
 
 RunToFailureBench::Impl::~Impl() = default;

@@ -52,8 +52,8 @@ dg::DutySegment EquivalentSegment(const dg::ProgressionModel& m, const RtfMissio
   seg.point.winding_temperature = mean_winding;
   if (m.mechanism == dg::Mechanism::kInsulation) {
     const double b = dg::ActivationTemperature(m.insulation);
-    seg.point.winding_temperature =
-        1.0 / (1.0 / m.insulation.reference_temperature - std::log(stress.thermal_acceleration) / b);
+    seg.point.winding_temperature = 1.0 / (1.0 / m.insulation.reference_temperature -
+                                           std::log(stress.thermal_acceleration) / b);
   }
   seg.point.ram_force = stress.ram_power;
   seg.point.ram_speed = 1.0;
@@ -92,8 +92,8 @@ RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
   const std::size_t n = scenario.missions.size();
   std::vector<double> af(n, 0.0), winding(n, 0.0);
   std::vector<int> count(n, 0);
-  const int warm_up = static_cast<int>(
-      std::ceil(WarmUp(impl_->thermal.front().params) / scenario.segment_time));
+  const int warm_up =
+      static_cast<int>(std::ceil(WarmUp(impl_->thermal.front().params) / scenario.segment_time));
   for (int k = 0; k < warm_up + kCharacterisationSegments; ++k) {
     const std::size_t j = DrawMission(scenario.missions, draws.Uniform());
     const double start = state.winding;
@@ -140,9 +140,8 @@ RtfTrajectory SimulateRunToFailure(const RunToFailureBench& bench, uint64_t seed
   for (long k = 0; k < segments; ++k) {
     const double t0 = static_cast<double>(k) * sc.segment_time;
     const std::size_t j = DrawMission(sc.missions, use.Uniform());
-    const MissionRun run =
-        impl.RunMission(j, Target(model, state), segment_seeds.NextU64(), sc.thermal_step,
-                        sc.settle_time);
+    const MissionRun run = impl.RunMission(j, Target(model, state), segment_seeds.NextU64(),
+                                           sc.thermal_step, sc.settle_time);
     ++tr.segments;
     const dg::Stress stress = CarryThermal(run, impl.thermal[j], sc.segment_time, model, &thermal);
     tr.peak_winding_temperature = thermal.peak_winding;
@@ -183,18 +182,16 @@ RtfTrajectory SimulateRunToFailure(const RunToFailureBench& bench, uint64_t seed
   return tr;
 }
 
-RtfEvaluation EvaluateRunToFailure(const pg::PrognosticsConfig& config,
-                                   const RtfScenario& scenario, int runs, uint64_t seed,
-                                   int threads) {
+RtfEvaluation EvaluateRunToFailure(const pg::PrognosticsConfig& config, const RtfScenario& scenario,
+                                   int runs, uint64_t seed, int threads) {
   if (runs < 1 || runs > 1000000) throw InputError("--runs must be in [1, 1e6]");
   if (threads < 1 || threads > 1024) throw InputError("--threads must be in [1, 1024]");
   const RunToFailureBench bench(scenario, config);
   pg::PrognoserOptions options = config.prognoser;
   options.end_of_life_severity = bench.end_of_life_severity();
   const pg::PrognoserModel base = pg::MakePrognoserModel(
-      config.progression, scenario.expected_usage_from_missions ? bench.mission_usage()
-                                                                : config.usage,
-      options);
+      config.progression,
+      scenario.expected_usage_from_missions ? bench.mission_usage() : config.usage, options);
   const double lower = 0.5 - 0.5 * config.interval_probability;
   RtfEvaluation out;
   std::vector<pg::RunEvaluation> per_run(static_cast<std::size_t>(runs));
@@ -258,7 +255,8 @@ nlohmann::json RunToFailureToJson(const RtfEvaluation& e, const pg::PrognosticsC
   for (const auto& entry : EnumNames(EndOfLifeCause{})) causes[std::string(entry.name)] = 0;
   for (std::size_t r = 0; r < e.runs.size(); ++r) {
     const RtfRunResult& rr = e.runs[r];
-    causes[std::string(EnumName(rr.cause))] = causes[std::string(EnumName(rr.cause))].get<int>() + 1;
+    causes[std::string(EnumName(rr.cause))] =
+        causes[std::string(EnumName(rr.cause))].get<int>() + 1;
     nlohmann::json& pr = j["per_run"][r];
     pr["end_of_life_cause"] = EnumName(rr.cause);
     if (std::isfinite(scenario.end_of_life.required_lead)) {

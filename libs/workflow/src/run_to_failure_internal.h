@@ -29,15 +29,15 @@ struct ThermalState {
 /// A mission's thermal network and copper resistance law.
 struct ThermalSetting {
   ema::ThermalParams params;
-  double ambient = 293.15;               ///< [K]
-  double temperature_coefficient = 0.0;  ///< [1/K]
+  double ambient = 293.15;                ///< [K]
+  double temperature_coefficient = 0.0;   ///< [1/K]
   double reference_temperature = 293.15;  ///< [K]
 };
 
 /// Bins a mission run from `settle` [s] after its start to its end: heat from the copper-energy
 /// channel, P = <|F v|> (trapezoid).
-[[nodiscard]] MissionRun SummariseMission(const TimeSeries& ts, double thermal_step,
-                                          double settle, const std::string& scenario);
+[[nodiscard]] MissionRun SummariseMission(const TimeSeries& ts, double thermal_step, double settle,
+                                          const std::string& scenario);
 
 /// Integrates the thermal network over `service_time` of back-to-back repetitions of `m`
 /// from `state` (RK4 at the bin width) and returns the segment's mean stress {<AF>, <P>}.

@@ -108,8 +108,8 @@ TEST(RunToFailureThermal, StateCarriesOverBetweenSegments) {
   const dg::Stress whole = CarryThermal(mission, th, 1200.0, ins, &b);
   EXPECT_NEAR(a.winding, b.winding, 1e-9);
   EXPECT_NEAR(a.surface, b.surface, 1e-9);
-  EXPECT_NEAR(0.5 * (s1.thermal_acceleration + s2.thermal_acceleration),
-              whole.thermal_acceleration, 1e-12 * whole.thermal_acceleration);
+  EXPECT_NEAR(0.5 * (s1.thermal_acceleration + s2.thermal_acceleration), whole.thermal_acceleration,
+              1e-12 * whole.thermal_acceleration);
   EXPECT_GT(s2.thermal_acceleration, s1.thermal_acceleration);  // the winding keeps heating
   // Without heat the winding stays at ambient: <AF> = AF(300 K) exactly.
   ThermalState cold{300.0, 300.0, 300.0};
@@ -219,14 +219,13 @@ TEST_F(RunToFailureFile, BadInputNamesFileLineColumnAndKey) {
   ExpectError(Write(t.replace(t.find("fraction: 0.25"), 14, "fraction: 0.20")), "3:3",
               "sum to 0.95");
   t = kGood;
-  ExpectError(Write(t.replace(t.find("interval: 1800"), 14, "interval: 1000")), "8:",
-              "multiple of duty.segment_time");
+  ExpectError(Write(t.replace(t.find("interval: 1800"), 14, "interval: 1000")),
+              "8:", "multiple of duty.segment_time");
   t = kGood;
-  ExpectError(Write(t.replace(t.find("severity: 0.1"), 13, "severity: -1.")), "9:",
-              "end_of_life.severity");
+  ExpectError(Write(t.replace(t.find("severity: 0.1"), 13, "severity: -1.")),
+              "9:", "end_of_life.severity");
   t = kGood;
-  ExpectError(Write(t.replace(t.find("rtf/duty.yaml"), 13, "rtf/nope.yaml")), "1:",
-              "no such file");
+  ExpectError(Write(t.replace(t.find("rtf/duty.yaml"), 13, "rtf/nope.yaml")), "1:", "no such file");
   t = kGood;
   ExpectError(Write(t + "seeds: 3\n"), "10:1: 'seeds'", "did you mean 'seed'?");
 }

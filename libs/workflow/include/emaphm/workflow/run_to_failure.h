@@ -35,10 +35,9 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "emaphm/core/enum_names.h"
 #include "emaphm/diagnosis/config.h"
@@ -74,9 +73,9 @@ struct RtfScenario {
   /// [s] start of each mission run left out of its stress (start-up from rest, load ramp): the
   /// part after it is the repeated cycle.
   double settle_time = 0.0;
-  std::string check_scenario;        ///< full-fidelity health-check scenario
-  std::string diagnosis_config;      ///< diagnosis config with its calibration
-  double check_interval = 3600.0;    ///< [s] a multiple of segment_time
+  std::string check_scenario;      ///< full-fidelity health-check scenario
+  std::string diagnosis_config;    ///< diagnosis config with its calibration
+  double check_interval = 3600.0;  ///< [s] a multiple of segment_time
   RtfEndOfLife end_of_life;
   double max_service_time = 1.0e6;  ///< [s] a unit not failed by then has no end of life
   double thermal_step = 0.5;        ///< [s] bin and step of the carried thermal network
@@ -135,8 +134,8 @@ struct RtfTrajectory {
   double end_of_life = std::numeric_limits<double>::infinity();  ///< [s]
   EndOfLifeCause cause = EndOfLifeCause::kNone;
   double multipliers[degradation::kMaxRateParameters] = {1.0, 1.0};
-  int segments = 0;  ///< reduced-fidelity mission runs
-  int checks = 0;    ///< health checks
+  int segments = 0;                       ///< reduced-fidelity mission runs
+  int checks = 0;                         ///< health checks
   double peak_winding_temperature = 0.0;  ///< [K] of the carried thermal state
 };
 
@@ -159,7 +158,7 @@ struct RtfRunResult {
 
 struct RtfEvaluation {
   prognostics::EvaluationSummary summary;
-  std::vector<RtfRunResult> runs;  ///< per run, in run order
+  std::vector<RtfRunResult> runs;                                         ///< per run, in run order
   double warning_lead_median = std::numeric_limits<double>::quiet_NaN();  ///< [s]
   double warning_lead_p10 = std::numeric_limits<double>::quiet_NaN();     ///< [s]
   double timely_warning_probability = std::numeric_limits<double>::quiet_NaN();
