@@ -24,6 +24,8 @@ cd "$work/repo" || exit 1
 subs=(
   "--set duration=3600|--set duration=60"
   "--runs 100 --set duration=60|--runs 2 --set duration=20"
+  "--synthetic --runs 200|--synthetic --runs 10"
+  "--runs 4 --threads 2 --json rtf.json|--runs 1 --threads 2 --json rtf.json"
 )
 
 # The commands: the ```sh block after "## Tour", continuation lines joined, comments and blank
