@@ -158,6 +158,13 @@ run "$E" design graph "$SRC/examples/models/ema-generic.yaml" -o model.svg
 expect_rc 0 "design graph -o model.svg"
 head -c 300 model.svg | grep -q '<svg' || { echo "FAIL: model.svg is not SVG"; fails=$((fails + 1)); }
 
+# --- design analyze tables: ids in full, the two detection figures explained ------------------
+run "$E" design analyze "$SRC/examples/models/ema-generic.yaml"
+expect_rc 0 "design analyze"
+expect_out " motor.temperature_sensor_fault " "criticality grid shows whole mode ids"
+expect_out "ballscrew.ball_return_failure>ballscrew.jam " "reliability shows whole fault paths"
+expect_out "DIAGNOSABILITY above counts every test" "trade detect vs diagnosability explained"
+
 # --- simulate says what it wrote, with its size ------------------------------------------------
 run "$E" simulate "$LG" -o sized.h5 --set duration=1
 expect_out "kB) to sized.h5" "simulate prints the bytes written"

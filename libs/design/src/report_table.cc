@@ -47,7 +47,17 @@ std::string CriticalityGrid(const CriticalityResult& c, const CompiledModel* m_w
   // (or the mode ids when m_with_ids is given).
   std::string o;
   const std::size_t nl = c.levels.size();
-  const int width = m_with_ids ? 28 : 13;
+  // Wide enough for the longest mode id in the grid, so that no two ids print alike.
+  int width = m_with_ids ? 28 : 13;
+  if (m_with_ids) {
+    for (const auto& row : c.cells) {
+      for (const auto& cell : row) {
+        for (const auto mode : cell) {
+          width = std::max(width, static_cast<int>(m_with_ids->node_id(mode).size()) + 2);
+        }
+      }
+    }
+  }
   o += fmt::format("{:<18}", "severity \\ level");
   for (std::size_t l = 0; l < nl; ++l) {
     o += fmt::format("| {:<{}}",
@@ -143,13 +153,26 @@ void ReliabilityTable(const CompiledModel& m, const ReliabilityResult& r, std::s
   const std::size_t ncol = std::min<std::size_t>(nt, 11);
   for (std::size_t k = 0; k < ncol; ++k) cols.push_back(ncol == 1 ? 0 : k * (nt - 1) / (ncol - 1));
   o += "RELIABILITY  R(t) = exp(-H(t)); fault paths combine their modes in series\n\n";
+  // The name column fits the longest path shown, so that no two paths print alike.
+  const auto path_name = [&](const FaultPath& p) {
+    std::string name = "  ";
+    for (std::size_t j = 0; j < p.modes.size(); ++j) {
+      if (j) name += ">";
+      name += m.node_id(p.modes[j]);
+    }
+    return name;
+  };
+  std::size_t name_width = 44;
+  for (std::size_t q = 0; q < std::min<std::size_t>(r.paths.size(), 60); ++q) {
+    name_width = std::max(name_width, path_name(r.paths[q]).size());
+  }
   auto header = [&](const char* first) {
-    o += fmt::format("  {:<44}", first);
+    o += fmt::format("  {:<{}}", first, name_width);
     for (std::size_t k : cols) o += fmt::format(" {:>9}", fmt::format("{:g}h", r.times_h[k]));
     o += "\n";
   };
   auto row = [&](const std::string& name, auto value) {
-    o += fmt::format("  {:<44}", name.substr(0, 44));
+    o += fmt::format("  {:<{}}", name, name_width);
     for (std::size_t k : cols) o += fmt::format(" {:>9.5f}", value(k));
     o += "\n";
   };
@@ -175,12 +198,7 @@ void ReliabilityTable(const CompiledModel& m, const ReliabilityResult& r, std::s
     for (std::size_t q : idx) {
       if (shown++ >= 60) break;
       const FaultPath& p = r.paths[q];
-      std::string name = "  ";
-      for (std::size_t j = 0; j < p.modes.size(); ++j) {
-        if (j) name += ">";
-        name += m.node_id(p.modes[j]);
-      }
-      row(name, [&](std::size_t kk) { return p.reliability[kk]; });
+      row(path_name(p), [&](std::size_t kk) { return p.reliability[kk]; });
     }
     k = end;
   }
@@ -313,6 +331,9 @@ void TradeTable(const CompiledModel& m, const TradeResult& t, std::string& o) {
   o += PointLine(m, "baseline", t.none);
   o += PointLine(m, "best", t.best);
   o += PointLine(m, "all", t.all);
+  o += "  detect, isolate, cover: of the set's own tests (the baseline items plus the candidates it\n"
+       "  chooses); DIAGNOSABILITY above counts every test in the model, so its fault detection\n"
+       "  can exceed the baseline's here.\n";
   o += fmt::format("\nPareto front, cost against isolation ({} points{}):\n", t.pareto.size(),
                    t.method == TradeMethod::kGreedy ? ", along the greedy path" : "");
   for (std::size_t k = 0; k < std::min(t.pareto.size(), std::size_t{30}); ++k) {

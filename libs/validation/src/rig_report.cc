@@ -46,6 +46,11 @@ std::string FormatValidationReport(const ValidationReport& report) {
     return pct(MonitorResult::BalancedAccuracy(m.transfer_high_to_low));
   });
   out +=
+      "\nisol. balanced acc.: mean over the fault classes of the share isolated correctly.\n"
+      "stage low->high BA: balanced accuracy of an isolation classifier trained on the lower\n"
+      "half of each fault's stages and tested on the upper half, which it never saw (high->low:\n"
+      "the reverse); how well isolation transfers to fault stages outside its training.\n";
+  out +=
       "\nIsolation confusion matrices (rows true, columns predicted: lub, backlash, spalling; "
       "detected fault cycles):\n";
   for (const MonitorResult& m : report.monitors) {

@@ -126,6 +126,9 @@ TEST(RunRigValidation, DetectsAShiftedFeatureOnSyntheticRecords) {
   EXPECT_EQ(j["detectors"]["baseline_T2"]["healthy_cycles"], 200);
   EXPECT_EQ(j["detectors"]["baseline_T2"]["isolation_confusion"]["classes"][2], "spalling");
   EXPECT_NE(FormatValidationReport(rep).find("detected spalling4"), std::string::npos);
+  // The stage-transfer rows are explained under the table (issue 18).
+  EXPECT_NE(FormatValidationReport(rep).find("stage low->high BA: balanced accuracy"),
+            std::string::npos);
   const std::string csv = FormatFeatureTable(records, {}, FeatureOptions{});
   EXPECT_EQ(csv.substr(0, csv.find(',', 4)), "set,source");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 240);
