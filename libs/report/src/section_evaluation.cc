@@ -60,14 +60,7 @@ Figure ConfusionFigure(const nlohmann::json& cm) {
            {"title", "share of the row"},
            {"scale", {{"domain", {0, 1}}, {"scheme", "blues"}}}}},
          {"tooltip", {{{"field", "truth"}}, {{"field", "predicted"}}, {{"field", "count"}}}}}}});
-  layers.push_back({{"mark", {{"type", "text"}, {"fontSize", 12}}},
-                    {"encoding",
-                     {{"x", x},
-                      {"y", y},
-                      {"text", {{"field", "count"}}},
-                      {"color",
-                       {{"condition", {{"test", "datum.fraction > 0.5"}, {"value", "white"}}},
-                        {"value", "#111"}}}}}});
+  layers.push_back(CellLabelLayer(x, y, "count", "fraction", 0.5, 12));
   Figure f;
   f.slug = "confusion";
   f.title = "Confusion matrix";

@@ -71,14 +71,7 @@ Figure DetectionFigure(const nlohmann::json& dets, const std::vector<std::string
                         {{"field", "stage"}},
                         {{"field", "rate"}, {"format", ".1%"}},
                         {{"field", "cycles"}, {"title", "cycles detected"}}}}}}});
-  layers.push_back({{"mark", {{"type", "text"}, {"fontSize", 11}}},
-                    {"encoding",
-                     {{"x", x},
-                      {"y", y},
-                      {"text", {{"field", "label"}}},
-                      {"color",
-                       {{"condition", {{"test", "datum.rate > 0.6"}, {"value", "white"}}},
-                        {"value", "#111"}}}}}});
+  layers.push_back(CellLabelLayer(x, y, "label", "rate", 0.6, 11));
   Figure f;
   f.slug = "detection-rate";
   f.title = "Detection rate per fault stage and detector";
@@ -197,14 +190,7 @@ Figure ConfusionFigure(const nlohmann::json& dets, const std::vector<std::string
                         {{"field", "truth"}},
                         {{"field", "predicted"}},
                         {{"field", "count"}}}}}}});
-  layers.push_back({{"mark", {{"type", "text"}, {"fontSize", 11}}},
-                    {"encoding",
-                     {{"x", x},
-                      {"y", y},
-                      {"text", {{"field", "count"}}},
-                      {"color",
-                       {{"condition", {{"test", "datum.fraction > 0.5"}, {"value", "white"}}},
-                        {"value", "#111"}}}}}});
+  layers.push_back(CellLabelLayer(x, y, "count", "fraction", 0.5, 11));
   Figure f;
   f.slug = "isolation-confusion";
   f.title = "Isolation confusion per detector";

@@ -109,6 +109,18 @@ const char* RegionColour(const std::string& region) {
   return "#9e9e9e";
 }
 
+nlohmann::json CellLabelLayer(const nlohmann::json& x, const nlohmann::json& y,
+                              const char* text_field, const char* shade_field, double threshold,
+                              int font_size) {
+  const std::string test = fmt::format("datum.{} > {}", shade_field, threshold);
+  return {{"mark", {{"type", "text"}, {"fontSize", font_size}}},
+          {"encoding",
+           {{"x", x},
+            {"y", y},
+            {"text", {{"field", text_field}}},
+            {"color", {{"condition", {{"test", test}, {"value", "white"}}}, {"value", "#111"}}}}}};
+}
+
 nlohmann::json RegionScale(const std::vector<std::string>& domain) {
   nlohmann::json range = nlohmann::json::array();
   for (const auto& d : domain) range.push_back(RegionColour(d));

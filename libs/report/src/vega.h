@@ -53,6 +53,12 @@ inline constexpr int kWidth = 760;
 /// Colour of a risk region or status: high/alarm/fail red, medium/warning amber, low/ok/pass
 /// green.
 [[nodiscard]] const char* RegionColour(const std::string& region);
+/// The text layer of a heat map: `text_field` printed in each cell at (x, y), white where
+/// datum.<shade_field> > threshold (dark cells) and near-black elsewhere.
+[[nodiscard]] nlohmann::json CellLabelLayer(const nlohmann::json& x, const nlohmann::json& y,
+                                            const char* text_field, const char* shade_field,
+                                            double threshold, int font_size);
+
 /// Scale mapping the given region names to RegionColour.
 [[nodiscard]] nlohmann::json RegionScale(const std::vector<std::string>& domain);
 
