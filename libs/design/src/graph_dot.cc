@@ -57,7 +57,10 @@ void BlockCluster(const CompiledModel& m, int32_t b, int depth, std::string& o) 
 }  // namespace
 
 std::string ToDot(const CompiledModel& m, GraphView view) {
-  std::string o = fmt::format("digraph {} {{\n  rankdir=LR;\n  node [fontsize=10];\n",
+  // newrank: rank the whole graph at once, clusters included. Graphviz 2.42 (Debian 12) ranks
+  // each cluster on its own by default, and with labelled edges between nested clusters that
+  // ranking fails ("trouble in init_rank") and the layout then frees memory twice.
+  std::string o = fmt::format("digraph {} {{\n  rankdir=LR;\n  newrank=true;\n  node [fontsize=10];\n",
                               DotLabel(m.model.name.empty() ? "design" : m.model.name));
   if (view != GraphView::kPropagation) {
     o += "  // functional model: blocks (nested), typed connections\n";

@@ -99,7 +99,7 @@ sqlite3* OpenDb(const std::string& path, int flags) {
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
     const std::string msg = db != nullptr ? sqlite3_errmsg(db) : "out of memory";
-    sqlite3_close(db);
+    sqlite3_close_v2(db);
     throw InputError(fmt::format("{}: cannot open campaign store: {}", path, msg));
   }
   sqlite3_busy_timeout(db, 5000);
@@ -112,16 +112,19 @@ std::string MetaOf(sqlite3* db, const std::string& key) {
   return s.Step() ? s.Text(0) : "";
 }
 
+// Closes `db` and throws when it holds no campaign table (not a store, or one still being
+// created by another process). The statement is finalized before the close: sqlite3_close on a
+// connection with a live statement fails with SQLITE_BUSY and leaks the connection.
 void CheckIsStore(sqlite3* db, const std::string& path) {
-  Stmt s(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'campaign'");
   bool ok = false;
   try {
+    Stmt s(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'campaign'");
     ok = s.Step() && s.Int(0) == 1;
   } catch (const std::runtime_error&) {
-    ok = false;
+    ok = false;  // "file is not a database" surfaces when the statement is prepared
   }
   if (!ok) {
-    sqlite3_close(db);
+    sqlite3_close_v2(db);
     throw InputError(fmt::format("{}: not a campaign store", path));
   }
 }
@@ -133,13 +136,13 @@ CampaignStore::CampaignStore(CampaignStore&& o) noexcept
     : db_(std::exchange(o.db_, nullptr)), path_(std::move(o.path_)) {}
 CampaignStore& CampaignStore::operator=(CampaignStore&& o) noexcept {
   if (this != &o) {
-    sqlite3_close(db_);
+    sqlite3_close_v2(db_);
     db_ = std::exchange(o.db_, nullptr);
     path_ = std::move(o.path_);
   }
   return *this;
 }
-CampaignStore::~CampaignStore() { sqlite3_close(db_); }
+CampaignStore::~CampaignStore() { sqlite3_close_v2(db_); }
 
 CampaignStore CampaignStore::Create(const std::string& path, const CampaignSpec& spec,
                                     int64_t planned) {

@@ -177,6 +177,23 @@ TEST_F(CampaignRun, ResumeRefusesAStoreOfAnotherSpec) {
   EXPECT_THROW((void)RunFaultCampaign(a, Path("missing.sqlite"), resume), InputError);
 }
 
+// A file that is not a store is bad input, whether SQLite rejects it when the first statement
+// is prepared (a text file) or it is a database without the campaign table (an empty file, as a
+// store being created by another process looks for an instant). Under LeakSanitizer this also
+// checks that the refused connection is closed.
+TEST_F(CampaignRun, OpeningAFileThatIsNotAStoreIsBadInput) {
+  for (const char* text : {"not a database, only text\n", ""}) {
+    const std::string path = Path("not-a-store.sqlite");
+    std::ofstream(path) << text;
+    try {
+      (void)CampaignStore::OpenReadOnly(path);
+      FAIL() << "opened '" << text << "' as a store";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a campaign store"), std::string::npos) << e.what();
+    }
+  }
+}
+
 std::string SpecError(const std::string& text, const std::string& path) {
   std::ofstream(path) << text;
   try {
