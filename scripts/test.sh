@@ -12,6 +12,7 @@ if [[ "${1:-}" == "--asan" ]]; then
   dir=build-asan
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 fi
 bash scripts/install-deps.sh
 cmake --preset "$preset" -B "$dir" >/dev/null

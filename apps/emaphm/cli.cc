@@ -49,4 +49,10 @@ int RunCli(int argc, const char* const* argv) {
   return exit_code;
 }
 
+int RunCliArgs(const std::vector<std::string>& args) {
+  std::vector<const char*> argv{"emaphm"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  return RunCli(static_cast<int>(argv.size()), argv.data());
+}
+
 }  // namespace emaphm::cli

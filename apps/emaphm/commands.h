@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "run_cli.h"
+
 namespace emaphm::cli {
 
 void RegisterSimulate(CLI::App& app, int& exit_code);  // simulate, targets   (simulate_cmd.cc)
@@ -16,8 +18,5 @@ void RegisterReport(CLI::App& app, int& exit_code);    // report              (r
 void RegisterPrognose(CLI::App& app, int& exit_code);  // prognose ...        (prognose_cmd.cc)
 void RegisterCampaign(CLI::App& app, int& exit_code);  // campaign run|summary (campaign_cmd.cc)
 void RegisterInspect(CLI::App& app, int& exit_code);   // inspect, convert    (inspect_cmd.cc)
-
-/// Runs the CLI in-process (used by main and by integration tests). Returns the exit code.
-int RunCli(int argc, const char* const* argv);
 
 }  // namespace emaphm::cli

@@ -1,5 +1,5 @@
 // emaphm: command-line front of the ema-phm workbench. See README.md for a tour.
-#include "commands.h"
+#include "run_cli.h"
 #include "emaphm/core/atomic_file.h"
 
 int main(int argc, char** argv) {

@@ -18,7 +18,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "commands.h"
+#include "run_cli.h"
 #include "emaphm/core/json.h"
 #include "emaphm/workflow/campaign_store.h"
 
@@ -31,12 +31,7 @@ namespace fs = std::filesystem;
 
 const std::string kSrc = EMAPHM_SOURCE_DIR;
 
-int RunArgs(std::vector<std::string> args) {
-  args.insert(args.begin(), "emaphm");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  return RunCli(static_cast<int>(argv.size()), argv.data());
-}
+int RunArgs(const std::vector<std::string>& args) { return cli::RunCliArgs(args); }
 
 std::string Spec(const std::string& extra = "") {
   return "name: cli\n"

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "commands.h"
+#include "cli_harness.h"
 #include "emaphm/core/error.h"
 #include "emaphm/diagnosis/reduced_model.h"
 #include "emaphm/diagnosis/synthetic_plant.h"
@@ -28,19 +28,9 @@ using ::testing::HasSubstr;
 const std::string kConfig =
     std::string(EMAPHM_SOURCE_DIR) + "/examples/diagnosis/landing-gear.yaml";
 
-struct CliResult {
-  int code;
-  std::string err;
-};
+using test::CliResult;
 
-CliResult Cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "emaphm");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  ::testing::internal::CaptureStderr();
-  const int code = cli::RunCli(static_cast<int>(argv.size()), argv.data());
-  return {code, ::testing::internal::GetCapturedStderr()};
-}
+CliResult Cli(const std::vector<std::string>& args) { return test::RunCliCaptured(args); }
 
 class DiagnoseBadInput : public ::testing::Test {
  protected:
@@ -180,9 +170,7 @@ TEST_F(DiagnoseBadInput, CalibrationThatDoesNotConvergeWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
   const std::string ok = dir_ + "/default.yaml";
   std::ofstream(ok) << "calibration_solver: {max_iterations: 100}\n";
-  ::testing::internal::CaptureStdout();
   r = Cli({"diagnose", "calibrate", ok, in, "-o", out});
-  ::testing::internal::GetCapturedStdout();
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(out));
 }

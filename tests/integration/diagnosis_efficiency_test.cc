@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "commands.h"
+#include "run_cli.h"
 #include "emaphm/core/json.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
@@ -34,12 +34,7 @@ constexpr double kLowEfficiency = 0.8857;  // screw forward efficiency, nominal 
 constexpr double kDuration = 50.0;         // s
 constexpr double kShortOnset = 30.0;       // s
 
-int Cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "emaphm");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  return cli::RunCli(static_cast<int>(argv.size()), argv.data());
-}
+int Cli(const std::vector<std::string>& args) { return cli::RunCliArgs(args); }
 
 class DiagnosisEfficiency : public ::testing::Test {
  protected:

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "commands.h"
+#include "run_cli.h"
 #include "emaphm/core/json.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
@@ -27,12 +27,7 @@ const std::string kSrc = EMAPHM_SOURCE_DIR;
 const std::string kConfig = kSrc + "/examples/diagnosis/landing-gear.yaml";
 const std::string kScenarios = kSrc + "/examples/diagnosis/scenarios/";
 
-int Cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "emaphm");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  return cli::RunCli(static_cast<int>(argv.size()), argv.data());
-}
+int Cli(const std::vector<std::string>& args) { return cli::RunCliArgs(args); }
 
 class DiagnosisReference : public ::testing::Test {
  protected:

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "commands.h"
+#include "cli_harness.h"
 #include "emaphm/core/json.h"
 #include "emaphm/prognostics/config.h"
 #include "emaphm/workflow/run_to_failure.h"
@@ -27,21 +27,9 @@ using ::testing::HasSubstr;
 
 const std::string kExamples = std::string(EMAPHM_SOURCE_DIR) + "/examples";
 
-struct CliResult {
-  int code;
-  std::string out, err;
-};
+using test::CliResult;
 
-CliResult Cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "emaphm");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  const int code = cli::RunCli(static_cast<int>(argv.size()), argv.data());
-  std::string out = ::testing::internal::GetCapturedStdout();
-  return {code, out, ::testing::internal::GetCapturedStderr()};
-}
+CliResult Cli(const std::vector<std::string>& args) { return test::RunCliCaptured(args); }
 
 std::string ReadText(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

@@ -11,19 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "commands.h"
+#include "run_cli.h"
 
 namespace emaphm::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-int RunArgs(std::vector<std::string> args) {
-  args.insert(args.begin(), "emaphm");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  return RunCli(static_cast<int>(argv.size()), argv.data());
-}
+int RunArgs(const std::vector<std::string>& args) { return cli::RunCliArgs(args); }
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "commands.h"
+#include "run_cli.h"
 #include "emaphm/core/error.h"
 #include "emaphm/ema/scenario.h"
 #include "emaphm/io/hdf5.h"
@@ -21,12 +21,7 @@ std::string Scenario(const std::string& name) {
   return std::string(EMAPHM_SOURCE_DIR) + "/examples/scenarios/" + name + ".yaml";
 }
 
-int Cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "emaphm");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  return emaphm::cli::RunCli(static_cast<int>(argv.size()), argv.data());
-}
+int Cli(const std::vector<std::string>& args) { return emaphm::cli::RunCliArgs(args); }
 
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "commands.h"
+#include "run_cli.h"
 
 namespace {
 
@@ -39,11 +39,7 @@ void CopySubset(const std::string& name, const fs::path& dir, int max_run) {
   }
 }
 
-int RunEmaphm(std::vector<std::string> args) {
-  std::vector<const char*> argv{"emaphm"};
-  for (const auto& a : args) argv.push_back(a.c_str());
-  return emaphm::cli::RunCli(int(argv.size()), argv.data());
-}
+int RunEmaphm(const std::vector<std::string>& args) { return emaphm::cli::RunCliArgs(args); }
 
 class ValidateCranfield : public ::testing::Test {
  protected:
