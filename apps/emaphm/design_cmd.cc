@@ -51,7 +51,7 @@ struct AnalyzeArgs {
   std::string method = "auto";
   bool plain_greedy = false;
   bool no_sensor_tests = false;
-  std::string measured;  ///< campaign summary JSON
+  std::vector<std::string> measured;  ///< campaign summary / prognostics evaluation JSONs
   AnalysisRequest request;
 };
 
@@ -74,9 +74,11 @@ int RunAnalyze(AnalyzeArgs a) {
   const MeasuredFigures figures = LoadMeasuredFigures(a.measured);
   const double t_op = a.request.operating_time_h > 0 ? a.request.operating_time_h
                                                      : m.model.settings.operating_time_h;
-  const CompiledModel measured = ApplyMeasured(m, figures, t_op);
+  const double lead = a.request.lead_time_h > 0 ? a.request.lead_time_h
+                                                : m.model.settings.required_lead_time_h;
+  const CompiledModel measured = ApplyMeasured(m, figures, t_op, lead);
   const std::string table = RenderMeasuredComparison(
-      CompareMeasured(m, measured, figures, a.request.sensors_as_tests), figures);
+      CompareMeasured(m, measured, figures, a.request.sensors_as_tests, lead), figures);
   const ReportFormat format = Parsed<ReportFormat>(a.format);
   const std::string report = Render(measured, RunAnalyses(measured, a.request), format);
   if (format == ReportFormat::kTable) {
@@ -153,8 +155,10 @@ void RegisterAnalyze(CLI::App* design, int& exit_code) {
   analyze->add_flag("--plain-greedy", aa->plain_greedy,
                     "Re-evaluate every candidate at every greedy step (no lazy evaluation)");
   analyze->add_option("--measured", aa->measured,
-                      "Campaign summary JSON (emaphm campaign summary --json): measured detection "
-                      "and false-alarm figures replace the declared ones");
+                      "Campaign summary JSON (emaphm campaign summary --json) and/or prognostics "
+                      "evaluation JSONs (emaphm prognose evaluate --scenario --json): measured "
+                      "detection, false-alarm, timely-warning and lead-time figures replace the "
+                      "declared ones (repeat the option for several files)");
   analyze
       ->add_option("--weight-false-alarm", q.weight_false_alarm,
                    "Trade-study penalty per expected false alarm (overrides the model)")

@@ -29,4 +29,5 @@ end_of_life:                      # FMECA: the first of these ends the unit's li
 max_service_time: 600000
 expected_usage: missions          # the prognoser's future use: the missions on a healthy unit
 measured_usage: true              # and the stress of each check interval (usage monitoring)
+design_algorithm: prog.friction_trend  # in examples/models/ema-generic-phm.yaml
 seed: 1

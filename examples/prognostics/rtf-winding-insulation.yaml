@@ -30,4 +30,5 @@ end_of_life:
 max_service_time: 600000
 expected_usage: missions
 measured_usage: true
+design_algorithm: prog.insulation_trend  # in examples/models/ema-generic-phm.yaml
 seed: 1

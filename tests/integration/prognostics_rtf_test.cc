@@ -4,6 +4,7 @@
 // k = 2e-5 (8x the bundled example) the median unit reaches 10 % extra friction after about
 // 86,400 s / 8 = 10,800 s of cycling, i.e. 18 simulated cycles and 6 health checks.
 #include <gmock/gmock.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -61,6 +62,7 @@ health_check:
 end_of_life: {severity: 0.1, tracking_tolerance: 0.002, required_lead: 3600}
 max_service_time: 60000
 thermal_step: 1.0
+design_algorithm: prog.friction_trend
 seed: 7
 )";
 
@@ -142,6 +144,18 @@ TEST_F(RtfCli, SameBytesWhateverTheThreadCount) {
     timely += lead >= 3600.0;
   }
   EXPECT_DOUBLE_EQ(j["warning"]["timely_probability"].get<double>(), timely / 3.0);
+  EXPECT_EQ(j["warning"]["algorithm"], "prog.friction_trend");
+  // Back into the design model: the coverage analysis uses the measured timely-warning
+  // probability as prog.friction_trend's pd.
+  const CliResult design = Cli({"design", "analyze", kExamples + "/models/ema-generic.yaml", "-a",
+                                "coverage", "--measured", Path("one.json"), "-o", Path("a.txt")});
+  ASSERT_EQ(design.code, 0) << design.err;
+  const std::string table = ReadText(Path("a.txt"));
+  const std::size_t row = table.find("\nprog.friction_trend ");
+  ASSERT_NE(row, std::string::npos) << table;
+  EXPECT_NE(table.substr(row, 80).find(fmt::format("0.850 {:>9.3f}", timely / 3.0)),
+            std::string::npos)
+      << table.substr(row, 120);
   // Another spec seed gives other units.
   const CliResult other = Cli({"prognose", "evaluate", config_, "--scenario", scenario_, "--runs",
                                "1", "--first-seed", "8", "--json", Path("other.json")});

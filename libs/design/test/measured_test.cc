@@ -55,7 +55,7 @@ TEST(Measured, ReplacesDeclaredFiguresAndFlagsModes) {
   const CompiledModel m = FromYaml(kModel);
   const MeasuredFigures f = LoadMeasuredFigures(WriteTemp("emaphm_measured.json", kSummary));
   ASSERT_EQ(f.modes.size(), 2u);
-  const CompiledModel meas = ApplyMeasured(m, f, 2.0);
+  const CompiledModel meas = ApplyMeasured(m, f, 2.0, 100.0);
   const int32_t a1 = m.num_sensors + m.Find("a1")->index;
   const int32_t a2 = m.num_sensors + m.Find("a2")->index;
   EXPECT_DOUBLE_EQ(meas.test_pd[a1], 0.4);
@@ -64,7 +64,7 @@ TEST(Measured, ReplacesDeclaredFiguresAndFlagsModes) {
   EXPECT_NEAR(meas.test_pfa[a1], 1.0 - std::exp(-0.2), 1e-15);
   EXPECT_DOUBLE_EQ(meas.test_pfa[a2], 0.02);
 
-  const MeasuredComparison c = CompareMeasured(m, meas, f, /*sensors_as_tests=*/false);
+  const MeasuredComparison c = CompareMeasured(m, meas, f, /*sensors_as_tests=*/false, 100.0);
   ASSERT_EQ(c.modes.size(), 2u);
   EXPECT_EQ(c.modes[0].id, "mA");
   EXPECT_NEAR(c.modes[0].declared, 0.95, 1e-12);
@@ -113,7 +113,88 @@ TEST(Measured, OtherFilesAndUnknownIdsAreInputErrors) {
   MeasuredFigures f;
   f.source = "s.json";
   f.algorithms.push_back({"a9", 1, 0.5, 0.1, 0.9});
-  EXPECT_THROW((void)ApplyMeasured(m, f, 1.0), InputError);
+  EXPECT_THROW((void)ApplyMeasured(m, f, 1.0, 100.0), InputError);
+}
+
+// One wear mode watched by prognostic p (declared pd 0.8, lead 300 h) against a required lead
+// of 100 h: declared effectiveness 0.8 min(1, 300 / 100) = 0.8 = the mode's coverage.
+constexpr const char* kPrognosticModel = R"(
+analysis:
+  coverage: {required_lead_time_h: 100}
+blocks: [{id: k}]
+failure_modes:
+  - {id: w, block: k, severity: 2, rate: 1, symptoms: [s_w]}
+symptoms: [{id: s_w}]
+algorithms:
+  - {id: p, type: prognostic, detects: [s_w], detection_probability: 0.8, lead_time_h: 300}
+  - {id: q, type: diagnostic, detects: [s_w], detection_probability: 0.9}
+)";
+
+std::string Evaluation(const std::string& algorithm, double lead_median_s) {
+  return R"({"schema": "emaphm.prognostics.evaluation/1", "runs": 40,
+   "warning": {"required_lead_s": 14400, "lower_quantile": 0.05, "lead_p10_s": 3600,
+               "timely_probability": 0.6, "lead_median_s": )" +
+         std::to_string(lead_median_s) + (algorithm.empty() ? "" : ", \"algorithm\": \"" + algorithm + "\"") +
+         "}}";
+}
+
+double Coverage(const CompiledModel& m) {
+  const CriticalityResult crit =
+      AnalyzeCriticality(m, CriticalityOptions::FromModel(m.model.settings));
+  return AnalyzeCoverage(m, crit, CoverageOptions::FromModel(m.model.settings)).modes[0].coverage;
+}
+
+// Measured by run-to-failure: P_w = 0.6, median lead 7200 s against the scenario's required
+// 14400 s -> L = 7200 / 14400 * 100 h = 50 h, effectiveness 0.6 * 0.5 = 0.3. With a median lead
+// of 28800 s, L = 200 h and the effectiveness is P_w = 0.6.
+TEST(Measured, RunToFailureWarningsReplaceThePrognosticFigures) {
+  const CompiledModel m = FromYaml(kPrognosticModel);
+  EXPECT_NEAR(Coverage(m), 0.8, 1e-15);
+  const int32_t p = m.num_sensors + m.Find("p")->index;
+  const MeasuredFigures f = LoadMeasuredFigures(WriteTemp("emaphm_rtf.json", Evaluation("p", 7200)));
+  ASSERT_EQ(f.prognostics.size(), 1u);
+  EXPECT_FALSE(f.has_campaign);
+  const CompiledModel meas = ApplyMeasured(m, f, 1.0, 100.0);
+  EXPECT_DOUBLE_EQ(meas.test_pd[p], 0.6);
+  EXPECT_DOUBLE_EQ(meas.test_lead_time_h[p], 50.0);
+  EXPECT_NEAR(Coverage(meas), 0.3, 1e-15);
+  const MeasuredComparison c = CompareMeasured(m, meas, f, false, 100.0);
+  ASSERT_EQ(c.prognostics.size(), 1u);
+  EXPECT_NEAR(c.prognostics[0].declared_effectiveness, 0.8, 1e-15);
+  EXPECT_NEAR(c.prognostics[0].measured_effectiveness, 0.3, 1e-15);
+  EXPECT_EQ(c.prognostics[0].runs, 40);
+  const std::string table = RenderMeasuredComparison(c, f);
+  EXPECT_EQ(table.find("failure modes declared outside"), std::string::npos) << table;
+  EXPECT_NE(table.find("probability of a timely warning"), std::string::npos) << table;
+
+  const MeasuredFigures g =
+      LoadMeasuredFigures(WriteTemp("emaphm_rtf2.json", Evaluation("p", 28800)));
+  EXPECT_NEAR(Coverage(ApplyMeasured(m, g, 1.0, 100.0)), 0.6, 1e-15);
+
+  // A campaign summary and an evaluation together: both kinds of figures, both files named.
+  const MeasuredFigures both = LoadMeasuredFigures(std::vector<std::string>{
+      WriteTemp("emaphm_measured.json", kSummary), WriteTemp("emaphm_rtf.json", Evaluation("p", 7200))});
+  EXPECT_EQ(both.modes.size(), 2u);
+  EXPECT_EQ(both.prognostics.size(), 1u);
+  EXPECT_NE(both.source.find("emaphm_measured.json, "), std::string::npos) << both.source;
+}
+
+TEST(Measured, RunToFailureEvaluationsMustNameAPrognosticAlgorithm) {
+  const CompiledModel m = FromYaml(kPrognosticModel);
+  const auto key_of = [&](const std::string& text, bool apply) -> std::string {
+    try {
+      const MeasuredFigures f = LoadMeasuredFigures(WriteTemp("emaphm_rtf_bad.json", text));
+      if (apply) (void)ApplyMeasured(m, f, 1.0, 100.0);
+    } catch (const InputError& e) {
+      return e.key();
+    }
+    return "(no error)";
+  };
+  EXPECT_EQ(key_of(Evaluation("", 7200), false), "warning.algorithm");
+  EXPECT_EQ(key_of(Evaluation("q", 7200), true), "warning.algorithm");     // diagnostic
+  EXPECT_EQ(key_of(Evaluation("nope", 7200), true), "warning.algorithm");  // not in the model
+  EXPECT_EQ(key_of(R"({"schema": "emaphm.prognostics.evaluation/1", "runs": 3})", false),
+            "warning");
 }
 
 }  // namespace

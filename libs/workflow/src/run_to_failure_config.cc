@@ -66,7 +66,8 @@ void ParseEndOfLife(const yaml::Node& n, RtfEndOfLife* e) {
 RtfScenario LoadRunToFailureScenario(const std::string& path) {
   const yaml::Node root = yaml::Node::LoadFile(path);
   root.CheckKeys({"description", "duty", "missions", "health_check", "end_of_life",
-                  "max_service_time", "thermal_step", "measured_usage", "expected_usage", "seed"});
+                  "max_service_time", "thermal_step", "measured_usage", "expected_usage", "seed",
+                  "design_algorithm"});
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   RtfScenario s;
   s.source = path;
@@ -104,6 +105,7 @@ RtfScenario LoadRunToFailureScenario(const std::string& path) {
     s.expected_usage_from_missions = v == "missions";
   }
   s.seed = root.Get<uint64_t>("seed", s.seed);
+  s.design_algorithm = root.Get<std::string>("design_algorithm", "");
   return s;
 }
 

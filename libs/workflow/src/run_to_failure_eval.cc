@@ -270,6 +270,7 @@ nlohmann::json RunToFailureToJson(const RtfEvaluation& e, const pg::PrognosticsC
                     {"lead_median_s", JsonNumber(e.warning_lead_median)},
                     {"lead_p10_s", JsonNumber(e.warning_lead_p10)},
                     {"timely_probability", JsonNumber(e.timely_warning_probability)}};
+    if (!scenario.design_algorithm.empty()) j["warning"]["algorithm"] = scenario.design_algorithm;
   }
   return j;
 }

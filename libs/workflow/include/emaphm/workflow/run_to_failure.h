@@ -85,6 +85,10 @@ struct RtfScenario {
   /// config's `usage` (`config`).
   bool expected_usage_from_missions = true;
   uint64_t seed = 1;
+  /// The design model's prognostic algorithm this trajectory set evaluates (`design_algorithm`;
+  /// empty = none): written beside the warning figures so that `design analyze --measured`
+  /// replaces its declared detection probability and lead time.
+  std::string design_algorithm;
 };
 
 /// Loads and checks a run-to-failure scenario; InputError with file:line:column and key.
