@@ -26,6 +26,7 @@ int RunCli(int argc, const char* const* argv) {
   RegisterPrognose(app, exit_code);
   RegisterCampaign(app, exit_code);
   RegisterInspect(app, exit_code);
+  RegisterCodegen(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,6 +16,7 @@ void RegisterReport(CLI::App& app, int& exit_code);    // report              (r
 void RegisterPrognose(CLI::App& app, int& exit_code);  // prognose ...        (prognose_cmd.cc)
 void RegisterCampaign(CLI::App& app, int& exit_code);  // campaign run|summary (campaign_cmd.cc)
 void RegisterInspect(CLI::App& app, int& exit_code);   // inspect, convert    (inspect_cmd.cc)
+void RegisterCodegen(CLI::App& app, int& exit_code);   // codegen monitor     (codegen_cmd.cc)
 
 /// Runs the CLI in-process (used by main and by integration tests). Returns the exit code.
 int RunCli(int argc, const char* const* argv);

@@ -15,3 +15,6 @@ foreach(t ${tests})
                   LIBS emaphm::ema emaphm::design emaphm::diagnosis emaphm::validation
                   emaphm::workflow emaphm::prognostics emaphm::io emaphm::report emaphm_cli)
 endforeach()
+# The generated monitor's replay compiles C with the host compiler (libs/codegen, issue 16).
+target_compile_definitions(integration_codegen_replay_test PRIVATE
+                           EMAPHM_C_COMPILER="${CMAKE_C_COMPILER}")
