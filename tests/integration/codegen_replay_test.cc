@@ -37,7 +37,7 @@ const std::string kScenarios = kSrc + "/examples/diagnosis/scenarios/";
 const std::string kHarness = kSrc + "/libs/codegen/test/replay_main.c";
 constexpr const char* kCFlags = "-std=c99 -pedantic -Wall -Wextra -Werror -ffp-contract=off -O2";
 
-struct Run {
+struct RunData {
   std::string name;
   std::vector<double> samples;  // 12 per sample, replay_main.c's order
 };
@@ -53,7 +53,7 @@ std::string ReadBytes(const fs::path& p) {
   return ss.str();
 }
 
-Run ToRun(const std::string& name, const TimeSeries& ts, const dx::SignalNames& n) {
+RunData ToRun(const std::string& name, const TimeSeries& ts, const dx::SignalNames& n) {
   const std::vector<std::string> names = {n.ram_position,     n.motor_angle,
                                           n.phase_current[0], n.phase_current[1],
                                           n.phase_current[2], n.bus_voltage,
@@ -66,7 +66,7 @@ Run ToRun(const std::string& name, const TimeSeries& ts, const dx::SignalNames& 
     cols.push_back(&ch->values);
   }
   const Channel* lim = ts.Find(n.current_limited);
-  Run r{name, {}};
+  RunData r{name, {}};
   r.samples.reserve(ts.size() * 12);
   for (std::size_t k = 0; k < ts.size(); ++k) {
     r.samples.push_back(ts.time()[k]);
@@ -93,7 +93,7 @@ void PutAll(std::string* out, const A& a) {
 
 // The library side of replay_main.c's record stream; `first_alarm` gets, per mode, the first
 // sample index at which the mode is active (-1 if never).
-std::string LibraryReplay(const dx::OnboardModel& model, const Run& run,
+std::string LibraryReplay(const dx::OnboardModel& model, const RunData& run,
                           std::array<long, dx::kNumModes>* first_alarm) {
   dx::OnboardMonitor mon(model);
   std::string out;
@@ -182,7 +182,7 @@ class CodegenReplay : public ::testing::Test {
         {"combined", "combined.yaml", {"duration=12"}, 1},
         {"campaign-winding-short", "winding-short.yaml", {"duration=16"}, 3},
     };
-    std::vector<std::future<std::vector<Run>>> futures;
+    std::vector<std::future<std::vector<RunData>>> futures;
     for (const Job& j : jobs) {
       futures.push_back(std::async(std::launch::async, [j, names] {
         workflow::CampaignOptions o;
@@ -196,7 +196,7 @@ class CodegenReplay : public ::testing::Test {
                "test.screw.efficiency_forward=0.005", "test.motor.inertia=0.02"});
         }
         const auto sim = workflow::ScenarioFileSimulator(o);
-        std::vector<Run> runs;
+        std::vector<RunData> runs;
         for (const workflow::Unit& u : workflow::DrawUnits(o)) {
           runs.push_back(ToRun(j.runs > 1 ? j.name + "-" + std::to_string(u.index) : j.name,
                                sim(u), names));
@@ -204,11 +204,11 @@ class CodegenReplay : public ::testing::Test {
         return runs;
       }));
     }
-    runs_ = new std::vector<Run>();
+    runs_ = new std::vector<RunData>();
     for (auto& f : futures) {
-      for (Run& r : f.get()) runs_->push_back(std::move(r));
+      for (RunData& r : f.get()) runs_->push_back(std::move(r));
     }
-    for (const Run& r : *runs_) {
+    for (const RunData& r : *runs_) {
       std::ofstream f(*dir_ / (r.name + ".in"), std::ios::binary);
       f.write(reinterpret_cast<const char*>(r.samples.data()),
               static_cast<std::streamsize>(r.samples.size() * sizeof(double)));
@@ -225,11 +225,11 @@ class CodegenReplay : public ::testing::Test {
 
   static fs::path* dir_;
   static dx::OnboardModel* model_;
-  static std::vector<Run>* runs_;
+  static std::vector<RunData>* runs_;
 };
 fs::path* CodegenReplay::dir_ = nullptr;
 dx::OnboardModel* CodegenReplay::model_ = nullptr;
-std::vector<Run>* CodegenReplay::runs_ = nullptr;
+std::vector<RunData>* CodegenReplay::runs_ = nullptr;
 
 TEST_F(CodegenReplay, HostCIsBitIdenticalToTheLibrary) {
   const std::string exe = (*dir_ / "replay_host").string();
@@ -237,7 +237,7 @@ TEST_F(CodegenReplay, HostCIsBitIdenticalToTheLibrary) {
                "/monitor.c " + kHarness + " -lm -o " + exe),
             0);
   int runs_with_detection = 0;
-  for (const Run& r : *runs_) {
+  for (const RunData& r : *runs_) {
     const fs::path in = *dir_ / (r.name + ".in"), out = *dir_ / (r.name + ".host");
     ASSERT_EQ(Sh(exe + " " + in.string() + " " + out.string()), 0) << r.name;
     std::array<long, dx::kNumModes> lib_first;
@@ -273,7 +273,7 @@ TEST_F(CodegenReplay, ArmUnderQemuMatchesTheHost) {
   ASSERT_EQ(Sh(std::string("arm-linux-gnueabihf-gcc ") + kCFlags + " -mthumb -static -I" + Gen() +
                " " + Gen() + "/monitor.c " + kHarness + " -lm -o " + arm),
             0);
-  for (const Run& r : *runs_) {
+  for (const RunData& r : *runs_) {
     const fs::path in = *dir_ / (r.name + ".in");
     const fs::path h = *dir_ / (r.name + ".h2"), a = *dir_ / (r.name + ".arm");
     ASSERT_EQ(Sh(host + " " + in.string() + " " + h.string()), 0);

@@ -206,7 +206,7 @@ static void em_detect(emaphm_monitor_state* s, const double rms[3]) {
   emaphm_monitor_output* o = &s->out;
   const double sk = em_sigma(s, 0), sc = em_sigma(s, 1), sg = em_sigma(s, 2), sb = em_sigma(s, 3);
   double r = NAN, cb, cg;
-  int i, m;
+  int i;
   for (i = 0; i < 5; ++i) {
     o->indicator[i] = NAN;
     o->indicator_sigma[i] = NAN;
@@ -269,6 +269,7 @@ static void em_detect(emaphm_monitor_state* s, const double rms[3]) {
   o->isolated_mode = -1;
   {
     double best = -1.0;
+    int m;
     for (m = 0; m < 4; ++m) {
       double c;
       if (!o->mode_active[m]) continue;
@@ -286,7 +287,7 @@ static void em_detect(emaphm_monitor_state* s, const double rms[3]) {
 static void em_check(emaphm_monitor_state* s) {
   const int slot = s->slot;
   double rms[3];
-  int eq, j;
+  int eq;
   for (eq = 0; eq < 3; ++eq) {
     s->ring_sq[slot][eq] = s->blk_sq[eq];
     s->ring_n[slot][eq] = s->blk_n[eq];
@@ -302,6 +303,7 @@ static void em_check(emaphm_monitor_state* s) {
     for (eq = 0; eq < 3; ++eq) {
       double sq = 0.0;
       int32_t n = 0;
+      int j;
       for (j = 0; j < EMAPHM_MONITOR_WINDOW_BLOCKS; ++j) {
         sq += s->ring_sq[j][eq];
         n += s->ring_n[j][eq];

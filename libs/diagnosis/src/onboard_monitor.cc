@@ -149,7 +149,7 @@ const MonitorOutput& OnboardMonitor::Step(const MonitorSample& s) {
     homed_ = true;
   }
   const std::size_t k = processed_ == 0 ? 0 : 1;
-  if (k == 1) {
+  if (processed_ >= 2) {  // the previous sample moves to slot 0
     pair_.t[0] = pair_.t[1];
     pair_.theta[0] = pair_.theta[1];
     pair_.x_meas[0] = pair_.x_meas[1];
