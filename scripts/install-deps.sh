@@ -19,6 +19,9 @@ PACKAGES=(
   libbenchmark-dev       # Google Benchmark
   libgraphviz-dev        # `emaphm design graph -o model.svg`: SVG layout through libgvc
   hyperfine              # whole-command benchmarks
+  cppcheck               # the generated on-board monitor is checked by it (libs/codegen)
+  valgrind               # callgrind instruction counts of the generated monitor (BENCHMARKS.md)
+  gcc-arm-linux-gnueabihf libc6-dev-armhf-cross qemu-user  # the monitor on 32-bit ARM (qemu-arm)
   chromium               # headless browser for the HTML report's tests (tests/browser)
 )
 # Node.js runs npm (below), the SVG export of `emaphm report --figures` and the browser test.
