@@ -27,3 +27,18 @@ if(TARGET yaml-cpp)
   target_link_libraries(yaml_bench PRIVATE yaml-cpp)
   target_compile_definitions(yaml_bench PRIVATE EMAPHM_BENCH_YAML_CPP)
 endif()
+
+# codegen_bench runs the monitor generated from the bundled config (libs/codegen, issue 16).
+set(codegen_dir ${CMAKE_CURRENT_BINARY_DIR}/codegen_monitor)
+add_custom_command(
+  OUTPUT ${codegen_dir}/monitor.c ${codegen_dir}/monitor.h
+  COMMAND emaphm codegen monitor ${PROJECT_SOURCE_DIR}/examples/diagnosis/landing-gear.yaml
+          -o ${codegen_dir}
+  DEPENDS emaphm ${PROJECT_SOURCE_DIR}/examples/diagnosis/landing-gear.yaml
+          ${PROJECT_SOURCE_DIR}/examples/diagnosis/landing-gear.calibration.json
+  COMMENT "emaphm codegen monitor (bench)")
+target_sources(codegen_bench PRIVATE ${codegen_dir}/monitor.c)
+set_source_files_properties(${codegen_dir}/monitor.c PROPERTIES
+                            COMPILE_OPTIONS "-std=c99;-O2;-ffp-contract=off")
+target_include_directories(codegen_bench PRIVATE ${codegen_dir})
+target_link_libraries(codegen_bench PRIVATE emaphm::codegen)
