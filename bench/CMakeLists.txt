@@ -42,3 +42,8 @@ set_source_files_properties(${codegen_dir}/monitor.c PROPERTIES
                             COMPILE_OPTIONS "-std=c99;-O2;-ffp-contract=off")
 target_include_directories(codegen_bench PRIVATE ${codegen_dir})
 target_link_libraries(codegen_bench PRIVATE emaphm::codegen)
+# The monitor's detection against the full pipeline's (docs/codegen.md); not a benchmark.
+add_executable(codegen_compare codegen_compare.cc)
+target_link_libraries(codegen_compare PRIVATE emaphm::codegen emaphm::workflow fmt::fmt)
+target_compile_definitions(codegen_compare PRIVATE EMAPHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+emaphm_set_warnings(codegen_compare)

@@ -51,10 +51,18 @@ const std::vector<emaphm_monitor_sample>& Samples() {
     if (const char* dump = std::getenv("EMAPHM_CODEGEN_DUMP")) {
       if (FILE* f = std::fopen(dump, "wb")) {
         for (const auto& s : out) {
-          const double v[12] = {s.t, s.ram_position, s.motor_angle, s.phase_current[0],
-                                s.phase_current[1], s.phase_current[2], s.bus_voltage,
-                                s.bus_current, s.winding_temperature, s.load_force,
-                                s.current_command, s.current_limited};
+          const double v[12] = {s.t,
+                                s.ram_position,
+                                s.motor_angle,
+                                s.phase_current[0],
+                                s.phase_current[1],
+                                s.phase_current[2],
+                                s.bus_voltage,
+                                s.bus_current,
+                                s.winding_temperature,
+                                s.load_force,
+                                s.current_command,
+                                s.current_limited};
           std::fwrite(v, sizeof v[0], 12, f);
         }
         std::fclose(f);
@@ -73,9 +81,9 @@ void BM_GeneratedC(benchmark::State& state) {
     for (const auto& x : samples) benchmark::DoNotOptimize(emaphm_monitor_step(&s, &x));
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(samples.size()));
-  state.counters["ns_per_sample"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * samples.size()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * samples.size()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_GeneratedC)->Unit(benchmark::kMillisecond);
 
@@ -100,9 +108,9 @@ void BM_LibraryOnboardMonitor(benchmark::State& state) {
     }
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(samples.size()));
-  state.counters["ns_per_sample"] = benchmark::Counter(
-      static_cast<double>(state.iterations() * samples.size()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * samples.size()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_LibraryOnboardMonitor)->Unit(benchmark::kMillisecond);
 

@@ -30,10 +30,10 @@ int RunCodegenMonitor(const CodegenArgs& a) {
           .string() +
       ")";
   codegen::WriteMonitorSources(codegen::GenerateMonitor(model, provenance), a.output);
-  std::printf("%s: monitor.h, monitor.c (%d-sample bins, a check every %d bins, %d checks per "
-              "residual window, at %g Hz)\n",
-              a.output.c_str(), model.bin_samples, model.step_bins, model.window_blocks,
-              model.sample_rate);
+  std::printf(
+      "%s: monitor.h, monitor.c (%d-sample bins, a check every %d bins, %d checks per "
+      "residual window, at %g Hz)\n",
+      a.output.c_str(), model.bin_samples, model.step_bins, model.window_blocks, model.sample_rate);
   return 0;
 }
 

@@ -109,7 +109,8 @@ TEST_F(CodegenCli, ConstantsRoundTrip) {
 }
 
 TEST_F(CodegenCli, NoRecursiveFormExitsTwoNamingTheKey) {
-  const std::string cfg = EditedConfig("recursive:\n  enabled: true", "recursive:\n  enabled: false");
+  const std::string cfg =
+      EditedConfig("recursive:\n  enabled: true", "recursive:\n  enabled: false");
   const CliResult r = Cli({"codegen", "monitor", cfg, "-o", (dir_ / "out").string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("edited.yaml:"), std::string::npos) << r.err;

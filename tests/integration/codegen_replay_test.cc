@@ -54,11 +54,9 @@ std::string ReadBytes(const fs::path& p) {
 }
 
 RunData ToRun(const std::string& name, const TimeSeries& ts, const dx::SignalNames& n) {
-  const std::vector<std::string> names = {n.ram_position,     n.motor_angle,
-                                          n.phase_current[0], n.phase_current[1],
-                                          n.phase_current[2], n.bus_voltage,
-                                          n.bus_current,      n.winding_temperature,
-                                          n.load_force,       n.current_command};
+  const std::vector<std::string> names = {
+      n.ram_position, n.motor_angle, n.phase_current[0],    n.phase_current[1], n.phase_current[2],
+      n.bus_voltage,  n.bus_current, n.winding_temperature, n.load_force,       n.current_command};
   std::vector<const std::vector<double>*> cols;
   for (const auto& c : names) {
     const Channel* ch = ts.Find(c);
@@ -161,8 +159,8 @@ std::array<long, dx::kNumModes> FirstAlarms(const std::string& stream) {
 class CodegenReplay : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() /
-                        ("emaphm_codegen_" + std::to_string(::getpid())));
+    dir_ =
+        new fs::path(fs::temp_directory_path() / ("emaphm_codegen_" + std::to_string(::getpid())));
     fs::create_directories(*dir_);
     model_ = new dx::OnboardModel(LoadMonitorModel(kConfig, 1000.0));
     const MonitorSources src = GenerateMonitor(*model_, "codegen_replay_test");
@@ -198,8 +196,8 @@ class CodegenReplay : public ::testing::Test {
         const auto sim = workflow::ScenarioFileSimulator(o);
         std::vector<RunData> runs;
         for (const workflow::Unit& u : workflow::DrawUnits(o)) {
-          runs.push_back(ToRun(j.runs > 1 ? j.name + "-" + std::to_string(u.index) : j.name,
-                               sim(u), names));
+          runs.push_back(
+              ToRun(j.runs > 1 ? j.name + "-" + std::to_string(u.index) : j.name, sim(u), names));
         }
         return runs;
       }));

@@ -215,8 +215,9 @@ std::string Constants(const dx::OnboardModel& m) {
   };
   std::string s;
   for (const auto& [name, v] : c) s += fmt::format("#define {} {}\n", name, CDouble(v));
-  s += fmt::format("#define EM_BIN_SAMPLES {}\n#define EM_STEP_BINS {}\n#define EM_PERSISTENCE {}\n",
-                   m.bin_samples, m.step_bins, m.detection.persistence);
+  s +=
+      fmt::format("#define EM_BIN_SAMPLES {}\n#define EM_STEP_BINS {}\n#define EM_PERSISTENCE {}\n",
+                  m.bin_samples, m.step_bins, m.detection.persistence);
   s += "#define EM_TWO_SIDED(i) ((i) == 2 || (i) == 3)\n\n";
   s += IndicatorTable("em_h", m.thresholds.h);
   s += IndicatorTable("em_mean", m.thresholds.mean);
@@ -264,8 +265,8 @@ void WriteMonitorSources(const MonitorSources& sources, const std::string& dir) 
   if (fs::exists(target, ec) && !fs::is_directory(target, ec)) {
     throw InputError(fmt::format("-o: '{}' exists and is not a directory", dir));
   }
-  const fs::path tmp = target.parent_path() /
-                       fmt::format(".{}.tmp-{}", target.filename().string(), ::getpid());
+  const fs::path tmp =
+      target.parent_path() / fmt::format(".{}.tmp-{}", target.filename().string(), ::getpid());
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec)) {
     throw InputError(fmt::format("-o: cannot write into '{}': {}", target.parent_path().string(),
@@ -276,8 +277,8 @@ void WriteMonitorSources(const MonitorSources& sources, const std::string& dir) 
     fs::remove_all(tmp, ignore);
     throw InputError(fmt::format("-o: cannot write '{}': {}", dir, why));
   };
-  for (const auto& [name, text] : {std::pair{"monitor.h", &sources.header},
-                                   std::pair{"monitor.c", &sources.source}}) {
+  for (const auto& [name, text] :
+       {std::pair{"monitor.h", &sources.header}, std::pair{"monitor.c", &sources.source}}) {
     std::ofstream f(tmp / name, std::ios::binary);
     f << *text;
     f.close();

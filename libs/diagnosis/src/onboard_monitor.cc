@@ -41,8 +41,8 @@ OnboardModel MakeOnboardModel(const DiagnosisConfig& config, const Calibration& 
                               double sample_rate) {
   const DiagnosisOptions& o = config.options;
   if (!(sample_rate > 0.0 && std::isfinite(sample_rate))) {
-    throw InputError(fmt::format("sample rate must be a positive number of Hz (got {})",
-                                 sample_rate));
+    throw InputError(
+        fmt::format("sample rate must be a positive number of Hz (got {})", sample_rate));
   }
   if (!o.run_recursive) {
     ConfigError(config, "recursive.enabled",
@@ -174,7 +174,7 @@ const MonitorOutput& OnboardMonitor::Step(const MonitorSample& s) {
   out_.theta = rls_.theta();
   for (int i = 0; i < kRlsNumParams; ++i) out_.sigma[i] = rls_.Sigma(i);
 
-  const double vals[] = {i_eq,          sum_i2,        pair_.power[k], s.winding_temperature,
+  const double vals[] = {i_eq,         sum_i2,        pair_.power[k], s.winding_temperature,
                          s.load_force, s.motor_angle, s.ram_position};
   for (std::size_t j = 0; j < acc_.size(); ++j) acc_[j] += vals[j];
   acc_limited_ = acc_limited_ || pair_.limited[k] != 0;

@@ -42,13 +42,13 @@ struct OnboardModel {
   CurrentMethod current_method = CurrentMethod::kAngle;
   BackEmfShape back_emf = BackEmfShape::kTrapezoidal;
   int pole_pairs = 4;
-  double angle_offset = 0.0;     ///< [rad]
-  double homing_time = 1.0;      ///< [s] run-start position reference span (0 = calibration's x_0)
-  double max_kappa_sigma = 0.05; ///< [1] electrical identifiability limit
-  double sample_rate = 1000.0;   ///< [Hz] nominal, sets the layout below
-  int bin_samples = 10;          ///< samples per bin
-  int step_bins = 25;            ///< bins per check
-  int window_blocks = 4;         ///< checks per residual window (window.length / window.step)
+  double angle_offset = 0.0;      ///< [rad]
+  double homing_time = 1.0;       ///< [s] run-start position reference span (0 = calibration's x_0)
+  double max_kappa_sigma = 0.05;  ///< [1] electrical identifiability limit
+  double sample_rate = 1000.0;    ///< [Hz] nominal, sets the layout below
+  int bin_samples = 10;           ///< samples per bin
+  int step_bins = 25;             ///< bins per check
+  int window_blocks = 4;          ///< checks per residual window (window.length / window.step)
 };
 
 /// The monitor model of a calibrated configuration at a nominal sample rate [Hz]. Throws
@@ -59,16 +59,16 @@ struct OnboardModel {
 
 /// One sample of the sensor channels, SI units (the config's SignalNames, in order).
 struct MonitorSample {
-  double t = 0.0;                          ///< [s]
-  double ram_position = 0.0;               ///< [m]
-  double motor_angle = 0.0;                ///< [rad]
-  std::array<double, 3> phase_current{};   ///< [A]
-  double bus_voltage = 0.0;                ///< [V]
-  double bus_current = 0.0;                ///< [A]
-  double winding_temperature = 0.0;        ///< [K]
-  double load_force = 0.0;                 ///< [N]
-  double current_command = 0.0;            ///< [A]
-  double current_limited = 0.0;            ///< [1] > 0.5 while the drive limits
+  double t = 0.0;                         ///< [s]
+  double ram_position = 0.0;              ///< [m]
+  double motor_angle = 0.0;               ///< [rad]
+  std::array<double, 3> phase_current{};  ///< [A]
+  double bus_voltage = 0.0;               ///< [V]
+  double bus_current = 0.0;               ///< [A]
+  double winding_temperature = 0.0;       ///< [K]
+  double load_force = 0.0;                ///< [N]
+  double current_command = 0.0;           ///< [A]
+  double current_limited = 0.0;           ///< [1] > 0.5 while the drive limits
 };
 
 /// The monitor's outputs after a sample; all but `updated` hold their values between checks.
