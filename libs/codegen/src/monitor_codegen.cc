@@ -85,7 +85,7 @@ typedef struct {{
   int32_t homed;
   uint32_t home_n;
   uint32_t skipped;           /* samples with a non-finite value */
-  double home_sum, home_t_end, position_offset;
+  double home_sum, home_t_end, position_offset, t_settled;
   double theta[4], p[16];
   double f_w, f_dw, f_sgn, f_i, f_i2, f_iw, f_p, f_tl, f_x, f_xe, f_temp, prev_f_w;
   double prev_t, prev_theta;
@@ -200,6 +200,7 @@ std::string Constants(const dx::OnboardModel& m) {
       {"EM_MAX_GAIN_SIGMA", 0.5 * r.initial_sigma_gain},
       {"EM_CLEAR_RATIO", m.detection.clear_ratio},
       {"EM_HOMING_TIME", m.homing_time},
+      {"EM_SETTLE_TIME", m.settle_time},
       {"EM_INV_BIN_SAMPLES", 1.0 / static_cast<double>(m.bin_samples)},
       {"EM_POLE_PAIRS", static_cast<double>(m.pole_pairs)},
       {"EM_ANGLE_OFFSET", m.angle_offset},

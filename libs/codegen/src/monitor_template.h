@@ -202,7 +202,7 @@ static double em_confidence(const emaphm_monitor_output* o, int i) {
 }
 
 /* ComputeIndicators and Detector::Step (detection.h) on the recursive estimate. */
-static void em_detect(emaphm_monitor_state* s, const double rms[3]) {
+static void em_detect(emaphm_monitor_state* s, const double rms[3], int settled) {
   emaphm_monitor_output* o = &s->out;
   const double sk = em_sigma(s, 0), sc = em_sigma(s, 1), sg = em_sigma(s, 2), sb = em_sigma(s, 3);
   double r = NAN, cb, cg;
@@ -211,13 +211,13 @@ static void em_detect(emaphm_monitor_state* s, const double rms[3]) {
     o->indicator[i] = NAN;
     o->indicator_sigma[i] = NAN;
   }
-  if (sk <= EM_MAX_KAPPA_SIGMA) {
+  if (settled && sk <= EM_MAX_KAPPA_SIGMA) {
     o->indicator[0] = 3.0 * (1.0 - s->theta[0]);
     o->indicator_sigma[0] = 3.0 * sk;
     o->indicator[1] = ((EM_COULOMB + s->theta[1]) - EM_COULOMB) / EM_TORQUE_CAPACITY;
     o->indicator_sigma[1] = sc / EM_TORQUE_CAPACITY;
   }
-  if (sg <= EM_MAX_GAIN_SIGMA) {
+  if (settled && sg <= EM_MAX_GAIN_SIGMA) {
     o->indicator[2] = s->theta[3];
     o->indicator_sigma[2] = sb;
     o->indicator[3] = s->theta[2] - 1.0;
@@ -284,8 +284,9 @@ static void em_detect(emaphm_monitor_state* s, const double rms[3]) {
 }
 
 /* OnboardMonitor::Check */
-static void em_check(emaphm_monitor_state* s) {
+static void em_check(emaphm_monitor_state* s, double t) {
   const int slot = s->slot;
+  const int settled = t >= s->t_settled;
   double rms[3];
   int eq;
   for (eq = 0; eq < 3; ++eq) {
@@ -299,7 +300,7 @@ static void em_check(emaphm_monitor_state* s) {
     s->slot = 0;
     s->ring_full = 1;
   }
-  if (s->ring_full) {
+  if (settled && s->ring_full) {
     for (eq = 0; eq < 3; ++eq) {
       double sq = 0.0;
       int32_t n = 0;
@@ -311,7 +312,7 @@ static void em_check(emaphm_monitor_state* s) {
       if (n > 0) rms[eq] = sqrt(sq / n);
     }
   }
-  em_detect(s, rms);
+  em_detect(s, rms, settled);
   s->out.updated = 1;
   ++s->out.checks;
 }
@@ -321,6 +322,7 @@ void emaphm_monitor_init(emaphm_monitor_state* s) {
   s->homed = EM_HOMING_TIME > 0.0 ? 0 : 1;
   s->home_sum = 0.0;
   s->home_t_end = 0.0;
+  s->t_settled = 0.0;
   s->home_n = 0;
   s->position_offset = EM_POSITION_OFFSET;
   s->skipped = 0;
@@ -406,6 +408,7 @@ const emaphm_monitor_output* emaphm_monitor_step(emaphm_monitor_state* s,
   r[6] = in->winding_temperature;
   r[7] = in->load_force;
   limited = in->current_limited > 0.5;
+  if (s->samples == 0) s->t_settled = in->t + EM_SETTLE_TIME;
   em_rls_update(s, r, limited);
   for (i = 0; i < 4; ++i) {
     s->out.theta[i] = s->theta[i];
@@ -423,7 +426,7 @@ const emaphm_monitor_output* emaphm_monitor_step(emaphm_monitor_state* s,
     em_bin(s, r[0], r[1]);
     if (++s->bin_in_step == EM_STEP_BINS) {
       s->bin_in_step = 0;
-      em_check(s);
+      em_check(s, r[0]);
     }
   }
   return &s->out;

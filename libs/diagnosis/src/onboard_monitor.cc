@@ -63,6 +63,7 @@ OnboardModel MakeOnboardModel(const DiagnosisConfig& config, const Calibration& 
                       ? o.extract.position_reference_time
                       : 0.0;
   m.max_kappa_sigma = o.estimator.max_kappa_sigma;
+  m.settle_time = 2.0 * o.recursive.forgetting_time;
   m.sample_rate = sample_rate;
   // The layout of MakeLayout (layout.h) at the nominal step dt = 1 / sample_rate.
   const double dt = 1.0 / sample_rate;
@@ -169,6 +170,7 @@ const MonitorOutput& OnboardMonitor::Step(const MonitorSample& s) {
   pair_.temperature[k] = s.winding_temperature;
   pair_.force[k] = s.load_force;
   pair_.limited[k] = s.current_limited > 0.5 ? 1 : 0;
+  if (processed_ == 0) t_settled_ = s.t + m_.settle_time;
   rls_.Update(pair_, k);
   ++processed_;
   out_.theta = rls_.theta();
@@ -235,7 +237,8 @@ void OnboardMonitor::Check(double t) {
   blk_n_.fill(0);
   ++blocks_;
   std::array<double, 3> rms = {kNaN, kNaN, kNaN};
-  if (blocks_ >= static_cast<std::size_t>(m_.window_blocks)) {
+  const bool settled = t >= t_settled_;
+  if (settled && blocks_ >= static_cast<std::size_t>(m_.window_blocks)) {
     for (int eq = 0; eq < 3; ++eq) {
       double sq = 0.0;
       int n = 0;
@@ -251,8 +254,9 @@ void OnboardMonitor::Check(double t) {
   e.value.fill(kNaN);
   e.sigma.fill(kNaN);
   const auto& th = rls_.theta();
-  e.electrical_identifiable = rls_.Sigma(kRlsKappa) <= m_.max_kappa_sigma;
-  e.position_identifiable = rls_.Sigma(kRlsGain) <= 0.5 * m_.recursive.initial_sigma_gain;
+  e.electrical_identifiable = settled && rls_.Sigma(kRlsKappa) <= m_.max_kappa_sigma;
+  e.position_identifiable =
+      settled && rls_.Sigma(kRlsGain) <= 0.5 * m_.recursive.initial_sigma_gain;
   e.value[kKappa] = th[kRlsKappa];
   e.sigma[kKappa] = rls_.Sigma(kRlsKappa);
   e.value[kCoulomb] = model_.coulomb + th[kRlsCoulombExcess];

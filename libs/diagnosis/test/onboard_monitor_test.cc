@@ -92,8 +92,8 @@ TEST(OnboardMonitor, RecursiveStateIsTheEstimatorsAfterHoming) {
 
 TEST(OnboardMonitor, ChecksEveryStepAndIsolatesAWindingShort) {
   SyntheticPlantOptions o;
-  o.duration = 12.0;
-  o.kappa = [](double t) { return t < 5.0 ? 1.0 : 0.9; };  // 1 - n = 3 (1 - kappa) = 0.3
+  o.duration = 14.0;
+  o.kappa = [](double t) { return t < 7.0 ? 1.0 : 0.9; };  // 1 - n = 3 (1 - kappa) = 0.3
   const TimeSeries ts = GenerateSyntheticRun(o);
   OnboardMonitor mon(TestModel(o.model));
   std::size_t checks = 0, first_check = 0;
@@ -103,7 +103,11 @@ TEST(OnboardMonitor, ChecksEveryStepAndIsolatesAWindingShort) {
     if (!out.updated) continue;
     if (checks++ == 0) first_check = k;
     if (out.isolated_mode == kModeWindingShort && detected_at < 0) detected_at = ts.time()[k];
-    if (ts.time()[k] < 5.0) {
+    if (ts.time()[k] < 1.0 + 4.0) {  // homing, then 2 forgetting times of settling
+      EXPECT_TRUE(std::isnan(out.diagnosis.indicators.value[kIndWinding]));
+      EXPECT_TRUE(std::isnan(out.diagnosis.indicators.value[kIndResidual]));
+    }
+    if (ts.time()[k] < 7.0) {
       EXPECT_EQ(out.diagnosis.mode_mask, 0) << "false alarm at t = " << ts.time()[k];
     }
   }
@@ -111,8 +115,8 @@ TEST(OnboardMonitor, ChecksEveryStepAndIsolatesAWindingShort) {
   EXPECT_EQ(first_check, 1000u + 250u);
   EXPECT_EQ(checks, (ts.size() - 1001) / 250);
   // Detected within two forgetting times of the onset (plus persistence), not before it.
-  EXPECT_GT(detected_at, 5.0);
-  EXPECT_LT(detected_at, 9.0);
+  EXPECT_GT(detected_at, 7.0);
+  EXPECT_LT(detected_at, 11.0);
   const MonitorOutput& end = mon.output();
   EXPECT_EQ(end.isolated_mode, kModeWindingShort);
   const double sev = end.diagnosis.severity[kModeWindingShort];

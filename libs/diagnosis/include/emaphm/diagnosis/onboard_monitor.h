@@ -17,7 +17,9 @@
 //   checks            every `step_bins` bins: residual RMS per equation over the last
 //                     `window_blocks` checks, then Detector::Step (detection.h) on the recursive
 //                     estimate: electrical indicators identifiable when sigma_kappa <=
-//                     max_kappa_sigma, position ones when sigma_g <= initial_sigma_gain / 2.
+//                     max_kappa_sigma, position ones when sigma_g <= initial_sigma_gain / 2,
+//                     and none (nor the residual) during the first 2 forgetting_time of the
+//                     estimator (its start-up transient from the prior: settle_time).
 // Samples with a non-finite value are skipped and counted. The windowed nonlinear least squares,
 // the efficiency tracker and the episode bookkeeping stay on the ground side (diagnosis.h).
 
@@ -45,6 +47,7 @@ struct OnboardModel {
   double angle_offset = 0.0;      ///< [rad]
   double homing_time = 1.0;       ///< [s] run-start position reference span (0 = calibration's x_0)
   double max_kappa_sigma = 0.05;  ///< [1] electrical identifiability limit
+  double settle_time = 4.0;       ///< [s] no indicator this long after homing (2 forgetting_time)
   double sample_rate = 1000.0;    ///< [Hz] nominal, sets the layout below
   int bin_samples = 10;           ///< samples per bin
   int step_bins = 25;             ///< bins per check
@@ -102,7 +105,7 @@ class OnboardMonitor {
   MonitorOutput out_;
   std::size_t skipped_ = 0, processed_ = 0;
   bool homed_ = false;
-  double home_sum_ = 0.0, home_t_end_ = 0.0;
+  double home_sum_ = 0.0, home_t_end_ = 0.0, t_settled_ = 0.0;
   std::size_t home_n_ = 0;
   // Current bin sums and the previous bin ends.
   std::array<double, 7> acc_{};  // i_eq, sum_i2, power, temperature, force, theta, x_meas
