@@ -283,17 +283,27 @@ TEST_F(CodegenReplay, ArmUnderQemuMatchesTheHost) {
   }
 }
 
-TEST_F(CodegenReplay, CppcheckReportsNothing) {
+// Its own fixture: generating needs no simulated runs.
+TEST(CodegenStatic, CppcheckReportsNothing) {
   if (!HasTool("cppcheck")) {
     GTEST_SKIP() << "cppcheck missing (Debian cppcheck; scripts/install-deps.sh)";
   }
-  const fs::path log = *dir_ / "cppcheck.log";
-  ASSERT_EQ(Sh("cppcheck -q --std=c99 --enable=warning,style,performance,portability "
-               "--error-exitcode=1 -I" +
-               Gen() + " " + Gen() + "/monitor.c 2> " + log.string()),
-            0)
-      << ReadBytes(log);
-  EXPECT_EQ(ReadBytes(log), "");
+  const fs::path dir =
+      fs::temp_directory_path() / ("emaphm_codegen_cppcheck_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  WriteMonitorSources(GenerateMonitor(LoadMonitorModel(kConfig, 1000.0), "cppcheck"),
+                      (dir / "gen").string());
+  const fs::path log = dir / "cppcheck.log";
+  const int rc = std::system(
+      ("cppcheck -q --std=c99 --enable=warning,style,performance,portability "
+       "--error-exitcode=1 -I" +
+       (dir / "gen").string() + " " + (dir / "gen" / "monitor.c").string() + " 2> " + log.string())
+          .c_str());
+  const std::string report = ReadBytes(log);
+  fs::remove_all(dir);
+  EXPECT_EQ(rc, 0) << report;
+  EXPECT_EQ(report, "");
 }
 
 }  // namespace
