@@ -14,6 +14,9 @@ option(EMAPHM_WERROR "Treat warnings as errors" OFF)
 option(EMAPHM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(EMAPHM_BUILD_TESTS "Build the unit and integration tests" ON)
 option(EMAPHM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The Python module (python/, docs/python.md): on when Debian's pybind11 and numpy are found, off
+# under the sanitizers (the interpreter is not instrumented).
+include(cmake/EmaphmPython.cmake)
 
 include(cmake/EmaphmHelpers.cmake)
 
@@ -59,6 +62,9 @@ add_subdirectory(libs/workflow)
 add_subdirectory(libs/report)
 add_subdirectory(libs/prognostics)
 add_subdirectory(apps/emaphm)
+if(EMAPHM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(EMAPHM_BUILD_TESTS)
   add_subdirectory(tests/integration)
   # The browser test runs Chromium on a report of every bundled example: under the sanitizers

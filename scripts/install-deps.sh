@@ -19,6 +19,8 @@ PACKAGES=(
   libbenchmark-dev       # Google Benchmark
   libgraphviz-dev        # `emaphm design graph -o model.svg`: SVG layout through libgvc
   hyperfine              # whole-command benchmarks
+  python3-dev python3-numpy python3-pybind11   # the Python module (python/, docs/python.md)
+  python3-pytest python3-pandas                # its tests; to_pandas() and DataFrame input
   chromium               # headless browser for the HTML report's tests (tests/browser)
 )
 # Node.js runs npm (below), the SVG export of `emaphm report --figures` and the browser test.

@@ -14,16 +14,17 @@
 #include "commands.h"
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
+#include "emaphm/diagnosis/calibration_file.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/diagnosis_json.h"
 #include "emaphm/diagnosis/evaluation.h"
+#include "emaphm/ema/scenario_overrides.h"
 #include "emaphm/io/channel_map.h"
 #include "emaphm/io/csv.h"
 #include "emaphm/io/hdf5.h"
 #include "emaphm/workflow/campaign.h"
 #include "emaphm/workflow/campaign_json.h"
-#include "set_args.h"
 
 namespace emaphm::cli {
 
@@ -81,24 +82,7 @@ dx::SampleData LoadRun(const Loaded& l, const std::string& path, TimeSeries* raw
 }
 
 dx::Calibration LoadCalibration(const Loaded& l, const std::string& override_path) {
-  const std::string path = override_path.empty() ? l.config.calibration_path : override_path;
-  if (path.empty()) {
-    throw InputError(SourceMark{l.config.source, 0, 0}, "calibration",
-                     "no calibration file: set 'calibration:' in the config or pass "
-                     "--calibration (write one with 'emaphm diagnose calibrate')");
-  }
-  if (override_path.empty() && !std::filesystem::exists(path)) {
-    throw InputError(
-        l.config.calibration_mark, "calibration",
-        fmt::format(
-            "calibration file not found: looked for {} (the 'calibration:' "
-            "path is relative to the config file's directory, {}); pass "
-            "--calibration FILE, or write one with 'emaphm diagnose "
-            "calibrate'",
-            std::filesystem::absolute(path).lexically_normal().string(),
-            std::filesystem::absolute(l.config.source).parent_path().lexically_normal().string()));
-  }
-  return dx::CalibrationFromJson(ReadJsonFile(path), path);
+  return dx::LoadConfigCalibration(l.config, override_path);
 }
 
 // Calibration on a run with an active fault sets thresholds that hide that fault: refuse such
@@ -281,7 +265,7 @@ int RunEvaluate(const DiagnoseArgs& a) {
   workflow::EvaluationPlan plan;
   if (!a.scenario.empty()) {
     RequireFileKind(a.scenario, FileKind::kYaml, "a scenario (YAML)");
-    CheckSetArguments(a.sets);
+    ema::CheckSetArguments(a.sets);
     workflow::CampaignOptions co;
     co.scenario = a.scenario;
     co.runs = a.runs;
@@ -308,7 +292,8 @@ int RunEvaluate(const DiagnoseArgs& a) {
     return run;
   };
   workflow::EvaluationSummary summary;
-  AttributeSetErrors(a.sets, [&] { summary = workflow::Evaluate(plan, setup, load, progress); });
+  ema::AttributeSetErrors(a.sets,
+                         [&] { summary = workflow::Evaluate(plan, setup, load, progress); });
   simulated.Finish();
   recorded.Finish();
   nlohmann::json j = workflow::EvaluationSummaryToJson(summary, setup.evaluation);

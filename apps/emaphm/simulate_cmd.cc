@@ -14,9 +14,9 @@
 #include "emaphm/core/error.h"
 #include "emaphm/ema/run.h"
 #include "emaphm/ema/scenario.h"
+#include "emaphm/ema/scenario_overrides.h"
 #include "emaphm/io/csv.h"
 #include "emaphm/io/hdf5.h"
-#include "set_args.h"
 #include "stream_output.h"
 
 namespace emaphm::cli {
@@ -66,9 +66,9 @@ int RunSimulate(const SimulateOptions& o) {
   if (!o.output.empty()) CheckWritable(o.output, "-o");
   if (!o.summary_json.empty()) CheckWritable(o.summary_json, "--summary-json");
   RequireFileKind(o.scenario, FileKind::kYaml, "a scenario (YAML)");
-  CheckSetArguments(o.sets);
+  ema::CheckSetArguments(o.sets);
   ema::Scenario scenario;
-  AttributeSetErrors(o.sets, [&] { scenario = ema::LoadScenarioFile(o.scenario, o.sets); });
+  ema::AttributeSetErrors(o.sets, [&] { scenario = ema::LoadScenarioFile(o.scenario, o.sets); });
   if (!o.channels.empty()) scenario.channel_patterns = o.channels;
   Progress progress("simulate " + scenario.name);
   // Stream the rows to the output file as they are produced (memory independent of the

@@ -1,4 +1,4 @@
-#include "set_args.h"
+#include "emaphm/ema/scenario_overrides.h"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include "emaphm/core/yaml.h"
 #include "emaphm/ema/parameters.h"
 
-namespace emaphm::cli {
+namespace emaphm::ema {
 
 namespace {
 
@@ -30,7 +30,7 @@ std::string DottedPath(const std::string& key) {
 }  // namespace
 
 void CheckSetArguments(const std::vector<std::string>& sets) {
-  const auto& table = ema::BedParameterTable();
+  const auto& table = BedParameterTable();
   std::set<std::string> prefixes;  // first parts of parameter names: test, load, bed, ...
   for (const auto& name : table.Names()) prefixes.insert(name.substr(0, name.find('.')));
   for (const std::string& set : sets) {
@@ -69,4 +69,4 @@ void AttributeSetErrors(const std::vector<std::string>& sets, const std::functio
   }
 }
 
-}  // namespace emaphm::cli
+}  // namespace emaphm::ema

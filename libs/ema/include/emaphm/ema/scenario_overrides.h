@@ -1,12 +1,13 @@
 #pragma once
-// `--set key=value` arguments of the commands that load a scenario (simulate, diagnose evaluate):
-// errors name the argument as typed, with a suggestion from the parameter table.
+// `--set key=value` overrides of a scenario (the CLI's simulate and diagnose evaluate, the Python
+// module's simulate): errors name the argument as typed, with a suggestion from the parameter
+// table.
 
 #include <functional>
 #include <string>
 #include <vector>
 
-namespace emaphm::cli {
+namespace emaphm::ema {
 
 /// Throws InputError "--set <arg>: ..." for an argument without key=value, or for a key that
 /// is meant as a parameter (under parameters., or starting like one: test., load., bed., ...)
@@ -19,4 +20,4 @@ void CheckSetArguments(const std::vector<std::string>& sets);
 /// --set argument instead of the scenario file.
 void AttributeSetErrors(const std::vector<std::string>& sets, const std::function<void()>& load);
 
-}  // namespace emaphm::cli
+}  // namespace emaphm::ema
