@@ -7,10 +7,13 @@ replaced by a constant level 1 from 2 s, so the true severity (1 - n) is s.
     PYTHONPATH=build/python python3 examples/python/severity_sweep.py [--duration 12]
 """
 import argparse
+import pathlib
 
 import numpy as np
 
 import emaphm
+
+EXAMPLES = pathlib.Path(__file__).resolve().parents[1]  # examples/, from any directory
 
 p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 p.add_argument("--duration", type=float, default=12.0, help="simulated time per run [s]")
@@ -19,10 +22,10 @@ args = p.parse_args()
 
 print(f"{'inserted':>9} {'diagnosed':>10} {'sigma':>8}  isolated")
 for s in np.linspace(0.05, 0.5, args.runs):
-    run = emaphm.simulate("examples/diagnosis/scenarios/winding-short.yaml", overrides={
+    run = emaphm.simulate(EXAMPLES / "diagnosis/scenarios/winding-short.yaml", overrides={
         "duration": args.duration, "faults.0.severity": s,
         "faults.0.profile": {"shape": "step", "start": 2.0}}, channels=["*"])
-    d = emaphm.diagnose.run("examples/diagnosis/landing-gear.yaml", run)
+    d = emaphm.diagnose.run(EXAMPLES / "diagnosis/landing-gear.yaml", run)
     late = d["time"] > args.duration - 4.0                         # the last windows
     sev = np.nanmedian(d["diag.severity.winding_short"][late])
     sig = np.nanmedian(d["diag.severity.winding_short.sigma"][late])

@@ -38,8 +38,9 @@ to_pandas(): a pandas.DataFrame indexed by time (units in .attrs["units"]).)";
 
 py::object JsonToPython(const std::string& text) {
   if (text.empty()) return py::none();
-  static py::object loads = py::module_::import("json").attr("loads");
-  return loads(text);
+  // Never destroyed: a static py::object would be released after the interpreter has finalized.
+  static const py::object* loads = new py::object(py::module_::import("json").attr("loads"));
+  return (*loads)(text);
 }
 
 py::object JsonToPython(const nlohmann::json& j) { return JsonToPython(j.dump()); }

@@ -1,6 +1,7 @@
 // The extension module emaphm._core: simulate and targets here, the submodules in workflow.cc.
 // The public API, its docstrings and the conversions of Python values (dicts, DataFrames) live
 // in python/emaphm/__init__.py; these functions take plain strings, lists and arrays.
+#include <fmt/format.h>
 #include <pybind11/stl.h>
 
 #include <optional>

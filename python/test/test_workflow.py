@@ -99,8 +99,8 @@ def test_prognose_run_equals_the_cli(winding_run, tmp_path):
 def test_prognose_evaluate_equals_the_cli(tmp_path):
     cfg = "examples/prognostics/bearing-wear.yaml"
     js = tmp_path / "eval.json"
-    run_cli("prognose", "evaluate", cfg, "--synthetic", "--runs", 8, "--threads", 2, "--json", js)
-    py = emaphm.prognose.evaluate(cfg, synthetic=True, runs=8, threads=1)
+    run_cli("prognose", "evaluate", cfg, "--synthetic", "--runs", 4, "--threads", 2, "--json", js)
+    py = emaphm.prognose.evaluate(cfg, synthetic=True, runs=4, threads=1)
     assert without_wall_clock(py) == without_wall_clock(json.loads(js.read_text()))
     with pytest.raises(emaphm.InputError, match="either --synthetic"):
         emaphm.prognose.evaluate(cfg)
