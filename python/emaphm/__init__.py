@@ -204,7 +204,7 @@ def _diagnose_run(config, data, calibration=None, units=None):
 
     Returns an emaphm.Result of the per-window estimates (time [s] = window end; e.g.
     "winding_short.severity" [1], "bearing_wear.severity" [1], alarms, isolated mode), with
-    .summary the dict of --summary-json (events with confirmed time [s], max severity,
+    .summary the dict of --summary-json (detections with confirmed time [s], max severity,
     confidence) and .report the CLI's printed lines.
     """
     path, arrays, u = _arrays(data, units)
@@ -273,12 +273,9 @@ def _prognose_evaluate(config, synthetic=None, scenario=None, runs=100, first_se
     section) or scenario=RTF.yaml (simulated run-to-failure). runs, first_seed, threads as
     the CLI's options; the result does not depend on threads.
     """
-    if bool(synthetic) == (scenario is not None):
-        raise InputError("prognose evaluate: give either --synthetic (trajectories generated "
-                         "from the degradation laws) or --scenario RTF.yaml (simulated "
-                         "run-to-failure)")
-    return _core.prognose._evaluate(_path(config), "" if scenario is None else _path(scenario),
-                                    runs, first_seed, threads)
+    return _core.prognose._evaluate(_path(config), bool(synthetic),
+                                    "" if scenario is None else _path(scenario), runs,
+                                    first_seed, threads)
 
 
 prognose.run = _prognose_run

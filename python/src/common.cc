@@ -1,5 +1,7 @@
 #include "common.h"
 
+#include <pybind11/stl.h>
+
 #include <thread>
 
 #include "emaphm/core/error.h"

@@ -217,8 +217,14 @@ std::shared_ptr<Result> PrognoseRun(const std::string& config_path, const std::s
   return result;
 }
 
-py::object PrognoseEvaluate(const std::string& config_path, const std::string& scenario, int runs,
+py::object PrognoseEvaluate(const std::string& config_path, bool synthetic,
+                            const std::string& scenario, int runs,
                             std::optional<uint64_t> first_seed, int threads) {
+  if (synthetic == !scenario.empty()) {
+    throw InputError(
+        "prognose evaluate: give either --synthetic (trajectories generated from the degradation "
+        "laws) or --scenario RTF.yaml (simulated run-to-failure)");
+  }
   if (runs < 1) throw InputError(fmt::format("runs: {} (at least 1)", runs));
   if (threads < 1) throw InputError(fmt::format("threads: {} (at least 1)", threads));
   const pg::PrognosticsConfig config = pg::LoadPrognosticsConfig(config_path);
@@ -263,7 +269,8 @@ void BindCampaign(py::module_& m) {
 void BindPrognose(py::module_& m) {
   m.def("_run", &PrognoseRun, py::arg("config"), py::arg("path"), py::arg("arrays"),
         py::arg("units"), py::arg("truth_eol"));
-  m.def("_evaluate", &PrognoseEvaluate, py::arg("config"), py::arg("scenario"), py::arg("runs"),
+  m.def("_evaluate", &PrognoseEvaluate, py::arg("config"), py::arg("synthetic"),
+        py::arg("scenario"), py::arg("runs"),
         py::arg("first_seed"), py::arg("threads"));
 }
 

@@ -18,10 +18,10 @@ SCENARIO = "examples/scenarios/winding-short.yaml"
 
 def test_values_equal_the_cli(tmp_path):
     csv, js = tmp_path / "ws.csv", tmp_path / "ws.json"
-    run_cli("simulate", SCENARIO, "--set", "duration=6", "--channels", "test.sensor.*,test.motor.*",
+    run_cli("simulate", SCENARIO, "--set", "duration=6", "--channels", "test.sensor.*,fault.*",
             "-o", csv, "--summary-json", js, "-q")
     r = emaphm.simulate(SCENARIO, overrides={"duration": 6},
-                        channels=["test.sensor.*", "test.motor.*"])
+                        channels=["test.sensor.*", "fault.*"])
     cli = read_csv(csv)
     assert list(r.channels) == list(cli)          # same channels, same order, time first
     assert len(r) == 6001                          # 6 s at 1 kHz, both ends
@@ -30,7 +30,7 @@ def test_values_equal_the_cli(tmp_path):
     assert without_wall_clock(r.summary) == without_wall_clock(json.loads(js.read_text()))
     assert r.summary["termination"] == "finished"
     # The fault from 5 s lowers the shorted phase's turns fraction to 1 - 0.4 * 0.6 = 0.76.
-    t, frac = r["time"], r["test.motor.phase_a.turns_fraction"]
+    t, frac = r["time"], r["fault.test.motor.phase_a.turns_fraction.gain"]
     assert frac[t < 4.99].max() == 1.0
     assert abs(frac[t > 5.01].min() - 0.76) < 1e-12
     assert r.units["time"] == "s" and r.units["test.sensor.ram_position"] == "m"

@@ -56,8 +56,8 @@ def test_diagnose_run_equals_the_cli(winding_run):
     in_memory = emaphm.diagnose.run(DIAG, sim)
     strip = lambda s: {k: v for k, v in s.items() if k != "input"}
     assert strip(in_memory.summary) == strip(cli)
-    events = [e["mode"] for e in cli["events"]]
-    assert "winding_short" in events, cli["events"]
+    events = [e["mode"] for e in cli["detections"]]
+    assert "winding_short" in events, cli["detections"]
     assert in_memory.report.splitlines()[0].endswith("windows over 16.0 s")
 
 
@@ -68,13 +68,13 @@ def test_diagnose_dataframe_and_units(winding_run):
     assert isinstance(df, pd.DataFrame) and df.index.name == "time"
     assert df.attrs["units"]["test.sensor.ram_position"] == "m"
     ref = emaphm.diagnose.run(DIAG, sim).summary
-    assert emaphm.diagnose.run(DIAG, df).summary["events"] == ref["events"]
+    assert emaphm.diagnose.run(DIAG, df).summary["detections"] == ref["detections"]
     # Plain arrays: units come from the simulator's signal table; mm given explicitly converts.
     arrays = {k: np.array(v) for k, v in sim.channels.items()}
-    assert emaphm.diagnose.run(DIAG, arrays).summary["events"] == ref["events"]
+    assert emaphm.diagnose.run(DIAG, arrays).summary["detections"] == ref["detections"]
     arrays["test.sensor.ram_position"] = arrays["test.sensor.ram_position"] * 1000.0
     mm = emaphm.diagnose.run(DIAG, arrays, units={"test.sensor.ram_position": "mm"})
-    assert len(mm.summary["events"]) == len(ref["events"])
+    assert len(mm.summary["detections"]) == len(ref["detections"])
     with pytest.raises(emaphm.InputError, match="time"):
         emaphm.diagnose.run(DIAG, {"x": np.zeros(3)})
 
@@ -102,8 +102,10 @@ def test_prognose_evaluate_equals_the_cli(tmp_path):
     run_cli("prognose", "evaluate", cfg, "--synthetic", "--runs", 4, "--threads", 2, "--json", js)
     py = emaphm.prognose.evaluate(cfg, synthetic=True, runs=4, threads=1)
     assert without_wall_clock(py) == without_wall_clock(json.loads(js.read_text()))
-    with pytest.raises(emaphm.InputError, match="either --synthetic"):
+    msg = cli_error("prognose", "evaluate", cfg, "--json", tmp_path / "x.json")
+    with pytest.raises(emaphm.InputError) as e:
         emaphm.prognose.evaluate(cfg)
+    assert str(e.value) == msg and "either --synthetic" in msg
 
 
 def test_campaign_run_and_summary_equal_the_cli(tmp_path):
