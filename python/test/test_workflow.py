@@ -1,5 +1,8 @@
 """emaphm.design, .diagnose, .campaign and .prognose against the CLI for the same inputs."""
 import json
+import os
+import signal
+import threading
 
 import numpy as np
 import pytest
@@ -122,6 +125,18 @@ def test_campaign_run_and_summary_equal_the_cli(tmp_path):
     assert emaphm.campaign.summary(tmp_path / "py.sqlite", table=True) == table
     with pytest.raises(emaphm.InputError):
         emaphm.campaign.summary(tmp_path / "missing.sqlite")
+
+
+def test_campaign_ctrl_c_keeps_the_stored_runs_and_resumes(tmp_path):
+    spec, store = "examples/campaigns/ema-generic.yaml", tmp_path / "c.sqlite"
+    threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    with pytest.raises(KeyboardInterrupt):   # seen after the first stored run (one thread)
+        emaphm.campaign.run(spec, store, threads=1)
+    runs = emaphm.campaign.summary(store)["runs"]
+    assert runs["stored"] == 1 and runs["planned"] == 50
+    s = emaphm.campaign.run(spec, store, threads=1, resume=True, max_runs=1)
+    assert (s["already_done"], s["ran"]) == (1, 1)
+    assert emaphm.campaign.summary(store)["runs"]["stored"] == 2
 
 
 def test_help_has_units():
