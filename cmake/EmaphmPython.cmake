@@ -1,7 +1,8 @@
 # Decides EMAPHM_BUILD_PYTHON before the libraries are added: the module links the static
-# libraries into a shared object, so they are compiled as position-independent code then.
-# -fno-semantic-interposition keeps the code the compiler generates for the executables as it
-# is without -fPIC (calls within a library may still be inlined).
+# libraries into a shared object, so they are compiled as position-independent code then, with
+# -fno-semantic-interposition (calls within a library may still be inlined, as without -fPIC).
+# Executables (the CLI, tests, benchmarks) keep their usual flags: emaphm_executables_as_usual(),
+# called after the last add_subdirectory, turns their POSITION_INDEPENDENT_CODE off again.
 set(_emaphm_python_default OFF)
 if(NOT EMAPHM_SANITIZE)
   # Debian's interpreter (the one python3-numpy and python3-pybind11 are built for), not one
@@ -27,6 +28,20 @@ if(EMAPHM_BUILD_PYTHON)
     message(FATAL_ERROR "EMAPHM_BUILD_PYTHON: install python3-dev python3-numpy python3-pybind11 (scripts/install-deps.sh)")
   endif()
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+  add_compile_options("$<$<AND:$<CXX_COMPILER_ID:GNU>,$<NOT:$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>>>:-fno-semantic-interposition>")
   message(STATUS "Python module: ${Python_EXECUTABLE} (${Python_VERSION}), numpy ${Python_NumPy_VERSION}, pybind11 ${pybind11_VERSION}")
 endif()
+
+function(emaphm_executables_as_usual dir)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t ${targets})
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(d ${subdirs})
+    emaphm_executables_as_usual(${d})
+  endforeach()
+endfunction()
