@@ -293,7 +293,7 @@ int RunEvaluate(const DiagnoseArgs& a) {
   };
   workflow::EvaluationSummary summary;
   ema::AttributeSetErrors(a.sets,
-                         [&] { summary = workflow::Evaluate(plan, setup, load, progress); });
+                          [&] { summary = workflow::Evaluate(plan, setup, load, progress); });
   simulated.Finish();
   recorded.Finish();
   nlohmann::json j = workflow::EvaluationSummaryToJson(summary, setup.evaluation);

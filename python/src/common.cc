@@ -102,12 +102,12 @@ void BindResult(py::module_& m) {
             return View(c->values, self);
           },
           "the array of one channel (zero-copy)")
+      .def("__contains__",
+           [](const Result& r, const std::string& name) {
+             return name == "time" || r.series.Find(name) != nullptr;
+           })
       .def(
-          "__contains__",
-          [](const Result& r, const std::string& name) {
-            return name == "time" || r.series.Find(name) != nullptr;
-          })
-      .def("__len__", [](const Result& r) { return r.series.size(); }, "number of samples")
+          "__len__", [](const Result& r) { return r.series.size(); }, "number of samples")
       .def("__repr__", [](const Result& r) {
         return "<emaphm.Result: " + std::to_string(r.series.channel_count()) + " channels x " +
                std::to_string(r.series.size()) + " samples>";

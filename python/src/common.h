@@ -7,9 +7,8 @@
 
 #include <functional>
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "emaphm/core/time_series.h"
 

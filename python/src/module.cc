@@ -70,18 +70,18 @@ std::shared_ptr<Result> Simulate(const std::string& path, const std::string& tex
   CallWithoutGil([&](const std::function<void()>& check) {
     const auto expected =
         static_cast<std::size_t>(scenario.sim.duration / scenario.sim.log_period + 1.5);
-    Recorder recorder(channels ? *channels : scenario.channel_patterns, expected,
-                      &result->series);
+    Recorder recorder(channels ? *channels : scenario.channel_patterns, expected, &result->series);
     ema::RunOptions options;
     options.keep_series = false;
     options.observer = &recorder;
-    ema::RunResult run = ema::RunScenario(scenario, [&](double) { check(); }, options);
+    ema::RunResult run = ema::RunScenario(
+        scenario, [&](double) { check(); }, options);
     result->series.metadata() = std::move(run.series.metadata());
     result->summary_json = run.summary.ToJson();
-    result->report = fmt::format("scenario {}: {}, {} fidelity, {:g} s\n{}", scenario.name,
-                                 EnumName(scenario.bed.configuration),
-                                 EnumName(scenario.bed.fidelity), scenario.sim.duration,
-                                 run.summary.Report());
+    result->report =
+        fmt::format("scenario {}: {}, {} fidelity, {:g} s\n{}", scenario.name,
+                    EnumName(scenario.bed.configuration), EnumName(scenario.bed.fidelity),
+                    scenario.sim.duration, run.summary.Report());
   });
   return result;
 }

@@ -99,7 +99,8 @@ py::object Analyze(const std::string& model_path, const std::vector<std::string>
       return;
     }
     const design::MeasuredFigures figures = design::LoadMeasuredFigures(measured);
-    const double t_op = q.operating_time_h > 0 ? q.operating_time_h : m.model.settings.operating_time_h;
+    const double t_op =
+        q.operating_time_h > 0 ? q.operating_time_h : m.model.settings.operating_time_h;
     const design::CompiledModel applied = design::ApplyMeasured(m, figures, t_op);
     table = design::RenderMeasuredComparison(
         design::CompareMeasured(m, applied, figures, q.sensors_as_tests), figures);
@@ -117,7 +118,8 @@ std::shared_ptr<Result> DiagnoseRun(const std::string& config_path, const std::s
                                     const std::string& calibration_path) {
   const dx::DiagnosisConfig config = dx::LoadDiagnosisConfig(config_path);
   std::unique_ptr<io::ChannelMap> map;
-  if (config.channel_map) map = std::make_unique<io::ChannelMap>(io::ChannelMap::FromYaml(*config.channel_map));
+  if (config.channel_map)
+    map = std::make_unique<io::ChannelMap>(io::ChannelMap::FromYaml(*config.channel_map));
   const dx::Calibration cal = dx::LoadConfigCalibration(config, calibration_path);
   io::ApplyOptions ao;
   ao.nan_policy = config.options.extract.skip_nan ? io::NanPolicy::kKeep : io::NanPolicy::kError;
@@ -161,8 +163,8 @@ py::dict CampaignRun(const std::string& spec_path, const std::string& store, int
                      bool resume, int64_t max_runs) {
   const workflow::CampaignSpec spec = workflow::LoadCampaignSpec(spec_path);
   workflow::CampaignRunOptions o;
-  o.threads = threads > 0 ? threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.threads =
+      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   o.resume = resume;
   o.max_runs = max_runs;
   workflow::CampaignRunSummary s;
@@ -202,7 +204,8 @@ std::shared_ptr<Result> PrognoseRun(const std::string& config_path, const std::s
   CallWithoutGil([&](const std::function<void()>&) {
     io::ApplyOptions load;
     load.nan_policy = io::NanPolicy::kKeep;
-    const TimeSeries data = given ? std::move(*given) : io::LoadTimeSeries(data_path, nullptr, load);
+    const TimeSeries data =
+        given ? std::move(*given) : io::LoadTimeSeries(data_path, nullptr, load);
     const pg::PrognosisRun run = pg::RunPrognosis(config, data, source, truth_eol);
     nlohmann::json summary = pg::TrackingToJson(run.tracking, config, run.truth_end_of_life,
                                                 run.metrics ? &*run.metrics : nullptr);
@@ -270,8 +273,7 @@ void BindPrognose(py::module_& m) {
   m.def("_run", &PrognoseRun, py::arg("config"), py::arg("path"), py::arg("arrays"),
         py::arg("units"), py::arg("truth_eol"));
   m.def("_evaluate", &PrognoseEvaluate, py::arg("config"), py::arg("synthetic"),
-        py::arg("scenario"), py::arg("runs"),
-        py::arg("first_seed"), py::arg("threads"));
+        py::arg("scenario"), py::arg("runs"), py::arg("first_seed"), py::arg("threads"));
 }
 
 }  // namespace emaphm::python
