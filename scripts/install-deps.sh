@@ -22,6 +22,8 @@ PACKAGES=(
   cppcheck               # the generated on-board monitor is checked by it (libs/codegen)
   valgrind               # callgrind instruction counts of the generated monitor (BENCHMARKS.md)
   gcc-arm-linux-gnueabihf libc6-dev-armhf-cross qemu-user  # the monitor on 32-bit ARM (qemu-arm)
+  python3-dev python3-numpy python3-pybind11   # the Python module (python/, docs/python.md)
+  python3-pytest python3-pandas                # its tests; to_pandas() and DataFrame input
   chromium               # headless browser for the HTML report's tests (tests/browser)
 )
 # Node.js runs npm (below), the SVG export of `emaphm report --figures` and the browser test.
