@@ -232,16 +232,17 @@ py::object PrognoseEvaluate(const std::string& config_path, bool synthetic,
   if (threads < 1) throw InputError(fmt::format("threads: {} (at least 1)", threads));
   const pg::PrognosticsConfig config = pg::LoadPrognosticsConfig(config_path);
   nlohmann::json j;
-  CallWithoutGil([&](const std::function<void()>&) {
+  CallWithoutGil([&](const std::function<void()>& check) {
     if (scenario.empty()) {
       const uint64_t seed = first_seed.value_or(1);
-      j = pg::EvaluationToJson(pg::EvaluateConfigSynthetic(config, runs, seed, threads), config);
+      j = pg::EvaluationToJson(pg::EvaluateConfigSynthetic(config, runs, seed, threads, check),
+                               config);
       j["first_seed"] = seed;
     } else {
       workflow::RtfScenario rtf = workflow::LoadRunToFailureScenario(scenario);
       if (first_seed) rtf.seed = *first_seed;
       j = workflow::RunToFailureToJson(
-          workflow::EvaluateRunToFailure(config, rtf, runs, rtf.seed, threads), config, rtf);
+          workflow::EvaluateRunToFailure(config, rtf, runs, rtf.seed, threads, check), config, rtf);
     }
     j["config"] = config_path;
   });

@@ -3,6 +3,7 @@ import json
 import os
 import signal
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -137,6 +138,15 @@ def test_campaign_ctrl_c_keeps_the_stored_runs_and_resumes(tmp_path):
     s = emaphm.campaign.run(spec, store, threads=1, resume=True, max_runs=1)
     assert (s["already_done"], s["ran"]) == (1, 1)
     assert emaphm.campaign.summary(store)["runs"]["stored"] == 2
+
+
+def test_prognose_evaluate_ctrl_c_stops_between_trajectories():
+    cfg = "examples/prognostics/bearing-wear.yaml"
+    threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):   # 100,000 trajectories would take hours
+        emaphm.prognose.evaluate(cfg, synthetic=True, runs=100000, threads=2)
+    assert time.monotonic() - start < 20.0   # seen before the next trajectory
 
 
 def test_help_has_units():

@@ -32,7 +32,8 @@ PrognosisRun RunPrognosis(const PrognosticsConfig& config, const TimeSeries& dat
 }
 
 EvaluationSummary EvaluateConfigSynthetic(const PrognosticsConfig& config, int runs,
-                                          uint64_t first_seed, int threads) {
+                                          uint64_t first_seed, int threads,
+                                          const std::function<void()>& between_runs) {
   if (!config.has_evaluation) {
     throw InputError(
         SourceMark{config.source, 0, 0}, "evaluation",
@@ -46,6 +47,7 @@ EvaluationSummary EvaluateConfigSynthetic(const PrognosticsConfig& config, int r
   o.synthetic = config.synthetic;
   o.tracking = config.tracking;
   o.metrics = config.metrics;
+  o.between_runs = between_runs;
   return EvaluateSynthetic(MakePrognoserModel(config), config.evaluation_usage, o);
 }
 

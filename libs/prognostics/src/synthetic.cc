@@ -191,7 +191,8 @@ EvaluationSummary AggregateEvaluations(std::vector<RunEvaluation> per_run,
 }
 
 void ForEachRun(const PrognoserModel& model, int runs, int threads,
-                const std::function<void(int run, PrognoserData* data)>& work) {
+                const std::function<void(int run, PrognoserData* data)>& work,
+                const std::function<void()>& between_runs) {
   std::atomic<int> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
@@ -199,10 +200,13 @@ void ForEachRun(const PrognoserModel& model, int runs, int threads,
     PrognoserData data(model);
     for (int r = next++; r < runs; r = next++) {
       try {
+        if (between_runs) between_runs();
         work(r, &data);
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
+        next = runs;  // hand out no further run
+        return;
       }
     }
   };
@@ -220,10 +224,13 @@ EvaluationSummary EvaluateSynthetic(const PrognoserModel& model, const dg::Usage
   if (!options.IsValid(&err)) throw InputError(fmt::format("evaluation: {}", err));
   if (!true_usage.IsValid(&err)) throw InputError(fmt::format("evaluation usage: {}", err));
   std::vector<RunEvaluation> per_run(static_cast<std::size_t>(options.runs));
-  ForEachRun(model, options.runs, options.threads, [&](int r, PrognoserData* data) {
-    per_run[static_cast<std::size_t>(r)] =
-        EvaluateOne(model, data, true_usage, options, options.first_seed + r);
-  });
+  ForEachRun(
+      model, options.runs, options.threads,
+      [&](int r, PrognoserData* data) {
+        per_run[static_cast<std::size_t>(r)] =
+            EvaluateOne(model, data, true_usage, options, options.first_seed + r);
+      },
+      options.between_runs);
   return AggregateEvaluations(std::move(per_run), options.metrics);
 }
 

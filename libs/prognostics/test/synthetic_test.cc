@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace emaphm::prognostics {
@@ -137,6 +139,29 @@ TEST(Synthetic, EvaluationIsTheSameWhateverTheThreadCount) {
   }
   EXPECT_EQ(one.interval_coverage, three.interval_coverage);
   EXPECT_EQ(one.alpha_lambda_pass_fraction, three.alpha_lambda_pass_fraction);
+}
+
+// A throw from the cancellation hook (or from a run) stops the hand-out: with one thread and the
+// hook throwing before the third run, exactly two runs are done and the exception comes back.
+TEST(Synthetic, CancellationHookStopsTheHandOut) {
+  const PrognoserModel model = ScrewPrognoser();
+  for (const int threads : {1, 2}) {
+    std::atomic<int> calls{0}, done{0};
+    const auto hook = [&] {
+      if (++calls == 3) throw std::runtime_error("cancelled");
+    };
+    EXPECT_THROW(ForEachRun(model, 1000, threads, [&](int, PrognoserData*) { ++done; }, hook),
+                 std::runtime_error);
+    if (threads == 1) EXPECT_EQ(done.load(), 2);
+    EXPECT_LE(done.load(), 2 + threads);  // the other thread may have started one more
+  }
+  EvaluationOptions o = SmallEvaluation(50, 1);
+  int seen = 0;
+  o.between_runs = [&] {
+    if (++seen > 1) throw std::runtime_error("cancelled");
+  };
+  EXPECT_THROW((void)EvaluateSynthetic(model, Mix(), o), std::runtime_error);
+  EXPECT_EQ(seen, 2);
 }
 
 // The well-specified case is calibrated: over 40 units the 90 % RUL interval holds the truth

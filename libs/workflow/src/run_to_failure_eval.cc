@@ -183,7 +183,8 @@ RtfTrajectory SimulateRunToFailure(const RunToFailureBench& bench, uint64_t seed
 }
 
 RtfEvaluation EvaluateRunToFailure(const pg::PrognosticsConfig& config, const RtfScenario& scenario,
-                                   int runs, uint64_t seed, int threads) {
+                                   int runs, uint64_t seed, int threads,
+                                   const std::function<void()>& between_runs) {
   if (runs < 1 || runs > 1000000) throw InputError("--runs must be in [1, 1e6]");
   if (threads < 1 || threads > 1024) throw InputError("--threads must be in [1, 1024]");
   const RunToFailureBench bench(scenario, config);
@@ -221,7 +222,7 @@ RtfEvaluation EvaluateRunToFailure(const pg::PrognosticsConfig& config, const Rt
     if (t.predictions.empty() || t.predictions.front().time >= tr.end_of_life) return;
     ev.metrics = pg::EvaluateTrajectory(t.predictions, tr.end_of_life, config.metrics);
     ev.evaluated = true;
-  });
+  }, between_runs);
   out.summary = pg::AggregateEvaluations(std::move(per_run), config.metrics);
   if (std::isfinite(scenario.end_of_life.required_lead)) {
     std::vector<double> leads;

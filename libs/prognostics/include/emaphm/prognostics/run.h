@@ -2,6 +2,7 @@
 // `emaphm prognose run` and `prognose evaluate --synthetic` in one call each, so the command
 // only parses options, reads and writes files.
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -23,8 +24,9 @@ struct PrognosisRun {
                                         std::optional<double> truth_end_of_life);
 
 /// The synthetic-law evaluation of a configuration (its `evaluation` section; throws
-/// InputError without one).
-[[nodiscard]] EvaluationSummary EvaluateConfigSynthetic(const PrognosticsConfig& config, int runs,
-                                                        uint64_t first_seed, int threads);
+/// InputError without one). `between_runs`: EvaluationOptions::between_runs.
+[[nodiscard]] EvaluationSummary EvaluateConfigSynthetic(
+    const PrognosticsConfig& config, int runs, uint64_t first_seed, int threads,
+    const std::function<void()>& between_runs = {});
 
 }  // namespace emaphm::prognostics

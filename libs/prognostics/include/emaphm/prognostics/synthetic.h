@@ -55,6 +55,9 @@ struct EvaluationOptions {
   SyntheticOptions synthetic;
   TrackingOptions tracking;
   MetricOptions metrics;
+  /// Called before each run (on every worker thread): a cancellation hook. What it throws
+  /// stops the hand-out of runs and is rethrown by the evaluation. Empty = none.
+  std::function<void()> between_runs;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -93,9 +96,12 @@ struct EvaluationSummary {
 
 /// Calls work(r, data) for every r in [0, runs) on `threads` threads, each thread with its own
 /// PrognoserData of `model`; runs are handed out in order, results must be stored by r. The
-/// first exception thrown by a run is rethrown after all threads have stopped.
+/// first exception thrown by a run (or by `between_runs`, called before each run on every
+/// thread: a cancellation hook) stops the hand-out of further runs and is rethrown after all
+/// threads have stopped.
 void ForEachRun(const PrognoserModel& model, int runs, int threads,
-                const std::function<void(int run, PrognoserData* data)>& work);
+                const std::function<void(int run, PrognoserData* data)>& work,
+                const std::function<void()>& between_runs = {});
 
 /// Median of the values, NaNs dropped (+-inf count in the order); NaN if nothing is left.
 [[nodiscard]] double Median(std::vector<double> values);

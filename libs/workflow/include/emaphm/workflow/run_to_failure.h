@@ -33,6 +33,7 @@
 // streams of that seed, so results do not depend on the thread count.
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -170,10 +171,12 @@ struct RtfEvaluation {
 
 /// Simulates `runs` units (spec seed `seed`), tracks each with the config's prognoser on its
 /// health-check measurements, scores them (prognostics::EvaluateTrajectory) and aggregates as
-/// the synthetic evaluation does. Same result whatever `threads`.
+/// the synthetic evaluation does. Same result whatever `threads`. `between_runs` is called
+/// before each trajectory (prognostics::ForEachRun): a cancellation hook.
 [[nodiscard]] RtfEvaluation EvaluateRunToFailure(const prognostics::PrognosticsConfig& config,
                                                  const RtfScenario& scenario, int runs,
-                                                 uint64_t seed, int threads);
+                                                 uint64_t seed, int threads,
+                                                 const std::function<void()>& between_runs = {});
 
 /// The evaluate JSON (prognostics::EvaluationToJson) with the run-to-failure fields: source,
 /// scenario, end-of-life causes per run, warning figures.
