@@ -44,6 +44,7 @@ struct DiagnoseArgs {
   uint64_t first_seed = 1;
   std::vector<std::string> sets;
   std::vector<std::string> disperse;
+  std::string envelope;  // evaluate --envelope
   bool allow_faults = false;
   bool json_stdout = false;  // diagnose evaluate --json
 };
@@ -288,7 +289,11 @@ int RunEvaluate(const DiagnoseArgs& a) {
     co.first_seed = a.first_seed;
     co.overrides = a.sets;
     co.dispersions = workflow::ParseDispersions(a.disperse);
+    if (!a.envelope.empty()) co.envelope = workflow::LoadDutyCycleEnvelope(a.envelope);
     plan.campaign = co;
+  }
+  if (a.scenario.empty() && !a.envelope.empty()) {
+    throw InputError("diagnose evaluate: --envelope draws the duty cycles of --scenario runs");
   }
   if (a.scenario.empty() && a.data.empty()) {
     throw InputError("diagnose evaluate needs data files or --scenario");
@@ -382,6 +387,9 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
   ev->add_option("--set", args->sets, "scenario override key=value (repeatable)");
   ev->add_option("--disperse", args->disperse,
                  "parameter dispersion key=relative_sigma per run (repeatable)");
+  ev->add_option("--envelope", args->envelope,
+                 "draw each --scenario run's duty cycle from this envelope (YAML)")
+      ->check(CLI::ExistingFile);
   ev->add_option("-o,--output", args->output, "write the full report as JSON");
   ev->add_flag("--json", args->json_stdout,
                "print the report as JSON on stdout instead of the summary table");

@@ -72,7 +72,7 @@ bool CampaignOptions::IsValid(std::string* error) const {
       return fail("campaign: unknown parameter '" + d.key + "'");
     }
   }
-  return true;
+  return !envelope || envelope->IsValid(error);
 }
 
 bool EvaluationPlan::IsValid(std::string* error) const {
@@ -98,6 +98,7 @@ std::vector<Unit> DrawUnits(const CampaignOptions& o) {
           table.Get(nominal.params, table.Find(d.key)) * (1.0 + d.relative_sigma * rs.Normal());
       u.parameters.emplace_back(d.key, v);
     }
+    if (o.envelope) u.duty_cycle = DrawDutyCycle(*o.envelope, u.seed, nominal.sim.duration);
     units.push_back(std::move(u));
   }
   return units;
@@ -106,15 +107,22 @@ std::vector<Unit> DrawUnits(const CampaignOptions& o) {
 UnitSimulator ScenarioFileSimulator(const CampaignOptions& options) {
   auto runner = std::make_shared<const ema::ScenarioRunner>(
       ema::LoadScenarioFile(options.scenario, options.overrides));
-  return [runner, name = options.scenario](const Unit& u) {
-    ema::RunSetup setup = runner->scenario().run;
+  return [runner, options](const Unit& u) {
+    const std::string& name = options.scenario;
+    std::shared_ptr<const ema::ScenarioRunner> own = runner;
+    if (!u.duty_cycle.overrides.empty()) {
+      std::vector<std::string> sets = options.overrides;
+      sets.insert(sets.end(), u.duty_cycle.overrides.begin(), u.duty_cycle.overrides.end());
+      own = std::make_shared<const ema::ScenarioRunner>(ema::LoadScenarioFile(name, sets));
+    }
+    ema::RunSetup setup = own->scenario().run;
     setup.seed = u.seed;
     for (const auto& [key, value] : u.parameters) setup.parameters.push_back({key, value});
     std::string why;
-    if (!runner->ValidateRunSetup(setup, &why)) {
+    if (!own->ValidateRunSetup(setup, &why)) {
       throw InputError(fmt::format("{} seed {}: {}", name, u.seed, why));
     }
-    ema::RunResult run = runner->Run(setup);
+    ema::RunResult run = own->Run(setup);
     if (!run.summary.sim.ok()) {
       throw std::runtime_error(
           fmt::format("{} seed {}: simulation failed: {}", name, u.seed, run.summary.sim.message));

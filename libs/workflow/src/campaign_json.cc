@@ -11,6 +11,13 @@ nlohmann::json EvaluationSummaryToJson(const EvaluationSummary& s,
     nlohmann::json applied = nlohmann::json::object();
     for (const auto& [key, value] : u.unit.parameters) applied[key] = value;
     runs.push_back({{"seed", u.unit.seed}, {"dispersion", applied}, {"detections", u.detections}});
+    if (!u.unit.duty_cycle.description.empty()) {  // drawn duty cycle: what it was, what it did
+      const nlohmann::json pr = diagnosis::EvaluationToJson(u.totals, eval);
+      runs.back()["duty_cycle"] = u.unit.duty_cycle.description;
+      runs.back()["duty_cycle_sets"] = u.unit.duty_cycle.overrides;  // replay: simulate --set
+      runs.back()["false_alarms"] = pr["false_alarms"];
+      runs.back()["detection_delay"] = pr["detection_delay"];
+    }
   }
   for (const RecordedResult& r : s.recorded) {
     const nlohmann::json pr = diagnosis::EvaluationToJson(r.totals, eval);

@@ -126,7 +126,7 @@ TEST(Campaign, RecordedRunsFollowTheSimulatedOnes) {
   const RecordedRunLoader load = [&](const std::string& name) {
     loaded.push_back(name);
     RecordedRun r;
-    r.series = SyntheticUnit(Unit{0, name == "a" ? 1u : 2u, {}});
+    r.series = SyntheticUnit(Unit{0, name == "a" ? 1u : 2u, {}, {}});
     r.samples = dx::ExtractSamples(r.series, dx::SignalNames{}, {});
     return r;
   };

@@ -26,6 +26,7 @@
 #include "emaphm/core/time_series.h"
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/evaluation.h"
+#include "emaphm/workflow/duty_cycle_envelope.h"
 
 namespace emaphm::workflow {
 
@@ -45,6 +46,9 @@ struct CampaignOptions {
   uint64_t first_seed = 1;             ///< seed of unit i = first_seed + i
   std::vector<std::string> overrides;  ///< "key=value" applied to every unit (before the seed)
   std::vector<Dispersion> dispersions;
+  /// Duty cycles drawn per unit from this envelope (DrawDutyCycle with the unit's seed and the
+  /// scenario's duration), applied after `overrides`; none: every unit runs the scenario's.
+  std::optional<DutyCycleEnvelope> envelope;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -54,6 +58,8 @@ struct Unit {
   uint64_t seed = 0;  ///< the scenario's seed for this unit
   /// Dispersed parameter values (dotted name, SI value), in CampaignOptions::dispersions order.
   std::vector<std::pair<std::string, double>> parameters;
+  /// The unit's drawn duty cycle (empty without an envelope).
+  DrawnDutyCycle duty_cycle;
 };
 
 /// Draws every unit of the campaign (loads the scenario once for the nominal values). Throws
@@ -65,7 +71,7 @@ struct Unit {
 using UnitSimulator = std::function<TimeSeries(const Unit& unit)>;
 
 /// The default step: loads the scenario file with the overrides once and builds its test bed
-/// once (ema::ScenarioRunner); each unit is a run of that bed with RunSetup{seed, the scenario's
+/// once (ema::ScenarioRunner; with an envelope, once per unit with its duty cycle); each unit is a run of that bed with RunSetup{seed, the scenario's
 /// faults, the unit's dispersed parameter values}. Throws InputError for a bad scenario file or
 /// override (when called), std::runtime_error when a unit's run fails. The step may be called
 /// from several threads at once.
