@@ -44,7 +44,8 @@ struct DiagnoseArgs {
   uint64_t first_seed = 1;
   std::vector<std::string> sets;
   std::vector<std::string> disperse;
-  std::string envelope;  // evaluate --envelope
+  std::string envelope;            // evaluate --envelope
+  std::vector<std::string> draws;  // evaluate --draw KEY=LO:HI
   bool allow_faults = false;
   bool json_stdout = false;  // diagnose evaluate --json
 };
@@ -183,6 +184,8 @@ int RunCalibrate(const DiagnoseArgs& a) {
               m.torque_constant, m.resistance_ref, m.bus_power_offset, m.coulomb, m.viscous);
   std::printf("  J %.4g kg*m^2  eta_d %.4f  eta_b %.4f  s %.6g m/rad  x_0 %.5g m\n", m.inertia,
               m.efficiency_drive, m.efficiency_back, m.Scale(), m.position_offset);
+  std::printf("  drivetrain compliance %.4g m/N (stiffness %.4g N/m)\n", m.compliance,
+              m.compliance > 0.0 ? 1.0 / m.compliance : INFINITY);
   std::printf("  eta_d tracker reference %.4f (0 = not identified on the healthy runs)\n",
               m.efficiency_drive_tracked_ref);
   std::printf("  fit R^2: torque %.5f  power %.5f  position %.7f\n", cal.fit.r2_torque,
@@ -289,7 +292,12 @@ int RunEvaluate(const DiagnoseArgs& a) {
     co.first_seed = a.first_seed;
     co.overrides = a.sets;
     co.dispersions = workflow::ParseDispersions(a.disperse);
-    if (!a.envelope.empty()) co.envelope = workflow::LoadDutyCycleEnvelope(a.envelope);
+    if (!a.envelope.empty()) {
+      co.envelope = workflow::LoadDutyCycleEnvelope(a.envelope);
+      for (const auto& d : workflow::ParseRangeDraws(a.draws)) co.envelope->ranges.push_back(d);
+    } else if (!a.draws.empty()) {
+      throw InputError("diagnose evaluate: --draw needs --envelope");
+    }
     plan.campaign = co;
   }
   if (a.scenario.empty() && !a.envelope.empty()) {
@@ -390,6 +398,9 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
   ev->add_option("--envelope", args->envelope,
                  "draw each --scenario run's duty cycle from this envelope (YAML)")
       ->check(CLI::ExistingFile);
+  ev->add_option("--draw", args->draws,
+                 "with --envelope: also draw scenario key KEY uniformly in [LO, HI] per run, "
+                 "KEY=LO:HI (repeatable; e.g. a fault's severity)");
   ev->add_option("-o,--output", args->output, "write the full report as JSON");
   ev->add_flag("--json", args->json_stdout,
                "print the report as JSON on stdout instead of the summary table");

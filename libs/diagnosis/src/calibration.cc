@@ -54,27 +54,42 @@ double Mean(const std::vector<double>& v) {
 // theta and x_meas. The stored x_0 is the mean of the runs' offsets (used only with
 // position_reference: calibration).
 void FitKinematics(const std::vector<std::vector<Bin>>& runs, ReducedModelParams* m) {
-  double stx = 0, stt = 0, n_all = 0;
-  std::vector<double> mean_t, mean_x;
+  // x = s theta + x_0,r - c F: least squares of the within-run deviations on (theta, F).
+  double stt = 0, stf = 0, sff = 0, stx = 0, sfx = 0, n_all = 0;
+  std::vector<double> mean_t, mean_x, mean_f;
   for (const std::vector<Bin>& r : runs) {
-    double st = 0, sx = 0;
+    double st = 0, sx = 0, sf = 0;
     for (const Bin& b : r) {
       st += b.theta;
       sx += b.x_meas;
+      sf += b.force;
     }
     const double n = std::max<double>(static_cast<double>(r.size()), 1.0);
     mean_t.push_back(st / n);
     mean_x.push_back(sx / n);
+    mean_f.push_back(sf / n);
     for (const Bin& b : r) {
-      stt += (b.theta - mean_t.back()) * (b.theta - mean_t.back());
-      stx += (b.theta - mean_t.back()) * (b.x_meas - mean_x.back());
+      const double dt = b.theta - mean_t.back(), df = b.force - mean_f.back();
+      const double dx = b.x_meas - mean_x.back();
+      stt += dt * dt;
+      stf += dt * df;
+      sff += df * df;
+      stx += dt * dx;
+      sfx += df * dx;
     }
     n_all += static_cast<double>(r.size());
   }
-  m->position_scale = stt > 1e-12 * n_all && stt > 0.0 ? stx / stt : m->Scale();
+  const double det = stt * sff - stf * stf;
+  if (stt > 1e-12 * n_all && sff > 0.0 && det > 1e-9 * stt * sff) {
+    m->position_scale = (sff * stx - stf * sfx) / det;
+    m->compliance = -(stt * sfx - stf * stx) / det;
+  } else {
+    m->position_scale = stt > 1e-12 * n_all && stt > 0.0 ? stx / stt : m->Scale();
+    m->compliance = 0.0;
+  }
   double x0 = 0.0;
   for (std::size_t r = 0; r < runs.size(); ++r) {
-    x0 += mean_x[r] - m->position_scale * mean_t[r];
+    x0 += mean_x[r] - m->position_scale * mean_t[r] + m->compliance * mean_f[r];
   }
   m->position_offset = x0 / static_cast<double>(runs.size());
 }
@@ -214,7 +229,7 @@ double TrackedEfficiencyReference(const std::vector<SampleData>& runs, const Red
 // Healthy indicator statistics over the same windows the run uses.
 void HealthyStatistics(const std::vector<SampleData>& runs, const DiagnosisOptions& options,
                        Calibration* cal) {
-  std::array<std::vector<double>, kNumIndicators> vals;
+  std::array<std::vector<double>, kNumIndicators> vals, sig;
   for (const SampleData& d : runs) {
     cal->healthy_seconds += d.t.back() - d.t.front();
     const ReducedModelParams m = ReferencedModel(d, cal->model, options.extract);
@@ -222,7 +237,9 @@ void HealthyStatistics(const std::vector<SampleData>& runs, const DiagnosisOptio
       ++cal->healthy_windows;
       const IndicatorValues iv = ComputeIndicators(cal->model, e);
       for (int i = 0; i < kNumIndicators; ++i) {
-        if (std::isfinite(iv.value[i])) vals[i].push_back(iv.value[i]);
+        if (!std::isfinite(iv.value[i])) continue;
+        vals[i].push_back(iv.value[i]);
+        sig[i].push_back(iv.sigma[i]);
       }
     }
   }
@@ -232,11 +249,14 @@ void HealthyStatistics(const std::vector<SampleData>& runs, const DiagnosisOptio
     if (vals[i].empty()) continue;
     h.mean = Mean(vals[i]);
     const double ref = i == kIndResidual ? 0.0 : h.mean;
-    double ss = 0.0, mx = 0.0;
-    for (double v : vals[i]) {
+    double ss = 0.0, mx = 0.0, mz = 0.0;
+    for (std::size_t k = 0; k < vals[i].size(); ++k) {
+      const double v = vals[i][k];
       ss += (v - h.mean) * (v - h.mean);
       mx = std::max(mx, std::abs(v - ref));
+      if (sig[i][k] > 0.0) mz = std::max(mz, std::abs(v - ref) / sig[i][k]);
     }
+    h.max_abs_z = i == kIndResidual ? 0.0 : mz;
     h.stddev = vals[i].size() > 1 ? std::sqrt(ss / static_cast<double>(vals[i].size() - 1)) : 0.0;
     h.max_abs_deviation = mx;
   }

@@ -59,7 +59,7 @@ IndicatorValues ComputeIndicators(const ReducedModelParams& model, const WindowE
     v.sigma[kIndGain] = e.sigma[kGain];
   }
   double r = kNaN;
-  for (double x : {e.rms_torque, e.rms_power, e.rms_position}) {
+  for (double x : {e.rms_torque, e.rms_power * e.power_weight, e.rms_position}) {
     if (std::isfinite(x)) r = std::isfinite(r) ? std::max(r, x) : x;
   }
   v.value[kIndResidual] = r;
@@ -100,6 +100,7 @@ Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,
     if (i == kIndResidual)
       h = std::max(s.mean + z * s.stddev, options.max_margin * s.max_abs_deviation);
     th.h[i] = std::max(h, options.min_threshold[i]);
+    th.z_window[i] = i == kIndResidual ? 0.0 : std::max(z, options.max_margin * s.max_abs_z);
   }
   return th;
 }
@@ -117,7 +118,10 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
       continue;
     }
     const double d = IndicatorTwoSided(i) ? std::abs(v - th_.mean[i]) : v - th_.mean[i];
-    out.exceed[i] = d > th_.h[i];
+    const double sw = out.indicators.sigma[i];
+    const bool significant = !(th_.z_window[i] > 0.0 && std::isfinite(sw) && sw > 0.0) ||
+                             std::abs(v - th_.mean[i]) > th_.z_window[i] * sw;
+    out.exceed[i] = d > th_.h[i] && significant;
     const bool low = d < opt_.clear_ratio * th_.h[i];
     above_[i] = out.exceed[i] ? above_[i] + 1 : 0;
     below_[i] = low ? below_[i] + 1 : 0;

@@ -91,7 +91,8 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
                 {"efficiency_back", m.efficiency_back},
                 {"efficiency_drive_tracked_ref", m.efficiency_drive_tracked_ref},
                 {"position_scale", m.position_scale},
-                {"position_offset", m.position_offset}};
+                {"position_offset", m.position_offset},
+                {"compliance", m.compliance}};
   j["residual_scales"] = {
       {"torque", c.scales.torque}, {"power", c.scales.power}, {"position", c.scales.position}};
   j["fit"] = {{"bins", c.fit.bins},
@@ -111,6 +112,10 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
                                          {"max_abs_deviation", h.max_abs_deviation},
                                          {"threshold", c.thresholds.h[i]},
                                          {"unit", IndicatorUnit(i)}};
+    if (c.thresholds.z_window[i] > 0.0) {  // the per-window significance test (issue 13)
+      j["indicators"][IndicatorName(i)]["max_abs_z"] = h.max_abs_z;
+      j["indicators"][IndicatorName(i)]["z_threshold"] = c.thresholds.z_window[i];
+    }
   }
   j["threshold_z"] = c.thresholds.z;
   j["threshold_window_probability"] = c.thresholds.window_probability;
@@ -153,6 +158,8 @@ Calibration CalibrationFromJson(const nlohmann::json& j, const std::string& sour
   }
   m.position_scale = get(mj, "model.", "position_scale");
   m.position_offset = get(mj, "model.", "position_offset");
+  // Optional (calibrations before issue 13 have none: a rigid drivetrain).
+  if (mj.is_object() && mj.contains("compliance")) m.compliance = get(mj, "model.", "compliance");
   std::string err;
   if (!m.IsValid(&err)) throw InputError(SourceMark{source, 0, 0}, "model", err);
   const auto& sj = j.contains("residual_scales") ? j.at("residual_scales") : nlohmann::json();
@@ -189,6 +196,10 @@ Calibration CalibrationFromJson(const nlohmann::json& j, const std::string& sour
     c.thresholds.h[i] = get(e, path, "threshold");
     c.thresholds.mean[i] = i == kIndResidual ? 0.0 : c.healthy[i].mean;
     c.thresholds.stddev[i] = c.healthy[i].stddev;
+    if (e.contains("z_threshold")) {  // absent in calibrations made before issue 13: no test
+      c.healthy[i].max_abs_z = get(e, path, "max_abs_z");
+      c.thresholds.z_window[i] = get(e, path, "z_threshold");
+    }
   }
   return c;
 }

@@ -168,11 +168,11 @@ SampleData ExtractSamples(const TimeSeries& ts, const SignalNames& names,
 double RunStartPositionOffset(const SampleData& data, const ReducedModelParams& model,
                               double duration) {
   if (data.size() == 0) return model.position_offset;
-  const double s = model.Scale(), t_end = data.t.front() + duration;
+  const double s = model.Scale(), c = model.compliance, t_end = data.t.front() + duration;
   double sum = 0.0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < data.size() && (n == 0 || data.t[k] <= t_end); ++k, ++n) {
-    sum += data.x_meas[k] - s * data.theta[k];
+    sum += data.x_meas[k] - s * data.theta[k] + c * data.force[k];
   }
   return sum / static_cast<double>(n);
 }
@@ -280,7 +280,7 @@ double PowerResidual(const ReducedModelParams& p, const ModelState& s, const Bin
 }
 
 double PositionResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b) {
-  return b.x_meas - (s.gain * (p.Scale() * b.theta + p.position_offset) + s.bias);
+  return b.x_meas - (s.gain * p.EncoderPosition(b.theta, b.force) + s.bias);
 }
 
 }  // namespace emaphm::diagnosis

@@ -84,7 +84,7 @@ double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& 
     case Equation::kPosition: {
       const double inv = 1.0 / sc.position;
       if (grad != nullptr) {
-        grad[kGain] = -(m.Scale() * b.theta + m.position_offset) * inv;
+        grad[kGain] = -m.EncoderPosition(b.theta, b.force) * inv;
         grad[kBias] = -inv;
       }
       return PositionResidual(m, s, b) * inv;
@@ -425,6 +425,7 @@ void Covariance(const ReducedModelParams& model, const ResidualScales& scales,
   est->rms_torque = cnt[0] > 0 ? std::sqrt(ss[0] / cnt[0]) : kNaN;
   est->rms_power = cnt[1] > 0 ? std::sqrt(ss[1] / cnt[1]) / options.power_weight : kNaN;
   est->rms_position = cnt[2] > 0 ? std::sqrt(ss[2] / cnt[2]) : kNaN;
+  est->power_weight = options.power_weight;
   const int m = static_cast<int>(w.eqs.size());
   if (!(nf > 0 && m > nf)) return;
   const Eigen::Index nb = score.cols();

@@ -116,6 +116,29 @@ DutyCycleEnvelope LoadDutyCycleEnvelope(const std::string& path) {
   return e;
 }
 
+std::vector<std::pair<std::string, std::array<double, 2>>> ParseRangeDraws(
+    const std::vector<std::string>& specs) {
+  std::vector<std::pair<std::string, std::array<double, 2>>> out;
+  for (const std::string& s : specs) {
+    const auto eq = s.find('=');
+    const auto colon = s.find(':', eq == std::string::npos ? 0 : eq);
+    const auto bad = [&s] { return InputError(fmt::format("--draw '{}': expected KEY=LO:HI", s)); };
+    if (eq == std::string::npos || eq == 0 || colon == std::string::npos) throw bad();
+    std::array<double, 2> r{};
+    try {
+      std::size_t n0 = 0, n1 = 0;
+      const std::string lo = s.substr(eq + 1, colon - eq - 1), hi = s.substr(colon + 1);
+      r = {std::stod(lo, &n0), std::stod(hi, &n1)};
+      if (n0 != lo.size() || n1 != hi.size()) throw bad();
+    } catch (const std::exception&) {
+      throw bad();
+    }
+    if (!RangeOk(r)) throw InputError(fmt::format("--draw '{}': expected LO <= HI", s));
+    out.push_back({s.substr(0, eq), r});
+  }
+  return out;
+}
+
 DrawnDutyCycle DrawDutyCycle(const DutyCycleEnvelope& e, uint64_t seed, double duration) {
   DrawnDutyCycle out;
   RandomStream shape_rs(seed, "envelope.shape");

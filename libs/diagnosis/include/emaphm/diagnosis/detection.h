@@ -6,10 +6,14 @@
 //   friction  d_f = (tau_c - tau_c0) / (k_t I_max) extra friction, fraction of torque capacity
 //   bias      d_b = bias                  [m]     position-sensor bias
 //   gain      d_g = g - 1                          position-sensor gain error
-//   residual  d_r = max normalised residual RMS of the three equations (unexplained misfit)
+//   residual  d_r = max normalised residual RMS of the three equations (unexplained misfit), the
+//             bus-power residual weighted as in the fit (WindowEstimate::power_weight)
 // Thresholds h_i are set from healthy windows for a target false-alarm rate (see
 // SetThresholds). An indicator exceeds when d_i > h_i (winding, friction, residual: one-sided)
-// or |d_i| > h_i (bias, gain), and only in windows where it is identifiable. An alarm is
+// or |d_i| > h_i (bias, gain), and only in windows where it is identifiable. The parameter
+// indicators must also be significant in their own window: |d_i - mean_i| > z_i sigma_i,window
+// (sigma from the window estimator's covariance; z_i from SetThresholds), so that a window whose
+// excitation leaves a parameter poorly determined (light load, slow motion) decides nothing. An alarm is
 // confirmed after `persistence` consecutive exceeding windows and cleared after `persistence`
 // consecutive windows below clear_ratio * h_i; non-identifiable windows hold the state.
 // Isolation maps alarms to modes: winding -> winding_short, friction -> bearing_wear,
@@ -70,6 +74,8 @@ struct IndicatorValues {
 struct HealthyStats {
   int windows = 0;
   double mean = 0.0, stddev = 0.0, max_abs_deviation = 0.0;
+  /// max |d - mean| / sigma_window over the healthy windows (0: not measured).
+  double max_abs_z = 0.0;
 };
 
 struct DetectionOptions {
@@ -90,6 +96,8 @@ struct Thresholds {
   std::array<double, kNumIndicators> mean{};    ///< healthy mean, subtracted before testing
   std::array<double, kNumIndicators> stddev{};  ///< healthy spread
   double z = 0.0;                               ///< Gaussian quantile used
+  /// Per-window significance thresholds on |d_i - mean_i| / sigma_i,window (0 = no test).
+  std::array<double, kNumIndicators> z_window{};
   double window_probability = 0.0;              ///< per-window exceedance probability per indicator
 };
 
@@ -98,6 +106,8 @@ struct Thresholds {
 /// hour)
 /// (halved for two-sided indicators). Persistence is not credited in q because overlapping
 /// windows are strongly correlated; it only removes isolated outliers (conservative).
+/// Significance thresholds of the parameter indicators: z_window_i = max(z, max_margin
+/// max_abs_z_i) (residual: none).
 [[nodiscard]] Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,
                                        const DetectionOptions& options, double window_step_seconds);
 

@@ -82,9 +82,16 @@ struct ReducedModelParams {
   double efficiency_drive_tracked_ref = 0.0;
   double position_scale = 0.0;   ///< [m/rad] s; 0 = derive from lead and gear_ratio
   double position_offset = 0.0;  ///< [m] x_0
+  /// [m/N] c, axial compliance of screw, nut and bearings between the encoder and the ram:
+  /// x = s theta + x_0 - c F (F the load-cell force, + = compression). 0 = rigid.
+  double compliance = 0.0;
 
   /// s = position_scale, or lead / (2 pi gear_ratio) when position_scale is 0.
   [[nodiscard]] double Scale() const;
+  /// Encoder-derived ram position s theta + x_0 - c F [m].
+  [[nodiscard]] double EncoderPosition(double theta, double force) const {
+    return Scale() * theta + position_offset - compliance * force;
+  }
   /// Torque capacity k_t * current_limit [N m] (the reference of the friction fraction).
   [[nodiscard]] double TorqueCapacity() const { return torque_constant * current_limit; }
   [[nodiscard]] double Resistance(double temperature) const {

@@ -125,6 +125,9 @@ struct WindowEstimate {
   std::array<double, kNumParams> sigma{};  ///< [same units] one standard deviation
   std::array<double, kNumParams * kNumParams> covariance{};
   double rms_torque = 0.0, rms_power = 0.0, rms_position = 0.0;  ///< [1] normalised
+  /// [1] weight of the bus-power equation in the fit (EstimatorOptions::power_weight): the
+  /// residual indicator takes the power residual with the weight the estimator gave it.
+  double power_weight = 1.0;
   /// Prior of eta_d used by this window (the tracked value, or the calibrated one) [1];
   /// sigma 0 = held fixed.
   double efficiency_prior = 0.0, efficiency_prior_sigma = 0.0;

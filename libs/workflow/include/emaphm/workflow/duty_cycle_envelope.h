@@ -50,6 +50,10 @@ struct DutyCycleEnvelope {
 /// InputError naming file:line:column and key.
 [[nodiscard]] DutyCycleEnvelope LoadDutyCycleEnvelope(const std::string& path);
 
+/// Parses `--draw` specs "KEY=LO:HI" (LO <= HI) into envelope ranges; throws InputError.
+[[nodiscard]] std::vector<std::pair<std::string, std::array<double, 2>>> ParseRangeDraws(
+    const std::vector<std::string>& specs);
+
 /// One drawn duty cycle.
 struct DrawnDutyCycle {
   std::string description;             ///< one line: shape, amplitude, frequency, load, ambient
