@@ -113,14 +113,16 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
   out.indicators = ComputeIndicators(model, e);
   for (int i = 0; i < kNumIndicators; ++i) {
     const double v = out.indicators.value[i];
-    if (!std::isfinite(v)) {  // not identifiable: hold the state
+    const double sw = out.indicators.sigma[i];
+    const bool tested = th_.z_window[i] > 0.0 && std::isfinite(sw) && sw > 0.0;
+    // Not identifiable, or a window that cannot resolve the threshold (its detection limit
+    // z sigma exceeds h, e.g. a light load for the winding): hold the state.
+    if (!std::isfinite(v) || (tested && th_.z_window[i] * sw > th_.h[i])) {
       out.alarm[i] = alarm_[i];
       continue;
     }
     const double d = IndicatorTwoSided(i) ? std::abs(v - th_.mean[i]) : v - th_.mean[i];
-    const double sw = out.indicators.sigma[i];
-    const bool significant = !(th_.z_window[i] > 0.0 && std::isfinite(sw) && sw > 0.0) ||
-                             std::abs(v - th_.mean[i]) > th_.z_window[i] * sw;
+    const bool significant = !tested || std::abs(v - th_.mean[i]) > th_.z_window[i] * sw;
     out.exceed[i] = d > th_.h[i] && significant;
     const bool low = d < opt_.clear_ratio * th_.h[i];
     above_[i] = out.exceed[i] ? above_[i] + 1 : 0;

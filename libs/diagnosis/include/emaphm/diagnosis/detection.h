@@ -12,8 +12,9 @@
 // SetThresholds). An indicator exceeds when d_i > h_i (winding, friction, residual: one-sided)
 // or |d_i| > h_i (bias, gain), and only in windows where it is identifiable. The parameter
 // indicators must also be significant in their own window: |d_i - mean_i| > z_i sigma_i,window
-// (sigma from the window estimator's covariance; z_i from SetThresholds), so that a window whose
-// excitation leaves a parameter poorly determined (light load, slow motion) decides nothing. An alarm is
+// (sigma from the window estimator's covariance; z_i from SetThresholds); a window whose
+// detection limit z_i sigma_i,window exceeds h_i (its excitation leaves the parameter poorly
+// determined: light load, slow motion) decides nothing and holds the state. An alarm is
 // confirmed after `persistence` consecutive exceeding windows and cleared after `persistence`
 // consecutive windows below clear_ratio * h_i; non-identifiable windows hold the state.
 // Isolation maps alarms to modes: winding -> winding_short, friction -> bearing_wear,
