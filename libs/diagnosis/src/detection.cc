@@ -122,8 +122,7 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
       continue;
     }
     const double d = IndicatorTwoSided(i) ? std::abs(v - th_.mean[i]) : v - th_.mean[i];
-    const bool significant = !tested || std::abs(v - th_.mean[i]) > th_.z_window[i] * sw;
-    out.exceed[i] = d > th_.h[i] && significant;
+    out.exceed[i] = d > th_.h[i];  // with z sigma <= h, d > h is also significant at z sigma
     const bool low = d < opt_.clear_ratio * th_.h[i];
     above_[i] = out.exceed[i] ? above_[i] + 1 : 0;
     below_[i] = low ? below_[i] + 1 : 0;

@@ -29,10 +29,10 @@ TimeSeries GenerateSyntheticRun(const SyntheticPlantOptions& o) {
     const double x = o.x_mid + o.amplitude * std::sin(w0 * tk);
     const double v = o.amplitude * w0 * std::cos(w0 * tk);
     const double a = -o.amplitude * w0 * w0 * std::sin(w0 * tk);
-    const double theta = (x - m.position_offset) / s;
-    const double w = v / s, dw = a / s;
     const double square = std::sin(2.0 * pi * o.load_frequency * tk) >= 0.0 ? 1.0 : -1.0;
     const double f_true = o.load_mean + o.load_step * square;
+    const double theta = (x - m.position_offset + m.compliance * f_true) / s;
+    const double w = v / s, dw = a / s;
     const double kappa = o.kappa(tk);
     const double fr = o.friction_fraction(tk);
     const double coulomb = m.coulomb + fr * m.TorqueCapacity();

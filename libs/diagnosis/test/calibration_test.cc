@@ -69,6 +69,25 @@ TEST(Calibrate, RecoversTheUnitsParametersAndConverges) {
   EXPECT_GT(cal.healthy_windows, 0);
 }
 
+TEST(Calibrate, RecoversTheDrivetrainComplianceFromTheLoadSteps) {
+  // x = s theta + x_0 - c F with c = 1 / 1.5e8 N/m (the simulator's screw stiffness) and load
+  // steps of 3 kN: the encoder position differs by 20 um between the load levels. Position
+  // noise 2 um (a good LVDT averaged over a bin), 1600 bins: c within 3 %.
+  std::vector<SampleData> runs;
+  for (uint64_t seed : {1, 2}) {
+    SyntheticPlantOptions o = Plant(seed);
+    o.model.compliance = 1.0 / 1.5e8;
+    o.position_noise = 2e-6;
+    runs.push_back(ExtractSamples(GenerateSyntheticRun(o), SignalNames{}, {}));
+  }
+  Calibration cal;
+  ASSERT_TRUE(Calibrate(runs, Initial(), DiagnosisOptions{}, &cal).converged());
+  EXPECT_NEAR(cal.model.compliance, 1.0 / 1.5e8, 0.03 / 1.5e8);
+  EXPECT_NEAR(cal.model.Scale(), 0.005 / (2.0 * M_PI * 3.0), 1e-4 * cal.model.Scale());
+  // Without the term the position residual would carry the 20 um load steps (RMS ~10 um).
+  EXPECT_LT(cal.fit.rms_position, 4e-6);
+}
+
 TEST(Calibrate, ReportsAFitThatStopsAtTheIterationLimit) {
   DiagnosisOptions o;
   o.calibration.max_iterations = 1;

@@ -101,5 +101,60 @@ TEST(Detection, IsolationFollowsThePatternOfDeviatingParameters) {
   EXPECT_TRUE(u.mode_active[kModeUnknown]);
 }
 
+TEST(Detection, SignificanceThresholdFromTheCalibrationWindows) {
+  // z_window = max(z, max_margin * max healthy |d - mean| / sigma): 4.6866 for a healthy
+  // max |z| of 3, 1.25 * 5 = 6.25 for 5; none for the residual.
+  std::array<HealthyStats, kNumIndicators> s{};
+  for (auto& h : s) h.stddev = 0.01;
+  s[kIndWinding].max_abs_z = 3.0;
+  s[kIndFriction].max_abs_z = 5.0;
+  s[kIndResidual].max_abs_z = 9.0;
+  const Thresholds th = SetThresholds(s, DetectionOptions{}, 0.25);
+  EXPECT_NEAR(th.z_window[kIndWinding], 4.6866, 2e-4);
+  EXPECT_DOUBLE_EQ(th.z_window[kIndFriction], 6.25);
+  EXPECT_DOUBLE_EQ(th.z_window[kIndResidual], 0.0);
+}
+
+TEST(Detection, AnExceedanceMustBeSignificantInItsOwnWindow) {
+  ReducedModelParams m;
+  Thresholds th;
+  th.h = {0.05, 0.01, 2e-4, 0.005, 3.0};
+  th.z_window = {5.0, 5.0, 5.0, 5.0, 0.0};
+  DetectionOptions o;
+  o.persistence = 2;
+  Detector det(th, o);
+  // kappa 0.97: d_w = 0.09 > h. With sigma_kappa 0.001 (sigma_w 0.003): 0.09 > 5 * 0.003,
+  // exceeds. With sigma_kappa 0.0065 (sigma_w 0.0195, detection limit 0.0975 > h = 0.05): the
+  // window cannot resolve the threshold and holds the state (neither exceeds nor clears).
+  WindowEstimate weak = Window(0.97, 0.02, 0.0);
+  weak.sigma[kKappa] = 0.0065;
+  EXPECT_FALSE(det.Step(m, weak).exceed[kIndWinding]);
+  EXPECT_FALSE(det.Step(m, weak).alarm[kIndWinding]);
+  EXPECT_TRUE(det.Step(m, Window(0.97, 0.02, 0.0)).exceed[kIndWinding]);
+  EXPECT_TRUE(det.Step(m, Window(0.97, 0.02, 0.0)).alarm[kIndWinding]);
+  WindowEstimate healthy_weak = Window(1.0, 0.02, 0.0);
+  healthy_weak.sigma[kKappa] = 0.0065;
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(det.Step(m, healthy_weak).alarm[kIndWinding]);
+  // A window that resolves h (sigma_w 0.009, limit 0.045 <= 0.05) decides: d_w = 0.06 > h
+  // exceeds (and is then also > 5 sigma_w), d_w = 0.03 does not.
+  WindowEstimate mid = Window(0.98, 0.02, 0.0);  // d_w = 0.06
+  mid.sigma[kKappa] = 0.003;                     // sigma_w = 0.009
+  EXPECT_TRUE(det.Step(m, mid).exceed[kIndWinding]);
+  mid.value[kKappa] = 0.99;  // d_w = 0.03
+  EXPECT_FALSE(det.Step(m, mid).exceed[kIndWinding]);
+}
+
+TEST(Detection, PowerResidualEntersWithItsFitWeight) {
+  ReducedModelParams m;
+  WindowEstimate e = Window(1.0, 0.02, 0.0);
+  e.rms_torque = 0.9;
+  e.rms_position = 1.1;
+  e.rms_power = 6.0;  // unweighted normalised RMS
+  e.power_weight = 0.1;
+  EXPECT_DOUBLE_EQ(ComputeIndicators(m, e).value[kIndResidual], 1.1);
+  e.power_weight = 1.0;
+  EXPECT_DOUBLE_EQ(ComputeIndicators(m, e).value[kIndResidual], 6.0);
+}
+
 }  // namespace
 }  // namespace emaphm::diagnosis

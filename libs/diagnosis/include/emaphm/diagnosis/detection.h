@@ -10,11 +10,11 @@
 //             bus-power residual weighted as in the fit (WindowEstimate::power_weight)
 // Thresholds h_i are set from healthy windows for a target false-alarm rate (see
 // SetThresholds). An indicator exceeds when d_i > h_i (winding, friction, residual: one-sided)
-// or |d_i| > h_i (bias, gain), and only in windows where it is identifiable. The parameter
-// indicators must also be significant in their own window: |d_i - mean_i| > z_i sigma_i,window
-// (sigma from the window estimator's covariance; z_i from SetThresholds); a window whose
-// detection limit z_i sigma_i,window exceeds h_i (its excitation leaves the parameter poorly
-// determined: light load, slow motion) decides nothing and holds the state. An alarm is
+// or |d_i| > h_i (bias, gain), and only in windows where it is identifiable. A parameter
+// indicator decides only in windows that resolve its threshold, z_i sigma_i,window <= h_i
+// (sigma from the window estimator's covariance, z_i from SetThresholds), so that an exceedance
+// is also significant at z_i sigma in its own window; a window whose excitation leaves the
+// parameter poorly determined (light load, slow motion) decides nothing and holds the state. An alarm is
 // confirmed after `persistence` consecutive exceeding windows and cleared after `persistence`
 // consecutive windows below clear_ratio * h_i; non-identifiable windows hold the state.
 // Isolation maps alarms to modes: winding -> winding_short, friction -> bearing_wear,
@@ -97,7 +97,8 @@ struct Thresholds {
   std::array<double, kNumIndicators> mean{};    ///< healthy mean, subtracted before testing
   std::array<double, kNumIndicators> stddev{};  ///< healthy spread
   double z = 0.0;                               ///< Gaussian quantile used
-  /// Per-window significance thresholds on |d_i - mean_i| / sigma_i,window (0 = no test).
+  /// Per-window significance: indicator i decides only where z_window_i sigma_i,window <= h_i
+  /// (0 = always decides).
   std::array<double, kNumIndicators> z_window{};
   double window_probability = 0.0;              ///< per-window exceedance probability per indicator
 };

@@ -4,7 +4,8 @@
 // encoder quantisation and a real current limit. Used to test that the estimators recover
 // known parameters and to benchmark them without running the full simulator.
 //
-// Motion: x(t) = x_mid + A sin(2 pi f t); load: F(t) = F0 + F1 * square(2 pi f_L t).
+// Motion: x(t) = x_mid + A sin(2 pi f t); load: F(t) = F0 + F1 * square(2 pi f_L t); motor angle
+// theta = (x - x_0 + c F) / s (model.compliance c; the load steps are not smoothed: w from x).
 // The drive delivers i_eq = tau_required / (kappa k_t), clipped at the current limit (flagged);
 // phase currents follow 120-degree block commutation on theta_e = pole_pairs * theta.
 
