@@ -168,11 +168,13 @@ SampleData ExtractSamples(const TimeSeries& ts, const SignalNames& names,
 double RunStartPositionOffset(const SampleData& data, const ReducedModelParams& model,
                               double duration) {
   if (data.size() == 0) return model.position_offset;
-  const double s = model.Scale(), c = model.compliance, t_end = data.t.front() + duration;
+  const double s = model.Scale(), t_end = data.t.front() + duration;
+  const bool has_force = data.force.size() == data.size();  // no load cell: rigid
   double sum = 0.0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < data.size() && (n == 0 || data.t[k] <= t_end); ++k, ++n) {
-    sum += data.x_meas[k] - s * data.theta[k] + c * data.force[k];
+    sum +=
+        data.x_meas[k] - s * data.theta[k] + (has_force ? model.compliance * data.force[k] : 0.0);
   }
   return sum / static_cast<double>(n);
 }

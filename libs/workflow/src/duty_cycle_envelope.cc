@@ -33,8 +33,7 @@ void ReadRange(const yaml::Node& parent, const char* key, std::array<double, 2>*
 }
 
 // Points of trapezoidal moves: offset -> offset + A, dwell, -> offset - A, dwell, ... to t_end.
-std::string TrapezoidPoints(double offset, double a, double t_move, double t_dwell,
-                            double t_end) {
+std::string TrapezoidPoints(double offset, double a, double t_move, double t_dwell, double t_end) {
   std::string pts = fmt::format("[0, {:.17g}]", offset);
   double t = 0.5 * t_move;
   double x = offset + a;
@@ -81,8 +80,8 @@ bool DutyCycleEnvelope::IsValid(std::string* error) const {
 
 DutyCycleEnvelope LoadDutyCycleEnvelope(const std::string& path) {
   const yaml::Node root = yaml::Node::LoadFile(path);
-  root.CheckKeys({"format", "description", "shapes", "position", "load", "ambient_temperature",
-                  "ranges"});
+  root.CheckKeys(
+      {"format", "description", "shapes", "position", "load", "ambient_temperature", "ranges"});
   if (root.Require<std::string>("format") != "emaphm-duty-cycle-envelope") {
     throw root.Child("format").Error("expected 'emaphm-duty-cycle-envelope'");
   }
@@ -144,7 +143,9 @@ DrawnDutyCycle DrawDutyCycle(const DutyCycleEnvelope& e, uint64_t seed, double d
   RandomStream shape_rs(seed, "envelope.shape");
   const double total = e.shape_weights[0] + e.shape_weights[1] + e.shape_weights[2];
   const double u = shape_rs.Uniform() * total;
-  const int shape = u < e.shape_weights[0] ? 0 : u < e.shape_weights[0] + e.shape_weights[1] ? 1 : 2;
+  const int shape = u < e.shape_weights[0]                        ? 0
+                    : u < e.shape_weights[0] + e.shape_weights[1] ? 1
+                                                                  : 2;
 
   RandomStream pos(seed, "envelope.position");
   double a = 0.0, f = 0.0, f1 = 0.0, dwell = 0.0, peak = INFINITY;
@@ -163,8 +164,8 @@ DrawnDutyCycle DrawDutyCycle(const DutyCycleEnvelope& e, uint64_t seed, double d
   }
   std::string position;
   if (shape == 0) {
-    position = fmt::format("{{type: sine, offset: {:.17g}, amplitude: {:.17g}, frequency: {:.17g}}}",
-                           e.offset, a, f);
+    position = fmt::format(
+        "{{type: sine, offset: {:.17g}, amplitude: {:.17g}, frequency: {:.17g}}}", e.offset, a, f);
     out.description = fmt::format("sine {:.1f} mm {:.3f} Hz", 1e3 * a, f);
   } else if (shape == 1) {
     position = fmt::format(
@@ -174,11 +175,10 @@ DrawnDutyCycle DrawDutyCycle(const DutyCycleEnvelope& e, uint64_t seed, double d
     out.description = fmt::format("chirp {:.1f} mm {:.3f}-{:.3f} Hz", 1e3 * a, f, f1);
   } else {
     const double half = 0.5 / f;
-    position = fmt::format("{{type: table, points: [{}]}}",
-                           TrapezoidPoints(e.offset, a, (1.0 - dwell) * half, dwell * half,
-                                           duration));
-    out.description =
-        fmt::format("trapezoid {:.1f} mm {:.3f} Hz dwell {:.2f}", 1e3 * a, f, dwell);
+    position =
+        fmt::format("{{type: table, points: [{}]}}",
+                    TrapezoidPoints(e.offset, a, (1.0 - dwell) * half, dwell * half, duration));
+    out.description = fmt::format("trapezoid {:.1f} mm {:.3f} Hz dwell {:.2f}", 1e3 * a, f, dwell);
   }
   out.overrides.push_back("profiles.position=" + position);
 

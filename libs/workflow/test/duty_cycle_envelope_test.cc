@@ -103,9 +103,10 @@ TEST(DutyCycleEnvelope, BadFilesNameTheKey) {
   expect("format: emaphm-duty-cycle-envelope\nload: {lowe: [0, 1]}\n", "lowe");
   expect("format: emaphm-duty-cycle-envelope\nload: {low: [3, 1]}\n", "lo <= hi");
   expect("format: other\n", "emaphm-duty-cycle-envelope");
-  expect("format: emaphm-duty-cycle-envelope\nposition: {amplitude: [0.05, 0.06], "
-         "frequency: [1, 2], max_velocity: 0.1}\n",
-         "max_velocity");
+  expect(
+      "format: emaphm-duty-cycle-envelope\nposition: {amplitude: [0.05, 0.06], "
+      "frequency: [1, 2], max_velocity: 0.1}\n",
+      "max_velocity");
   std::remove(path.c_str());
 }
 

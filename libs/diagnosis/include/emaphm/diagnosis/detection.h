@@ -14,11 +14,11 @@
 // indicator decides only in windows that resolve its threshold, z_i sigma_i,window <= h_i
 // (sigma from the window estimator's covariance, z_i from SetThresholds), so that an exceedance
 // is also significant at z_i sigma in its own window; a window whose excitation leaves the
-// parameter poorly determined (light load, slow motion) decides nothing and holds the state. An alarm is
-// confirmed after `persistence` consecutive exceeding windows and cleared after `persistence`
-// consecutive windows below clear_ratio * h_i; non-identifiable windows hold the state.
-// Isolation maps alarms to modes: winding -> winding_short, friction -> bearing_wear,
-// bias or gain -> position_sensor, residual alone -> unknown. Confidence of a mode:
+// parameter poorly determined (light load, slow motion) decides nothing and holds the state. An
+// alarm is confirmed after `persistence` consecutive exceeding windows and cleared after
+// `persistence` consecutive windows below clear_ratio * h_i; non-identifiable windows hold the
+// state. Isolation maps alarms to modes: winding -> winding_short, friction -> bearing_wear, bias
+// or gain -> position_sensor, residual alone -> unknown. Confidence of a mode:
 //   c = Phi((|d| - h) / sqrt(sigma_window^2 + sigma_healthy^2)).
 
 #include <array>
@@ -100,7 +100,7 @@ struct Thresholds {
   /// Per-window significance: indicator i decides only where z_window_i sigma_i,window <= h_i
   /// (0 = always decides).
   std::array<double, kNumIndicators> z_window{};
-  double window_probability = 0.0;              ///< per-window exceedance probability per indicator
+  double window_probability = 0.0;  ///< per-window exceedance probability per indicator
 };
 
 /// h_i = max(z sigma_i, max_margin max|d_i - mean_i|, min_threshold_i), with z the normal

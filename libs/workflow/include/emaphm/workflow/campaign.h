@@ -71,10 +71,10 @@ struct Unit {
 using UnitSimulator = std::function<TimeSeries(const Unit& unit)>;
 
 /// The default step: loads the scenario file with the overrides once and builds its test bed
-/// once (ema::ScenarioRunner; with an envelope, once per unit with its duty cycle); each unit is a run of that bed with RunSetup{seed, the scenario's
-/// faults, the unit's dispersed parameter values}. Throws InputError for a bad scenario file or
-/// override (when called), std::runtime_error when a unit's run fails. The step may be called
-/// from several threads at once.
+/// once (ema::ScenarioRunner; with an envelope, once per unit with its duty cycle); each unit is a
+/// run of that bed with RunSetup{seed, the scenario's faults, the unit's dispersed parameter
+/// values}. Throws InputError for a bad scenario file or override (when called), std::runtime_error
+/// when a unit's run fails. The step may be called from several threads at once.
 [[nodiscard]] UnitSimulator ScenarioFileSimulator(const CampaignOptions& options);
 
 /// What each run's diagnosis and evaluation use.

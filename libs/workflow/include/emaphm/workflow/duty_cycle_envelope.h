@@ -31,15 +31,15 @@ struct DutyCycleEnvelope {
   std::string file;  ///< the envelope file (messages)
   /// Probabilities of the position shapes sine, chirp, trapezoid (normalised on use).
   std::array<double, 3> shape_weights = {1.0, 0.0, 0.0};
-  double offset = 0.05;                          ///< [m] centre of the motion
+  double offset = 0.05;                             ///< [m] centre of the motion
   std::array<double, 2> amplitude = {0.01, 0.035};  ///< [m]
   std::array<double, 2> frequency = {0.2, 0.7};     ///< [Hz]
   double max_velocity = 0.12;                       ///< [m/s] peak ram speed of the command
   std::array<double, 2> dwell = {0.1, 0.4};  ///< [1] trapezoid: dwell fraction of a half cycle
-  std::array<double, 2> load_low = {0.0, 3000.0};     ///< [N]
+  std::array<double, 2> load_low = {0.0, 3000.0};      ///< [N]
   std::array<double, 2> load_rise = {1500.0, 8000.0};  ///< [N] high - low
-  std::array<double, 2> load_period = {2.0, 8.0};     ///< [s]
-  std::array<double, 2> load_duty = {0.3, 0.7};       ///< [1]
+  std::array<double, 2> load_period = {2.0, 8.0};      ///< [s]
+  std::array<double, 2> load_duty = {0.3, 0.7};        ///< [1]
   std::array<double, 2> ambient = {293.15, 293.15};    ///< [K]
   /// Further uniform draws of scenario keys (dotted `--set` keys), in file order.
   std::vector<std::pair<std::string, std::array<double, 2>>> ranges;
