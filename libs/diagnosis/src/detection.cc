@@ -59,7 +59,7 @@ IndicatorValues ComputeIndicators(const ReducedModelParams& model, const WindowE
     v.sigma[kIndGain] = e.sigma[kGain];
   }
   double r = kNaN;
-  for (double x : {e.rms_torque, e.rms_power, e.rms_position}) {
+  for (double x : {e.rms_torque, e.rms_power * e.power_weight, e.rms_position}) {
     if (std::isfinite(x)) r = std::isfinite(r) ? std::max(r, x) : x;
   }
   v.value[kIndResidual] = r;
@@ -100,6 +100,7 @@ Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,
     if (i == kIndResidual)
       h = std::max(s.mean + z * s.stddev, options.max_margin * s.max_abs_deviation);
     th.h[i] = std::max(h, options.min_threshold[i]);
+    th.z_window[i] = i == kIndResidual ? 0.0 : std::max(z, options.max_margin * s.max_abs_z);
   }
   return th;
 }
@@ -112,12 +113,16 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
   out.indicators = ComputeIndicators(model, e);
   for (int i = 0; i < kNumIndicators; ++i) {
     const double v = out.indicators.value[i];
-    if (!std::isfinite(v)) {  // not identifiable: hold the state
+    const double sw = out.indicators.sigma[i];
+    const bool tested = th_.z_window[i] > 0.0 && std::isfinite(sw) && sw > 0.0;
+    // Not identifiable, or a window that cannot resolve the threshold (its detection limit
+    // z sigma exceeds h, e.g. a light load for the winding): hold the state.
+    if (!std::isfinite(v) || (tested && th_.z_window[i] * sw > th_.h[i])) {
       out.alarm[i] = alarm_[i];
       continue;
     }
     const double d = IndicatorTwoSided(i) ? std::abs(v - th_.mean[i]) : v - th_.mean[i];
-    out.exceed[i] = d > th_.h[i];
+    out.exceed[i] = d > th_.h[i];  // with z sigma <= h, d > h is also significant at z sigma
     const bool low = d < opt_.clear_ratio * th_.h[i];
     above_[i] = out.exceed[i] ? above_[i] + 1 : 0;
     below_[i] = low ? below_[i] + 1 : 0;

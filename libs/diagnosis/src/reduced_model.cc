@@ -169,10 +169,12 @@ double RunStartPositionOffset(const SampleData& data, const ReducedModelParams& 
                               double duration) {
   if (data.size() == 0) return model.position_offset;
   const double s = model.Scale(), t_end = data.t.front() + duration;
+  const bool has_force = data.force.size() == data.size();  // no load cell: rigid
   double sum = 0.0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < data.size() && (n == 0 || data.t[k] <= t_end); ++k, ++n) {
-    sum += data.x_meas[k] - s * data.theta[k];
+    sum +=
+        data.x_meas[k] - s * data.theta[k] + (has_force ? model.compliance * data.force[k] : 0.0);
   }
   return sum / static_cast<double>(n);
 }
@@ -280,7 +282,7 @@ double PowerResidual(const ReducedModelParams& p, const ModelState& s, const Bin
 }
 
 double PositionResidual(const ReducedModelParams& p, const ModelState& s, const Bin& b) {
-  return b.x_meas - (s.gain * (p.Scale() * b.theta + p.position_offset) + s.bias);
+  return b.x_meas - (s.gain * p.EncoderPosition(b.theta, b.force) + s.bias);
 }
 
 }  // namespace emaphm::diagnosis
