@@ -197,6 +197,8 @@ std::string Constants(const dx::OnboardModel& m) {
       {"EM_SCALE_POWER", m.scales.power},
       {"EM_SCALE_POSITION", m.scales.position},
       {"EM_MAX_KAPPA_SIGMA", m.max_kappa_sigma},
+      {"EM_POWER_WEIGHT", m.power_weight},
+      {"EM_COMPLIANCE", m.model.compliance},
       {"EM_MAX_GAIN_SIGMA", 0.5 * r.initial_sigma_gain},
       {"EM_CLEAR_RATIO", m.detection.clear_ratio},
       {"EM_HOMING_TIME", m.homing_time},

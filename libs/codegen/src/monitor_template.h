@@ -64,7 +64,7 @@ static void em_rls_update(emaphm_monitor_state* s, const double r[8], int limite
   const int first = s->samples == 0;
   const double dt = first ? 0.0 : r[0] - s->prev_t;
   const double w_raw = first ? 0.0 : (r[1] - s->prev_theta) / dt;
-  const double x_enc = EM_SCALE * r[1] + s->position_offset;
+  const double x_enc = EM_SCALE * r[1] + s->position_offset - EM_COMPLIANCE * r[7];
   double a, lambda, phi[4];
   int i, j;
   s->prev_t = r[0];
@@ -158,7 +158,8 @@ static void em_bin_residuals(emaphm_monitor_state* s, const double b[9], int val
     ++s->blk_n[1];
   }
   {
-    const double r = b[6] - (gain * (EM_SCALE * b[5] + s->position_offset) + bias);
+    const double r =
+        b[6] - (gain * (EM_SCALE * b[5] + s->position_offset - EM_COMPLIANCE * b[4]) + bias);
     const double z = r / EM_SCALE_POSITION;
     s->blk_sq[2] += z * z;
     ++s->blk_n[2];
@@ -224,7 +225,8 @@ static void em_detect(emaphm_monitor_state* s, const double rms[3], int settled)
     o->indicator_sigma[3] = sg;
   }
   for (i = 0; i < 3; ++i) {
-    if (isfinite(rms[i])) r = isfinite(r) ? em_max(r, rms[i]) : rms[i];
+    const double x = i == 1 ? rms[i] * EM_POWER_WEIGHT : rms[i];
+    if (isfinite(x)) r = isfinite(r) ? em_max(r, x) : x;
   }
   o->indicator[4] = r;
   o->indicator_sigma[4] = 0.0;
@@ -393,7 +395,7 @@ const emaphm_monitor_output* emaphm_monitor_step(emaphm_monitor_state* s,
   if (!s->homed) {
     if (s->home_n == 0) s->home_t_end = in->t + EM_HOMING_TIME;
     if (s->home_n == 0 || in->t <= s->home_t_end) {
-      s->home_sum += in->ram_position - EM_SCALE * in->motor_angle;
+      s->home_sum += in->ram_position - EM_SCALE * in->motor_angle + EM_COMPLIANCE * in->load_force;
       ++s->home_n;
       return &s->out;
     }

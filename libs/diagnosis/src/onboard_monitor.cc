@@ -54,6 +54,10 @@ OnboardModel MakeOnboardModel(const DiagnosisConfig& config, const Calibration& 
   m.scales = calibration.scales;
   m.recursive = o.recursive;
   m.thresholds = calibration.thresholds;
+  // The per-window significance gate's z is calibrated on the window estimator's sigmas; the
+  // recursive estimate's sigma (forgetting-based) is another quantity, so the on-board path
+  // decides in every identifiable check (docs/codegen.md).
+  m.thresholds.z_window.fill(0.0);
   m.detection = o.detection;
   m.current_method = o.extract.current_method;
   m.back_emf = o.extract.back_emf;
@@ -63,6 +67,7 @@ OnboardModel MakeOnboardModel(const DiagnosisConfig& config, const Calibration& 
                       ? o.extract.position_reference_time
                       : 0.0;
   m.max_kappa_sigma = o.estimator.max_kappa_sigma;
+  m.power_weight = o.estimator.power_weight;
   m.settle_time = 2.0 * o.recursive.forgetting_time;
   m.sample_rate = sample_rate;
   // The layout of MakeLayout (layout.h) at the nominal step dt = 1 / sample_rate.
@@ -141,7 +146,7 @@ const MonitorOutput& OnboardMonitor::Step(const MonitorSample& s) {
   if (!homed_) {  // RunStartPositionOffset, causally
     if (home_n_ == 0) home_t_end_ = s.t + m_.homing_time;
     if (home_n_ == 0 || s.t <= home_t_end_) {
-      home_sum_ += s.ram_position - model_.Scale() * s.motor_angle;
+      home_sum_ += s.ram_position - model_.Scale() * s.motor_angle + model_.compliance * s.load_force;
       ++home_n_;
       return out_;
     }
@@ -267,6 +272,7 @@ void OnboardMonitor::Check(double t) {
   e.sigma[kBias] = rls_.Sigma(kRlsBias);
   e.rms_torque = rms[0];
   e.rms_power = rms[1];
+  e.power_weight = m_.power_weight;
   e.rms_position = rms[2];
   out_.diagnosis = detector_.Step(model_, e);
   out_.updated = true;

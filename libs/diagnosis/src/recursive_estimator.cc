@@ -63,7 +63,7 @@ void RecursiveEstimator::Measure(const std::array<double, kRlsNumParams>& phi, d
 void RecursiveEstimator::Update(const SampleData& d, std::size_t k) {
   const double dt = k > 0 ? d.t[k] - d.t[k - 1] : 0.0;
   const double w_raw = k > 0 ? (d.theta[k] - d.theta[k - 1]) / dt : 0.0;
-  const double x_enc = model_.Scale() * d.theta[k] + model_.position_offset;
+  const double x_enc = model_.EncoderPosition(d.theta[k], d.force[k]);
   if (samples_ == 0) {
     f_w_ = prev_f_w_ = 0.0;
     f_i_ = d.i_eq[k];

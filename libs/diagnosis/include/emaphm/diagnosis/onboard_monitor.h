@@ -47,6 +47,9 @@ struct OnboardModel {
   double angle_offset = 0.0;      ///< [rad]
   double homing_time = 1.0;       ///< [s] run-start position reference span (0 = calibration's x_0)
   double max_kappa_sigma = 0.05;  ///< [1] electrical identifiability limit
+  /// [1] weight of the bus-power residual in the residual indicator (the fit's power_weight,
+  /// as the calibration's residual threshold was formed with it).
+  double power_weight = 1.0;
   double settle_time = 4.0;       ///< [s] no indicator this long after homing (2 forgetting_time)
   double sample_rate = 1000.0;    ///< [Hz] nominal, sets the layout below
   int bin_samples = 10;           ///< samples per bin

@@ -7,7 +7,7 @@
 // (time constant tau_f), which leaves the linear-in-parameter equations intact:
 //   torque:   J F(dw) + tau_c0 F(sgn) + b F(w) + F(tau_L) = kappa k_t F(i) - d_tau_c F(sgn)
 //   power:    F(P) - P_0 = kappa (R(T) F(sum i^2) + k_t F(i w))
-//   position: F(x_meas) = g F(s theta + x_0) + bias
+//   position: F(x_meas) = g F(s theta + x_0 - c F_load) + bias   (c the drivetrain compliance)
 // Update per sample: P <- P / lambda, lambda = exp(-dt / T_forget); then for each equation
 //   K = P phi / (sigma^2 + phi' P phi);  theta += K (y - phi' theta);  P -= K phi' P.
 // Current-limited samples skip the torque and power updates; the torque update also needs
