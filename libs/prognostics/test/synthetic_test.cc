@@ -152,7 +152,9 @@ TEST(Synthetic, CancellationHookStopsTheHandOut) {
     };
     EXPECT_THROW(ForEachRun(model, 1000, threads, [&](int, PrognoserData*) { ++done; }, hook),
                  std::runtime_error);
-    if (threads == 1) EXPECT_EQ(done.load(), 2);
+    if (threads == 1) {
+      EXPECT_EQ(done.load(), 2);
+    }
     EXPECT_LE(done.load(), 2 + threads);  // the other thread may have started one more
   }
   EvaluationOptions o = SmallEvaluation(50, 1);
