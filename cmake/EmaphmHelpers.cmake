@@ -39,8 +39,15 @@ function(emaphm_add_library)
     file(GLOB tests CONFIGURE_DEPENDS ${dir}/test/*_test.cc)
     foreach(t ${tests})
       get_filename_component(stem ${t} NAME_WE)
+      # tests/support holds helpers shared by the tests of several libraries (counting_new.h);
+      # only the tests that include one get the directory (the others' commands are unchanged).
+      file(STRINGS ${t} support REGEX "#include \"counting_new.h\"")
+      set(support_dir "")
+      if(support)
+        set(support_dir ${PROJECT_SOURCE_DIR}/tests/support)
+      endif()
       emaphm_add_test(NAME ${ARG_NAME}_${stem} SOURCES ${t}
-                      LIBS ${target} ${ARG_TEST_DEPS} INCLUDES ${dir}/src)
+                      LIBS ${target} ${ARG_TEST_DEPS} INCLUDES ${dir}/src ${support_dir})
     endforeach()
   endif()
 endfunction()

@@ -13,19 +13,8 @@
 #include <new>
 #include <vector>
 
+#include "counting_new.h"
 #include "emaphm/diagnosis/synthetic_plant.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace emaphm::diagnosis {
 namespace {
@@ -134,9 +123,9 @@ TEST(OnboardMonitor, StepAllocatesNothingAndSkipsNonFiniteSamples) {
   std::vector<MonitorSample> samples;
   for (std::size_t k = 0; k < ts.size(); ++k) samples.push_back(At(ts, SignalNames{}, k));
   samples[1500].bus_current = std::nan("");
-  const long before = g_allocations.load();
+  const long before = test::g_allocations.load();
   for (const MonitorSample& s : samples) (void)mon.Step(s);
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(test::g_allocations.load(), before);
   EXPECT_EQ(mon.skipped(), 1u);
   EXPECT_GT(mon.output().checks, 0u);
 }

@@ -7,31 +7,11 @@
 #include <cstdlib>
 #include <new>
 
+#include "counting_new.h"
 #include "emaphm/ema/scenario.h"
 #include "emaphm/ema/test_bed.h"
 #include "emaphm/sim/integrators.h"
 #include "emaphm/sim/simulator.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// The replacements pair malloc with free consistently; GCC's -Wmismatched-new-delete cannot see
-// that through the replaced operator new once inlined.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace emaphm::ema {
 namespace {
@@ -40,12 +20,12 @@ namespace {
 // times at the final state.
 long AllocationsWhileStepping(sim::Simulator& simulator, const TestBed& bed, BedContext& context,
                               std::vector<double>& xdot, sim::SimulationSummary* summary) {
-  const long before = g_allocations.load();
+  const long before = test::g_allocations.load();
   *summary = simulator.Run();
   for (int i = 0; i < 1000; ++i) {
     bed.CalcDerivatives(context, 0.0, context.continuous_state(), xdot);
   }
-  return g_allocations.load() - before;
+  return test::g_allocations.load() - before;
 }
 
 TEST(NoAllocation, SimulatorStepLoopAndDerivatives) {
@@ -56,7 +36,7 @@ TEST(NoAllocation, SimulatorStepLoopAndDerivatives) {
   auto context = bed.CreateContext(s.run);
   sim::Simulator simulator(bed, *context, s.sim);
   std::vector<double> xdot(context->continuous_state().size());
-  const long before = g_allocations.load();
+  const long before = test::g_allocations.load();
   sim::SimulationSummary summary;
   const long during = AllocationsWhileStepping(simulator, bed, *context, xdot, &summary);
   ASSERT_TRUE(summary.ok()) << summary.message;
@@ -64,7 +44,7 @@ TEST(NoAllocation, SimulatorStepLoopAndDerivatives) {
   EXPECT_EQ(during, 0);
   // The counter works: allocating is seen.
   std::vector<double> probe(10);
-  EXPECT_GT(g_allocations.load() - before, during);
+  EXPECT_GT(test::g_allocations.load() - before, during);
   EXPECT_EQ(probe.size(), 10u);
 }
 

@@ -6,25 +6,8 @@
 #include <cstdlib>
 #include <new>
 
+#include "counting_new.h"
 #include "emaphm/prognostics/prognoser.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace emaphm::prognostics {
 namespace {
@@ -44,18 +27,18 @@ TEST(NoAllocation, UpdateAndPredict) {
     PrognoserData data(model);
     Initialize(model, &data, 0.0);
     RulPrediction out;
-    const long before = g_allocations.load();
+    const long before = test::g_allocations.load();
     for (int k = 1; k <= 50; ++k) {
       Update(model, &data, 1e3 * k, 2e-3 * k, 1e-3);
       Predict(model, &data, &out);
     }
     (void)Estimate(model, data);
-    const long during = g_allocations.load() - before;
+    const long during = test::g_allocations.load() - before;
     EXPECT_EQ(during, 0) << EnumName(mech);
     EXPECT_GT(data.resamplings, 0) << EnumName(mech);
   }
   std::vector<double> probe(10);  // the counter works
-  EXPECT_GT(g_allocations.load(), 0);
+  EXPECT_GT(test::g_allocations.load(), 0);
   EXPECT_EQ(probe.size(), 10u);
 }
 
