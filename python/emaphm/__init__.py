@@ -162,8 +162,10 @@ def _analyze(model, analyses=None, measured=None, *, targets=None, operating_tim
     analyses: names from criticality, reliability, reachability, diagnosability, coverage,
               trade (or "all", the default).
     measured: a campaign summary JSON file (emaphm.campaign.summary / `campaign summary
-              --json`): measured detection and false-alarm figures replace the declared ones,
-              and the result gains "measured_comparison" (the CLI's side-by-side table).
+              --json`) and/or prognostics evaluation JSONs (`prognose evaluate --scenario
+              --json`), one path or a list: measured detection, false-alarm, timely-warning
+              and lead-time figures replace the declared ones, and the result gains
+              "measured_comparison" (the CLI's side-by-side table).
     Keyword settings override the model's: targets (reachability ids), operating_time_h [h],
     horizon_h [h], steps, lead_time_h [h], budget_cost, budget_weight_kg [kg],
     weight_false_alarm, method ("auto", "greedy", "exact"), lazy_greedy, sensors_as_tests.
@@ -175,7 +177,9 @@ def _analyze(model, analyses=None, measured=None, *, targets=None, operating_tim
     elif isinstance(analyses, str):
         analyses = [analyses]
     return _core.design._analyze(
-        _path(model), list(analyses), "" if measured is None else _path(measured),
+        _path(model), list(analyses),
+        [] if measured is None else [_path(x) for x in
+                                     (measured if isinstance(measured, (list, tuple)) else [measured])],
         list(targets or []), operating_time_h or 0.0, horizon_h or 0.0, steps or 0,
         lead_time_h or 0.0, -1.0 if budget_cost is None else budget_cost,
         -1.0 if budget_weight_kg is None else budget_weight_kg,

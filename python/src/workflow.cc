@@ -68,7 +68,8 @@ TimeSeries SeriesFromArrays(const py::dict& arrays, const py::dict& units) {
 // ---- design ---------------------------------------------------------------------------------
 
 py::object Analyze(const std::string& model_path, const std::vector<std::string>& analyses,
-                   const std::string& measured, const std::vector<std::string>& targets,
+                   const std::vector<std::string>& measured,
+                   const std::vector<std::string>& targets,
                    double operating_time_h, double horizon_h, int steps, double lead_time_h,
                    double budget_cost, double budget_weight_kg, double weight_false_alarm,
                    const std::string& method, bool lazy_greedy, bool sensors_as_tests) {
@@ -101,9 +102,11 @@ py::object Analyze(const std::string& model_path, const std::vector<std::string>
     const design::MeasuredFigures figures = design::LoadMeasuredFigures(measured);
     const double t_op =
         q.operating_time_h > 0 ? q.operating_time_h : m.model.settings.operating_time_h;
-    const design::CompiledModel applied = design::ApplyMeasured(m, figures, t_op);
+    const double lead =
+        q.lead_time_h > 0 ? q.lead_time_h : m.model.settings.required_lead_time_h;
+    const design::CompiledModel applied = design::ApplyMeasured(m, figures, t_op, lead);
     table = design::RenderMeasuredComparison(
-        design::CompareMeasured(m, applied, figures, q.sensors_as_tests), figures);
+        design::CompareMeasured(m, applied, figures, q.sensors_as_tests, lead), figures);
     json = design::ToJson(applied, design::RunAnalyses(applied, q)).dump();
   });
   py::object out = JsonToPython(json);

@@ -27,6 +27,23 @@ def test_design_analyze_equals_the_cli_json():
     assert py == cli and list(py) != []
 
 
+def test_design_analyze_measured_equals_the_cli(tmp_path):
+    # A run-to-failure evaluation of prog.friction_trend (the fields `prognose evaluate
+    # --scenario --json` writes): its timely-warning probability and lead replace the declared.
+    ev = tmp_path / "eval.json"
+    ev.write_text(json.dumps({
+        "schema": "emaphm.prognostics.evaluation/1", "runs": 40,
+        "warning": {"algorithm": "prog.friction_trend", "required_lead_s": 14400,
+                    "lower_quantile": 0.05, "lead_median_s": 7200, "lead_p10_s": 3600,
+                    "timely_probability": 0.5}}))
+    cli = run_cli("design", "analyze", MODEL, "-f", "json", "-a", "coverage", "--measured", ev)
+    py = emaphm.design.analyze(MODEL, "coverage", measured=ev)
+    table = py.pop("measured_comparison")
+    assert py == json.loads(cli.stdout)
+    assert table == cli.stderr and "prog.friction_trend" in table
+    assert emaphm.design.analyze(MODEL, "coverage", measured=[ev])["measured_comparison"] == table
+
+
 def test_design_bad_input(tmp_path):
     with pytest.raises(emaphm.InputError, match="unknown value 'criticalty'"):
         emaphm.design.analyze(MODEL, ["criticalty"])
