@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -86,12 +85,21 @@ TEST_F(CodegenCli, SameConfigGivesTheSameBytes) {
 TEST_F(CodegenCli, OnlyTheAllowedHeadersAndNoHeapOrIo) {
   ASSERT_EQ(Cli({"codegen", "monitor", kConfig, "-o", (dir_ / "g").string()}).code, 0);
   const std::string text = Read(dir_ / "g" / "monitor.c") + Read(dir_ / "g" / "monitor.h");
-  const std::regex include(R"(#include\s*[<"]([^>"]+)[>"])");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), include);
-       it != std::sregex_iterator(); ++it) {
-    const std::string h = (*it)[1];
+  // Every #include line (std::regex is avoided: GCC 12's -Wmaybe-uninitialized misfires in it
+  // under the sanitizers).
+  int includes = 0;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t at = line.find("#include");
+    if (at == std::string::npos || line.find_first_not_of(" \t") != at) continue;
+    const std::size_t open = line.find_first_of("<\"", at);
+    const std::size_t close = line.find_first_of(">\"", open + 1);
+    ASSERT_TRUE(open != std::string::npos && close != std::string::npos) << line;
+    const std::string h = line.substr(open + 1, close - open - 1);
     EXPECT_TRUE(h == "math.h" || h == "stdint.h" || h == "stddef.h" || h == "monitor.h") << h;
+    ++includes;
   }
+  EXPECT_GE(includes, 4);  // monitor.h: stddef, stdint; monitor.c: math, monitor.h
   for (const char* banned : {"malloc", "calloc", "free(", "printf", "FILE", "static double em_k"}) {
     EXPECT_EQ(text.find(banned), std::string::npos) << banned;
   }
