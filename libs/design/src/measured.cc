@@ -113,15 +113,13 @@ void ReadPrognosticsEvaluation(const nlohmann::json& j, const std::string& path,
 
 MeasuredFigures LoadMeasuredFigures(const std::vector<std::string>& paths) {
   MeasuredFigures f;
-  bool summary = false;
   for (const std::string& path : paths) {
     const nlohmann::json j = ReadJsonFile(path);
     f.source += (f.source.empty() ? "" : ", ") + path;
     if (j.is_object() && j.value("kind", "") == "emaphm.campaign_summary") {
-      if (summary) {
+      if (f.has_campaign) {
         throw InputError(SourceMark{path, 0, 0}, "kind", "a second campaign summary (give one)");
       }
-      summary = true;
       f.has_campaign = true;
       ReadCampaignSummary(j, path, &f);
     } else if (j.is_object() && j.value("schema", "") == "emaphm.prognostics.evaluation/1") {
