@@ -45,22 +45,10 @@ Row Compare(const std::string& name, const emaphm::TimeSeries& ts) {
   }
   dx::OnboardMonitor mon(dx::MakeOnboardModel(cfg, cal, 1000.0));
   const auto& n = cfg.options.signals;
-  const auto* lim = ts.Find(n.current_limited);
   for (std::size_t k = 0; k < ts.size(); ++k) {
-    dx::MonitorSample s;
-    s.t = ts.time()[k];
-    s.ram_position = ts.Find(n.ram_position)->values[k];
-    s.motor_angle = ts.Find(n.motor_angle)->values[k];
-    for (int p = 0; p < 3; ++p) s.phase_current[p] = ts.Find(n.phase_current[p])->values[k];
-    s.bus_voltage = ts.Find(n.bus_voltage)->values[k];
-    s.bus_current = ts.Find(n.bus_current)->values[k];
-    s.winding_temperature = ts.Find(n.winding_temperature)->values[k];
-    s.load_force = ts.Find(n.load_force)->values[k];
-    s.current_command = ts.Find(n.current_command)->values[k];
-    s.current_limited = lim != nullptr ? lim->values[k] : 0.0;
-    const dx::MonitorOutput& o = mon.Step(s);
+    const dx::MonitorOutput& o = mon.Step(dx::MonitorSampleAt(ts, n, k));
     for (int m = 0; m < dx::kNumModes; ++m) {
-      if (o.diagnosis.mode_active[m] && r.onboard[m] < 0) r.onboard[m] = s.t;
+      if (o.diagnosis.mode_active[m] && r.onboard[m] < 0) r.onboard[m] = ts.time()[k];
     }
   }
   return r;

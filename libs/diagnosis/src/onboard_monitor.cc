@@ -109,6 +109,27 @@ OnboardMonitor::OnboardMonitor(const OnboardModel& model)
   for (int i = 0; i < kRlsNumParams; ++i) out_.sigma[i] = rls_.Sigma(i);
 }
 
+MonitorSample MonitorSampleAt(const TimeSeries& ts, const SignalNames& n, std::size_t k) {
+  const auto value = [&](const std::string& name) {
+    const Channel* c = ts.Find(name);
+    EMAPHM_CHECK(c != nullptr, "on-board monitor: the run has no channel " + name);
+    return c->values[k];
+  };
+  MonitorSample s;
+  s.t = ts.time()[k];
+  s.ram_position = value(n.ram_position);
+  s.motor_angle = value(n.motor_angle);
+  for (int p = 0; p < 3; ++p) s.phase_current[p] = value(n.phase_current[p]);
+  s.bus_voltage = value(n.bus_voltage);
+  s.bus_current = value(n.bus_current);
+  s.winding_temperature = value(n.winding_temperature);
+  s.load_force = value(n.load_force);
+  s.current_command = value(n.current_command);
+  const Channel* lim = ts.Find(n.current_limited);
+  s.current_limited = lim != nullptr ? lim->values[k] : 0.0;
+  return s;
+}
+
 const MonitorOutput& OnboardMonitor::Step(const MonitorSample& s) {
   out_.updated = false;
   const double in[] = {s.t,

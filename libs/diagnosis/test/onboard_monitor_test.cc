@@ -33,22 +33,6 @@ OnboardModel TestModel(const ReducedModelParams& model) {
   return m;  // 1 kHz: 10-sample bins, a check every 25 bins, 4 checks per residual window
 }
 
-MonitorSample At(const TimeSeries& ts, const SignalNames& n, std::size_t k) {
-  MonitorSample s;
-  s.t = ts.time()[k];
-  s.ram_position = ts.Find(n.ram_position)->values[k];
-  s.motor_angle = ts.Find(n.motor_angle)->values[k];
-  for (int p = 0; p < 3; ++p) s.phase_current[p] = ts.Find(n.phase_current[p])->values[k];
-  s.bus_voltage = ts.Find(n.bus_voltage)->values[k];
-  s.bus_current = ts.Find(n.bus_current)->values[k];
-  s.winding_temperature = ts.Find(n.winding_temperature)->values[k];
-  s.load_force = ts.Find(n.load_force)->values[k];
-  s.current_command = ts.Find(n.current_command)->values[k];
-  const Channel* lim = ts.Find(n.current_limited);
-  s.current_limited = lim != nullptr ? lim->values[k] : 0.0;
-  return s;
-}
-
 TEST(OnboardMonitor, RecursiveStateIsTheEstimatorsAfterHoming) {
   SyntheticPlantOptions o;
   o.duration = 4.0;
@@ -62,7 +46,7 @@ TEST(OnboardMonitor, RecursiveStateIsTheEstimatorsAfterHoming) {
   RecursiveEstimator rls(homed, m.scales, m.recursive);
   std::size_t k_rls = 0, home = 0;
   for (std::size_t k = 0; k < d.size(); ++k) {
-    const MonitorOutput& out = mon.Step(At(ts, SignalNames{}, k));
+    const MonitorOutput& out = mon.Step(MonitorSampleAt(ts, SignalNames{}, k));
     if (d.t[k] <= d.t[0] + m.homing_time) {
       ++home;
       continue;
@@ -88,7 +72,7 @@ TEST(OnboardMonitor, ChecksEveryStepAndIsolatesAWindingShort) {
   std::size_t checks = 0, first_check = 0;
   double detected_at = -1.0;
   for (std::size_t k = 0; k < ts.size(); ++k) {
-    const MonitorOutput& out = mon.Step(At(ts, SignalNames{}, k));
+    const MonitorOutput& out = mon.Step(MonitorSampleAt(ts, SignalNames{}, k));
     if (!out.updated) continue;
     if (checks++ == 0) first_check = k;
     if (out.isolated_mode == kModeWindingShort && detected_at < 0) detected_at = ts.time()[k];
@@ -121,7 +105,7 @@ TEST(OnboardMonitor, StepAllocatesNothingAndSkipsNonFiniteSamples) {
   const TimeSeries ts = GenerateSyntheticRun(o);
   OnboardMonitor mon(TestModel(o.model));
   std::vector<MonitorSample> samples;
-  for (std::size_t k = 0; k < ts.size(); ++k) samples.push_back(At(ts, SignalNames{}, k));
+  for (std::size_t k = 0; k < ts.size(); ++k) samples.push_back(MonitorSampleAt(ts, SignalNames{}, k));
   samples[1500].bus_current = std::nan("");
   const long before = test::g_allocations.load();
   for (const MonitorSample& s : samples) (void)mon.Step(s);

@@ -27,6 +27,7 @@
 #include <cstddef>
 #include <string>
 
+#include "emaphm/core/time_series.h"
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/detection.h"
 #include "emaphm/diagnosis/diagnosis.h"
@@ -76,6 +77,11 @@ struct MonitorSample {
   double current_command = 0.0;           ///< [A]
   double current_limited = 0.0;           ///< [1] > 0.5 while the drive limits
 };
+
+/// Sample k of a run holding the channels `names` (current_limited 0 when the run has none).
+/// Throws when another channel is missing.
+[[nodiscard]] MonitorSample MonitorSampleAt(const TimeSeries& ts, const SignalNames& names,
+                                            std::size_t k);
 
 /// The monitor's outputs after a sample; all but `updated` hold their values between checks.
 struct MonitorOutput {
