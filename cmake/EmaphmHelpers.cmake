@@ -14,11 +14,12 @@ if(EMAPHM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# emaphm_add_library(NAME <name> [DEPS <public deps>...] [PRIVATE_DEPS <deps>...])
+# emaphm_add_library(NAME <name> [DEPS <public deps>...] [PRIVATE_DEPS <deps>...]
+#                    [NO_SANITIZER_TESTS])
 # Sources: src/*.cc; public headers: include/emaphm/<name>/*.h; tests: test/*_test.cc, each a
 # GoogleTest executable named <name>_<file>_test linked with the library.
 function(emaphm_add_library)
-  cmake_parse_arguments(ARG "" "NAME" "DEPS;PRIVATE_DEPS;TEST_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_SANITIZER_TESTS" "NAME" "DEPS;PRIVATE_DEPS;TEST_DEPS" ${ARGN})
   set(dir ${CMAKE_CURRENT_SOURCE_DIR})
   file(GLOB srcs CONFIGURE_DEPENDS ${dir}/src/*.cc)
   file(GLOB hdrs CONFIGURE_DEPENDS ${dir}/include/emaphm/${ARG_NAME}/*.h)
@@ -35,7 +36,7 @@ function(emaphm_add_library)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_definitions(${target} PRIVATE EMAPHM_VERSION="${PROJECT_VERSION}")
   emaphm_set_warnings(${target})
-  if(EMAPHM_BUILD_TESTS)
+  if(EMAPHM_BUILD_TESTS AND NOT (EMAPHM_SANITIZE AND ARG_NO_SANITIZER_TESTS))
     file(GLOB tests CONFIGURE_DEPENDS ${dir}/test/*_test.cc)
     foreach(t ${tests})
       get_filename_component(stem ${t} NAME_WE)

@@ -15,6 +15,7 @@ PACKAGES=(
   libceres-dev           # nonlinear least squares (diagnosis)
   libsundials-dev        # CVODE stiff/adaptive integrator
   libsqlite3-dev         # fault-insertion campaign result stores (libs/workflow)
+  libopenmpi-dev openmpi-bin   # campaigns across MPI ranks and machines (libs/cluster, mpirun)
   libgtest-dev libgmock-dev   # unit tests
   libbenchmark-dev       # Google Benchmark
   libgraphviz-dev        # `emaphm design graph -o model.svg`: SVG layout through libgvc

@@ -10,6 +10,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "emaphm/cluster/mpi_campaign.h"
 #include "emaphm/core/json.h"
 #include "emaphm/workflow/campaign_run.h"
 #include "emaphm/workflow/campaign_summary.h"
@@ -34,24 +35,43 @@ void PrintProgress(const workflow::CampaignProgress& p) {
   if (p.done == p.total) std::fprintf(stderr, "\n");
 }
 
-int RunCampaignRun(const RunArgs& a) {
-  const workflow::CampaignSpec spec = workflow::LoadCampaignSpec(a.spec);
-  workflow::CampaignRunOptions o;
-  o.threads = a.threads > 0 ? a.threads
-                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  o.resume = a.resume;
-  o.max_runs = a.max_runs;
-  if (StderrIsTerminal()) o.progress = PrintProgress;
-  const workflow::CampaignRunSummary s = workflow::RunFaultCampaign(spec, a.output, o);
-  std::printf("%s: %lld runs planned, %lld already stored, %lld run now in %.1f s (%d threads):",
-              a.output.c_str(), static_cast<long long>(s.planned),
-              static_cast<long long>(s.already_done), static_cast<long long>(s.ran), s.wall_s,
-              o.threads);
+void PrintRunSummary(const RunArgs& a, const workflow::CampaignRunSummary& s, int threads,
+                     int ranks) {
+  std::printf("%s: %lld runs planned, %lld already stored, %lld run now in %.1f s (", a.output.c_str(),
+              static_cast<long long>(s.planned), static_cast<long long>(s.already_done),
+              static_cast<long long>(s.ran), s.wall_s);
+  if (ranks > 1) std::printf("%d MPI ranks x ", ranks);
+  std::printf("%d threads):", threads);
   for (const auto& e : EnumNames(workflow::RunStatus{})) {
     std::printf(" %lld %s", static_cast<long long>(s.by_status[static_cast<int>(e.value)]),
                 std::string(e.name).c_str());
   }
   std::printf("\n");
+}
+
+int RunCampaignRun(const RunArgs& a) {
+  const workflow::CampaignSpec spec = workflow::LoadCampaignSpec(a.spec);
+  const bool mpi = cluster::LaunchedUnderMpi();
+  workflow::CampaignRunOptions o;
+  // Under MPI the usual layout is one rank per core, so each rank runs one thread unless told.
+  o.threads = a.threads > 0 ? a.threads
+              : mpi         ? 1
+                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.resume = a.resume;
+  o.max_runs = a.max_runs;
+  if (!mpi) {
+    if (StderrIsTerminal()) o.progress = PrintProgress;
+    PrintRunSummary(a, workflow::RunFaultCampaign(spec, a.output, o), o.threads, 1);
+    return 0;
+  }
+  const cluster::MpiSession session;
+  if (session.rank() == 0 && StderrIsTerminal()) o.progress = PrintProgress;
+  try {
+    const workflow::CampaignRunSummary s = cluster::RunFaultCampaignMpi(session, spec, a.output, o);
+    if (session.rank() == 0) PrintRunSummary(a, s, o.threads, session.size());
+  } catch (const cluster::PeerFailure& e) {
+    return e.exit_code();  // rank 0 reports it
+  }
   return 0;
 }
 
@@ -63,10 +83,10 @@ void RegisterCampaign(CLI::App& app, int& exit_code) {
   campaign->require_subcommand(1);
 
   auto ra = std::make_shared<RunArgs>();
-  CLI::App* run = campaign->add_subcommand("run", "Run (or resume) a campaign into a SQLite store");
+  CLI::App* run = campaign->add_subcommand("run", "Run (or resume) a campaign into a SQLite store (under mpirun: across the ranks)");
   run->add_option("spec", ra->spec, "Campaign specification (YAML)")->required();
   run->add_option("-o,--output", ra->output, "Result store (SQLite)")->required();
-  run->add_option("--threads", ra->threads, "Worker threads (default: the hardware's)")
+  run->add_option("--threads", ra->threads, "Worker threads per process (default: the hardware's; 1 per rank under mpirun)")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--resume", ra->resume, "Complete an interrupted campaign of the same spec");
   run->add_option("--max-runs", ra->max_runs, "Stop after this many runs (for tests)")

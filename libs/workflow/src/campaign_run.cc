@@ -2,19 +2,14 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <memory>
-#include <mutex>
-#include <set>
 #include <stdexcept>
-#include <thread>
 
 #include "emaphm/core/error.h"
 #include "emaphm/diagnosis/detection.h"
 #include "emaphm/ema/scenario.h"
-#include "emaphm/workflow/campaign_store.h"
+#include "emaphm/workflow/campaign_dispatch.h"
 
 namespace emaphm::workflow {
 
@@ -169,67 +164,13 @@ RunRecord ExecuteRun(const CampaignSpec& spec, const PlannedRun& run,
 
 CampaignRunSummary RunFaultCampaign(const CampaignSpec& spec, const std::string& store_path,
                                     const CampaignRunOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw InputError(why);
-  const auto start = Clock::now();
-  const std::vector<PlannedRun> plan = PlanCampaign(spec);
-  CampaignStore store = options.resume ? CampaignStore::OpenForResume(store_path, spec)
-                                       : CampaignStore::Create(store_path, spec,
-                                                               static_cast<int64_t>(plan.size()));
-  CampaignRunSummary out;
-  out.planned = static_cast<int64_t>(plan.size());
-  const std::vector<int64_t> done = store.CompletedRuns();
-  const std::set<int64_t> done_set(done.begin(), done.end());
-  out.already_done = static_cast<int64_t>(done_set.size());
-  std::vector<const PlannedRun*> todo;
-  for (const PlannedRun& r : plan) {
-    if (done_set.count(r.id) == 0) todo.push_back(&r);
-  }
-  // One bed per envelope point, built when its first run needs it and then shared read-only.
-  std::vector<std::unique_ptr<ema::ScenarioRunner>> runners(spec.envelope.size());
-  std::vector<std::once_flag> built(spec.envelope.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex store_mutex;
-  std::exception_ptr failure;
-  CampaignProgress progress;
-  progress.total = static_cast<int64_t>(todo.size());
-  const auto worker = [&]() {
-    try {
-      while (!stop.load()) {
-        const std::size_t i = next.fetch_add(1);
-        if (i >= todo.size()) return;
-        const PlannedRun& run = *todo[i];
-        const auto e = static_cast<std::size_t>(run.envelope);
-        std::call_once(built[e], [&] {
-          runners[e] = std::make_unique<ema::ScenarioRunner>(MakeEnvelopeRunner(spec, run.envelope));
-        });
-        const RunRecord rec = ExecuteRun(spec, run, *runners[e], options.simulate);
-        const std::lock_guard lock(store_mutex);
-        if (stop.load()) return;
-        store.Write(rec);
-        ++out.ran;
-        ++out.by_status[static_cast<int>(rec.status)];
-        ++progress.done;
-        if (rec.status != RunStatus::kOk) ++progress.failed;
-        progress.elapsed_s = Seconds(start);
-        if (options.progress) options.progress(progress);
-        if (options.max_runs > 0 && out.ran >= options.max_runs) stop.store(true);
-      }
-    } catch (...) {
-      const std::lock_guard lock(store_mutex);
-      if (!failure) failure = std::current_exception();
-      stop.store(true);
-    }
-  };
-  const int n = std::max(1, std::min<int>(options.threads, static_cast<int>(todo.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-  out.wall_s = Seconds(start);
-  return out;
+  CampaignDispatcher dispatcher(spec, store_path, options);
+  LocalExchange exchange(dispatcher);
+  const int threads = static_cast<int>(
+      std::max<int64_t>(1, std::min<int64_t>(options.threads, dispatcher.pending())));
+  RunWorkers workers(spec, dispatcher.plan(), options.simulate, exchange, threads);
+  workers.Join();
+  return dispatcher.Finish();
 }
 
 }  // namespace emaphm::workflow
