@@ -64,6 +64,10 @@ function(emaphm_add_test)
     EMAPHM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     EMAPHM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   emaphm_set_warnings(${ARG_NAME})
+  # Test code is compiled at -O1 in Release: it is GoogleTest scaffolding around calls into the
+  # -O3 libraries, and -O1 takes about a third less compile time per test file (CI builds ~80).
+  # No result changes: ISO C++ mode keeps floating-point contraction off at every level.
+  target_compile_options(${ARG_NAME} PRIVATE $<$<CONFIG:Release>:-O1>)
   gtest_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()

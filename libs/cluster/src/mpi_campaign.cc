@@ -58,7 +58,8 @@ wf::CampaignRunSummary ServeRanks(const MpiSession& session, const wf::CampaignS
                                   wf::CampaignDispatcher& dispatcher,
                                   const wf::CampaignRunOptions& options) {
   wf::LocalExchange local(dispatcher);
-  wf::RunWorkers workers(spec, dispatcher.plan(), options.simulate, local, options.threads);
+  wf::RunWorkers workers(spec, dispatcher.plan(), options.simulate, local);
+  workers.Start(options.threads);
   int hellos = 0;
   int64_t live = 0;  // remote worker threads that have not been told to stop
   auto idle = std::chrono::microseconds(50);
@@ -166,7 +167,8 @@ wf::CampaignRunSummary WorkForRankZero(const wf::CampaignSpec& spec,
   const int32_t threads = options.threads;
   MPI_Send(&threads, sizeof threads, MPI_BYTE, 0, kHello, MPI_COMM_WORLD);
   RemoteExchange exchange;
-  wf::RunWorkers workers(spec, plan, options.simulate, exchange, threads);
+  wf::RunWorkers workers(spec, plan, options.simulate, exchange);
+  workers.Start(threads);
   for (int ended = 0; ended < threads;) {
     RemoteExchange::Message m = exchange.Pop();
     SendBytes(m.bytes, 0, m.tag);

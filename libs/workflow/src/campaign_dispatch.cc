@@ -81,13 +81,15 @@ std::optional<std::size_t> LocalExchange::Exchange(std::optional<RunRecord> fini
 }
 
 RunWorkers::RunWorkers(const CampaignSpec& spec, const std::vector<PlannedRun>& plan,
-                       RunSimulator simulate, RunExchange& exchange, int threads)
+                       RunSimulator simulate, RunExchange& exchange)
     : spec_(spec),
       plan_(plan),
       simulate_(std::move(simulate)),
       exchange_(exchange),
       runners_(spec.envelope.size()),
-      built_(spec.envelope.size()) {
+      built_(spec.envelope.size()) {}
+
+void RunWorkers::Start(int threads) {
   for (int t = 0; t < threads; ++t) threads_.emplace_back([this] { Work(); });
 }
 
@@ -101,6 +103,7 @@ void RunWorkers::Join() {
   for (std::thread& t : threads_) {
     if (t.joinable()) t.join();
   }
+  const std::lock_guard lock(failure_mutex_);
   if (failure_) std::rethrow_exception(failure_);
 }
 

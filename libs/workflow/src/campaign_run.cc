@@ -168,7 +168,9 @@ CampaignRunSummary RunFaultCampaign(const CampaignSpec& spec, const std::string&
   LocalExchange exchange(dispatcher);
   const int threads = static_cast<int>(
       std::max<int64_t>(1, std::min<int64_t>(options.threads, dispatcher.pending())));
-  RunWorkers workers(spec, dispatcher.plan(), options.simulate, exchange, threads);
+  RunWorkers workers(spec, dispatcher.plan(), options.simulate, exchange);
+  workers.Start(threads - 1);
+  workers.WorkHere();
   workers.Join();
   return dispatcher.Finish();
 }

@@ -83,16 +83,21 @@ class LocalExchange final : public RunExchange {
   CampaignDispatcher& d_;
 };
 
-/// `threads` worker threads executing the runs of `plan` that `exchange` hands out.
+/// Worker threads executing the runs of `plan` that `exchange` hands out.
 class RunWorkers {
  public:
-  /// Starts the threads. `simulate` empty: ScenarioRunner::Run.
+  /// `simulate` empty: ScenarioRunner::Run.
   RunWorkers(const CampaignSpec& spec, const std::vector<PlannedRun>& plan, RunSimulator simulate,
-             RunExchange& exchange, int threads);
+             RunExchange& exchange);
   RunWorkers(const RunWorkers&) = delete;
   RunWorkers& operator=(const RunWorkers&) = delete;
   ~RunWorkers();
-  /// Waits for every thread; rethrows the first failure outside a run.
+  /// Starts `threads` more worker threads.
+  void Start(int threads);
+  /// Works on the calling thread until the exchange has no more runs for it. A one-process
+  /// campaign works on its calling thread too: that is the thread Python's Ctrl-C check needs.
+  void WorkHere() { Work(); }
+  /// Waits for the started threads; rethrows the first failure outside a run.
   void Join();
 
  private:
