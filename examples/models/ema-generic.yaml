@@ -50,7 +50,9 @@ analysis:
     other: {ok: 0.5, warning: 0.2}
   trade:
     budget_cost: 6000
-    weights: {detection: 1, isolation: 1, coverage: 1}
+    # false_alarm: the objective loses this much per expected false alarm in the operating time
+    # (the sum of the chosen tests' false-alarm probabilities; docs/campaigns.md §5).
+    weights: {detection: 1, isolation: 1, coverage: 1, false_alarm: 1}
 
 blocks:
   - {id: ema, name: Electro-mechanical actuator}
