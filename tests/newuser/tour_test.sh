@@ -24,6 +24,7 @@ cd "$work/repo" || exit 1
 subs=(
   "--set duration=3600|--set duration=60"
   "--runs 100 --set duration=60|--runs 2 --set duration=20"
+  "-o campaign.sqlite   #|-o campaign.sqlite --max-runs 3  #"
   "--synthetic --runs 200|--synthetic --runs 10"
   "--runs 4 --threads 2 --json rtf.json|--runs 1 --threads 2 --json rtf.json"
 )
