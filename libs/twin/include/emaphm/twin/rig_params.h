@@ -1,0 +1,117 @@
+#pragma once
+// The digital twin of the Cranfield linear-actuator rig (docs/twin.md): its parameter table and
+// the YAML that holds it (examples/twin/cranfield-rig.yaml, every assumption with its source).
+//
+// Test actuator: NEMA 34 hybrid stepper (ema/stepper.h) on a current-regulated microstepping
+// drive, direct on a ball screw of lead l; the nut is pushed by the load actuator, whose
+// load-cell loop holds a constant external force F_ext (+ = towards extension). A position
+// loop (PI, period T_c) on the potentiometer turns the position error into the step rate.
+
+#include <string>
+#include <vector>
+
+#include "emaphm/core/enum_names.h"
+#include "emaphm/ema/stepper.h"
+
+namespace emaphm::twin {
+
+/// How the stepper's phase currents are computed.
+enum class Electrical {
+  kIdealCurrent,  ///< i = i* (the drive's current loop is fast against the motion)
+  kFull,          ///< phase R-L circuits with back-EMF and the drive's regulator integrated
+};
+constexpr auto EnumNames(Electrical) {
+  return std::array{EnumEntry{Electrical::kIdealCurrent, "ideal_current"},
+                    EnumEntry{Electrical::kFull, "full"}};
+}
+
+/// A localised raceway defect (spall) at screw position x_d: while it lies inside the nut's
+/// loaded ball track (|x - x_d| < nut_length / 2) each ball crossing it drops into the pit and
+/// climbs out; the mean drag and its ripple follow from the energy lost per crossing
+/// (faults.h). Torque on the screw [N*m].
+struct Spall {
+  double position = 0.0;      ///< x_d [m] nut position at which the defect is under the nut centre
+  double drag_torque = 0.0;   ///< mean drag while inside the nut [N*m]
+  double ripple_torque = 0.0;  ///< amplitude of the ball-pass ripple [N*m]
+};
+
+struct ScrewParams {
+  double lead = 5.0e-3;           ///< l [m/rev]
+  double inertia = 3.0e-5;        ///< J_s [kg*m^2] screw, coupling and reflected nut + load mass
+  double stiffness = 2.0e7;       ///< k_ax [N/m] axial stiffness screw-nut-frame
+  double backlash = 0.0;          ///< b [m] total axial play (0 for the preloaded nut)
+  double backlash_force = 5.0;    ///< F_s [N] force over which the nut crosses the play
+  double nut_length = 0.04;       ///< [m] loaded ball track length
+  double ball_diameter = 3.175e-3;  ///< d_b [m]
+  double pitch_diameter = 0.016;    ///< D_p [m] ball circle diameter
+  int balls = 60;                 ///< balls in the loaded circuits
+  std::vector<Spall> spalls;
+};
+
+/// Nut friction, a force opposing the nut's velocity v [N]:
+///   F_f = (F_c(dir) + mu |F_ext| + F_seal) s(v / v_s) + c v,
+/// F_c(dir) = F_c+ for extension (v > 0), F_c- for retraction (blended through s).
+struct FrictionParams {
+  double coulomb_extend = 20.0;   ///< F_c+ [N]
+  double coulomb_retract = 20.0;  ///< F_c- [N]
+  double load_coefficient = 0.05;  ///< mu [1]: Coulomb friction per newton of external load
+  double seal_drag = 0.0;          ///< F_seal [N]
+  double viscous = 500.0;          ///< c [N*s/m]
+  double smoothing_speed = 1.0e-3;  ///< v_s [m/s]
+  double rotor_damping = 0.02;     ///< b_r [N*m*s/rad] rotor (bearing, eddy) damping
+};
+
+/// Position loop: step rate from u = K_p e + K_i integral(e) [m/s], e = set point - measured
+/// position, evaluated every T_c and held; |u| <= v_max. The step generator ramps its rate
+/// towards u at no more than a_max (a step-rate jump the rotor cannot follow would pull out).
+struct ControllerParams {
+  double kp = 5.0;            ///< K_p [1/s]
+  double ki = 10.0;           ///< K_i [1/s^2]
+  double period = 0.04;       ///< T_c [s]
+  double max_speed = 0.1;     ///< v_max [m/s]
+  double max_acceleration = 1.0;  ///< a_max [m/s^2] of the step generator
+};
+
+/// The trapezoidal motion: from `low` to `high` at constant speed, dwell, back; the recorded
+/// cycle starts `lead_in` after the set point leaves `low` and omits the low-end dwell.
+struct ProfileParams {
+  double low = 0.020;         ///< [m]
+  double high = 0.140;        ///< [m]
+  double move_time = 5.0;     ///< [s] per stroke
+  double dwell = 3.0;         ///< [s] at both ends
+  double lead_in = 0.04;      ///< [s] recorded start after motion start
+  double settle = 3.0;        ///< [s] simulated at rest before the cycle (low-end dwell)
+};
+
+/// Sensors as recorded: linear potentiometer (nut position) and Hall drive (supply) current,
+/// both first-order filtered with tau and sampled every `sample_period`, with white noise.
+struct SensorParams {
+  double sample_period = 0.04;     ///< [s] (25 Hz)
+  int samples = 324;               ///< per cycle
+  double position_noise = 2.5e-4;  ///< [m] standard deviation
+  double position_tau = 0.0;       ///< [s] (0: unfiltered)
+  double current_noise = 0.03;     ///< [A]
+  double current_tau = 0.02;       ///< [s]
+  double current_offset = 0.0;     ///< [A] sensor offset
+};
+
+struct RigParams {
+  ema::StepperParams motor;
+  ema::StepperDriveParams drive;
+  ScrewParams screw;
+  FrictionParams friction;
+  ControllerParams controller;
+  ProfileParams profile;
+  SensorParams sensors;
+  Electrical electrical = Electrical::kIdealCurrent;
+  double step = 1.0e-4;  ///< integration step [s] (kFull: <= 2 / (current_bandwidth + R/L))
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+/// Reads a rig configuration (keys: motor, drive, screw, friction, controller, profile,
+/// sensors, electrical, step; every key optional over the defaults above, unknown keys and
+/// invalid values are InputErrors naming file:line:column and key).
+[[nodiscard]] RigParams LoadRigParams(const std::string& path);
+[[nodiscard]] RigParams ParseRigParams(const std::string& yaml_text, const std::string& name);
+
+}  // namespace emaphm::twin
