@@ -9,7 +9,7 @@ pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc)
 target_include_directories(emaphm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(emaphm_cli PUBLIC emaphm::ema emaphm::design emaphm::diagnosis
                       emaphm::validation emaphm::workflow emaphm::io emaphm::report
-                      emaphm::prognostics emaphm::codegen CLI11::CLI11 fmt::fmt PRIVATE PkgConfig::GVC)
+                      emaphm::prognostics emaphm::codegen emaphm::twin CLI11::CLI11 fmt::fmt PRIVATE PkgConfig::GVC)
 target_compile_definitions(emaphm_cli PRIVATE EMAPHM_VERSION="${PROJECT_VERSION}")
 emaphm_set_warnings(emaphm_cli)
 add_executable(emaphm main.cc)

@@ -27,6 +27,7 @@ int RunCli(int argc, const char* const* argv) {
   RegisterCampaign(app, exit_code);
   RegisterInspect(app, exit_code);
   RegisterCodegen(app, exit_code);
+  RegisterTwin(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

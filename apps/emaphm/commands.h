@@ -19,5 +19,6 @@ void RegisterPrognose(CLI::App& app, int& exit_code);  // prognose ...        (p
 void RegisterCampaign(CLI::App& app, int& exit_code);  // campaign run|summary (campaign_cmd.cc)
 void RegisterInspect(CLI::App& app, int& exit_code);   // inspect, convert    (inspect_cmd.cc)
 void RegisterCodegen(CLI::App& app, int& exit_code);   // codegen monitor     (codegen_cmd.cc)
+void RegisterTwin(CLI::App& app, int& exit_code);      // twin tune|check     (twin_cmd.cc)
 
 }  // namespace emaphm::cli

@@ -12,6 +12,8 @@
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
 #include "emaphm/core/yaml.h"
+#include "emaphm/twin/rig_params.h"
+#include "emaphm/twin/transfer.h"
 #include "emaphm/validation/rig_report.h"
 #include "emaphm/validation/rig_validation.h"
 #include "emaphm/validation/validation_json.h"
@@ -30,7 +32,36 @@ struct ValidateCranfieldArgs {
   double explained_variance = 0.80;
   bool skip_bad_cycles = false;
   bool quiet = false;
+  std::string train_faults = "real";  ///< --train-faults real|simulated
+  std::string twin_path;              ///< --twin: tuned rig configuration for simulated faults
+  std::vector<int> train_runs{1, 2, 3, 4};
 };
+
+// --train-faults simulated: the transfer test of the rig twin (docs/validation-cranfield.md).
+int RunTransfer(const ValidateCranfieldArgs& args, const validation::ValidationOptions& options,
+                const std::vector<validation::CycleRecord>& records) {
+  if (args.twin_path.empty()) throw InputError("option --train-faults simulated: needs --twin RIG.yaml");
+  if (!args.test_dir.empty()) throw InputError("option --train-faults simulated: --test is not used (the runs outside --train-runs are tested)");
+  const twin::RigParams rig = twin::LoadRigParams(args.twin_path);
+  twin::TransferOptions transfer;
+  transfer.train_runs = args.train_runs;
+  const twin::TransferReport report = twin::RunTransferTest(rig, records, transfer, options);
+  nlohmann::json j{{"schema", "emaphm.validation.transfer/1"},
+                   {"twin", args.twin_path},
+                   {"train_runs", args.train_runs},
+                   {"simulated_fault_cycles", report.simulated_cycles},
+                   {"simulated", validation::ValidationReportToJson(report.simulated)},
+                   {"real", validation::ValidationReportToJson(report.real)}};
+  if (!args.json_path.empty()) WriteJsonAtomically(args.json_path, j);
+  if (!args.quiet && args.json_path != "-") {
+    std::printf("Trained on real healthy cycles + %d simulated faulty cycles (twin %s):\n%s\n",
+                report.simulated_cycles, args.twin_path.c_str(),
+                validation::FormatValidationReport(report.simulated).c_str());
+    std::printf("Trained on real healthy + real faulty cycles of the same runs:\n%s",
+                validation::FormatValidationReport(report.real).c_str());
+  }
+  return 0;
+}
 
 int RunValidateCranfield(const ValidateCranfieldArgs& args) {
   if (!(args.false_alarm_rate > 0.0 && args.false_alarm_rate < 0.5)) {
@@ -64,6 +95,7 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
     std::fprintf(stderr, "emaphm: skipped %d unusable cycle(s) (--skip-bad-cycles):\n%s",
                  train.skipped + test.skipped, (train.skip_log + test.skip_log).c_str());
   }
+  if (args.train_faults == "simulated") return RunTransfer(args, options, train.records);
   if (!args.features_csv.empty()) {
     WriteFileAtomically(args.features_csv, validation::FormatFeatureTable(
                                                train.records, test.records, options.features));
@@ -107,6 +139,15 @@ void RegisterValidate(CLI::App& app, int& exit_code) {
   cmd->add_flag("--skip-bad-cycles", args->skip_bad_cycles,
                 "skip cycles that cannot be segmented (counted on stderr) instead of failing");
   cmd->add_flag("-q,--quiet", args->quiet, "do not print the table");
+  cmd->add_option("--train-faults", args->train_faults,
+                  "faulty training cycles: real (default) or simulated by the tuned twin (--twin); "
+                  "simulated trains on --train-runs and tests on the other runs, side by side "
+                  "with real faults")
+      ->check(CLI::IsMember({"real", "simulated"}));
+  cmd->add_option("--twin", args->twin_path, "tuned rig configuration (emaphm twin tune -o)");
+  cmd->add_option("--train-runs", args->train_runs,
+                  "with --train-faults simulated: training runs (default 1,2,3,4)")
+      ->delimiter(',');
   cmd->callback([args, &exit_code] { exit_code = RunValidateCranfield(*args); });
 }
 

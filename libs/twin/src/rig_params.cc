@@ -49,7 +49,8 @@ void ReadSpalls(const yaml::Node& list, ScrewParams* s) {
     Spall sp;
     ReadNumbers(item, {{"position", &sp.position, 0.0, 1.0},
                        {"drag_torque", &sp.drag_torque, 0.0, 10.0},
-                       {"ripple_torque", &sp.ripple_torque, 0.0, 10.0}});
+                       {"drag_per_newton", &sp.drag_per_newton, 0.0, 1.0},
+                       {"ripple", &sp.ripple, 0.0, 10.0}});
     s->spalls.push_back(sp);
   }
 }
@@ -174,6 +175,59 @@ bool RigParams::IsValid(std::string* error) const {
     }
   }
   return true;
+}
+
+std::string FormatRigParams(const RigParams& p, const std::string& header) {
+  std::string out;
+  for (std::size_t a = 0; a < header.size();) {
+    const std::size_t b = std::min(header.find('\n', a), header.size());
+    out += "# " + header.substr(a, b - a) + "\n";
+    a = b + 1;
+  }
+  auto section = [&](const char* name, std::initializer_list<std::pair<const char*, double>> kv) {
+    out += fmt::format("{}:\n", name);
+    for (const auto& [k, v] : kv) out += fmt::format("  {}: {}\n", k, v);
+  };
+  const auto& m = p.motor;
+  section("motor", {{"rotor_teeth", m.rotor_teeth}, {"rated_current", m.rated_current},
+                    {"torque_constant", m.torque_constant}, {"resistance", m.resistance},
+                    {"inductance", m.inductance}, {"detent_torque", m.detent_torque},
+                    {"rotor_inertia", m.rotor_inertia}});
+  const auto& d = p.drive;
+  section("drive", {{"bus_voltage", d.bus_voltage}, {"current_bandwidth", d.current_bandwidth},
+                    {"run_current", d.run_current}, {"quiescent_power", d.quiescent_power},
+                    {"efficiency", d.efficiency}, {"supply_current_limit", d.supply_current_limit}});
+  const auto& s = p.screw;
+  section("screw", {{"lead", s.lead}, {"pitch_diameter", s.pitch_diameter},
+                    {"ball_diameter", s.ball_diameter}, {"balls", s.balls},
+                    {"nut_length", s.nut_length}, {"inertia", s.inertia},
+                    {"stiffness", s.stiffness}, {"backlash", s.backlash},
+                    {"backlash_force", s.backlash_force}});
+  if (!s.spalls.empty()) {
+    out += "  spalls:\n";
+    for (const auto& sp : s.spalls) {
+      out += fmt::format("    - {{position: {}, drag_torque: {}, drag_per_newton: {}, ripple: {}}}\n",
+                         sp.position, sp.drag_torque, sp.drag_per_newton, sp.ripple);
+    }
+  }
+  const auto& f = p.friction;
+  section("friction", {{"coulomb_extend", f.coulomb_extend}, {"coulomb_retract", f.coulomb_retract},
+                       {"load_coefficient", f.load_coefficient}, {"seal_drag", f.seal_drag},
+                       {"viscous", f.viscous}, {"smoothing_speed", f.smoothing_speed},
+                       {"rotor_damping", f.rotor_damping}});
+  const auto& c = p.controller;
+  section("controller", {{"kp", c.kp}, {"ki", c.ki}, {"period", c.period},
+                         {"max_speed", c.max_speed}, {"max_acceleration", c.max_acceleration}});
+  const auto& pr = p.profile;
+  section("profile", {{"low", pr.low}, {"high", pr.high}, {"move_time", pr.move_time},
+                      {"dwell", pr.dwell}, {"lead_in", pr.lead_in}, {"settle", pr.settle}});
+  const auto& se = p.sensors;
+  section("sensors", {{"sample_period", se.sample_period}, {"samples", se.samples},
+                      {"position_noise", se.position_noise}, {"position_tau", se.position_tau},
+                      {"current_noise", se.current_noise}, {"current_tau", se.current_tau},
+                      {"current_offset", se.current_offset}});
+  out += fmt::format("electrical: {}\nstep: {}\n", EnumName(p.electrical), p.step);
+  return out;
 }
 
 RigParams LoadRigParams(const std::string& path) { return Read(yaml::Node::LoadFile(path)); }

@@ -33,14 +33,14 @@ double FrictionForce(const FrictionParams& f, double load, double v) {
 }
 
 double SpallTorque(const ScrewParams& s, double x, double theta, double omega,
-                   double smoothing_omega) {
+                   double smoothing_omega, double axial_force) {
   if (s.spalls.empty()) return 0.0;
   const double balls_per_turn = std::numbers::pi * s.pitch_diameter / s.ball_diameter;
   double torque = 0.0;
   for (const auto& sp : s.spalls) {
     if (std::fabs(x - sp.position) >= 0.5 * s.nut_length) continue;
-    torque += sp.drag_torque * SmoothSign(omega / smoothing_omega) +
-              sp.ripple_torque * std::sin(0.5 * balls_per_turn * theta);
+    torque += (sp.drag_torque + sp.drag_per_newton * std::fabs(axial_force)) *
+              (SmoothSign(omega / smoothing_omega) + sp.ripple * std::sin(0.5 * balls_per_turn * theta));
   }
   return torque;
 }
@@ -148,7 +148,7 @@ SimulatedCycle SimulateRigCycle(const RigParams& p, const CycleRequest& req) {
     const double a_lim = h / kAmplitudeTimeConstant;
     s.electromagnetic_power += a_lim * (em_power - s.electromagnetic_power);
     s.torque_demand += a_lim * (r * f_ax + p.friction.rotor_damping * s.omega - s.torque_demand);
-    const double t_spall = SpallTorque(p.screw, s.x, s.theta, s.omega, omega_s);
+    const double t_spall = SpallTorque(p.screw, s.x, s.theta, s.omega, omega_s, f_ax);
     s.omega += h * (torque - p.friction.rotor_damping * s.omega - r * f_ax - t_spall) / inertia;
     s.theta += h * s.omega;
     s.x = r * s.theta - f_ax / p.screw.stiffness -

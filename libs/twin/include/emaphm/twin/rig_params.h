@@ -26,13 +26,15 @@ constexpr auto EnumNames(Electrical) {
 }
 
 /// A localised raceway defect (spall) at screw position x_d: while it lies inside the nut's
-/// loaded ball track (|x - x_d| < nut_length / 2) each ball crossing it drops into the pit and
-/// climbs out; the mean drag and its ripple follow from the energy lost per crossing
-/// (faults.h). Torque on the screw [N*m].
+/// loaded ball track (|x - x_d| < nut_length / 2) each ball crossing it sinks into the pit and
+/// is lifted out against its contact load, so the screw sees the drag
+///   T = (T_0 + c |F_ax|) (s(omega) + rho sin(N_pt theta / 2)),
+/// N_pt = pi D_p / d_b balls per turn passing at half the screw speed (faults.h gives T_0, c).
 struct Spall {
-  double position = 0.0;      ///< x_d [m] nut position at which the defect is under the nut centre
-  double drag_torque = 0.0;   ///< mean drag while inside the nut [N*m]
-  double ripple_torque = 0.0;  ///< amplitude of the ball-pass ripple [N*m]
+  double position = 0.0;         ///< x_d [m] nut position with the defect under the nut centre
+  double drag_torque = 0.0;      ///< T_0 [N*m] at zero axial force (preload alone)
+  double drag_per_newton = 0.0;  ///< c [N*m/N] per newton of axial force
+  double ripple = 1.0;           ///< rho [1] ball-pass ripple relative to the mean drag
 };
 
 struct ScrewParams {
@@ -113,5 +115,8 @@ struct RigParams {
 /// invalid values are InputErrors naming file:line:column and key).
 [[nodiscard]] RigParams LoadRigParams(const std::string& path);
 [[nodiscard]] RigParams ParseRigParams(const std::string& yaml_text, const std::string& name);
+/// The table as YAML that LoadRigParams reads back to the same values (numbers written as
+/// shortest round-trip text); `header` is written as comment lines at the top.
+[[nodiscard]] std::string FormatRigParams(const RigParams& params, const std::string& header = "");
 
 }  // namespace emaphm::twin

@@ -1,0 +1,45 @@
+#pragma once
+// The transfer test (docs/validation-cranfield.md, "Training on simulated faults"): detectors and
+// the isolation classifier trained on real healthy cycles plus the twin's simulated faulty
+// cycles, evaluated on the real cycles of other runs, side by side with the same protocol
+// trained on the real faulty cycles of the training runs.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "emaphm/twin/faults.h"
+#include "emaphm/twin/rig_params.h"
+#include "emaphm/validation/rig_validation.h"
+
+namespace emaphm::twin {
+
+struct TransferOptions {
+  std::vector<int> train_runs{1, 2, 3, 4};  ///< real runs for training; the others are tested
+  int cycles_per_level = 5;  ///< simulated cycles per fault condition, training run and load
+  uint64_t seed = 1;
+  FaultPhysics physics;
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+/// Simulated faulty cycles as validation records: for every fault condition among `conditions`
+/// (labels other than "normal"), every run of `runs` and every load, `cycles_per_level` cycles
+/// with sensor noise, seeded by (seed, condition, run, cycle) so the set does not depend on order.
+[[nodiscard]] std::vector<validation::CycleRecord> SimulateFaultRecords(
+    const RigParams& twin, const std::vector<std::string>& conditions, const std::vector<int>& runs,
+    const std::vector<double>& loads, const TransferOptions& options);
+
+struct TransferReport {
+  validation::ValidationReport simulated;  ///< trained on real healthy + simulated faults
+  validation::ValidationReport real;       ///< trained on real healthy + real faults
+  int simulated_cycles = 0;
+};
+
+/// Runs both protocols on the real `records` (all conditions). Throws InputError when the
+/// training runs hold no healthy cycle or no run is left for testing.
+[[nodiscard]] TransferReport RunTransferTest(const RigParams& twin,
+                                             const std::vector<validation::CycleRecord>& records,
+                                             const TransferOptions& options,
+                                             const validation::ValidationOptions& validation);
+
+}  // namespace emaphm::twin

@@ -1,0 +1,93 @@
+#include "emaphm/twin/faults.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "emaphm/core/error.h"
+#include "emaphm/twin/rig_sim.h"
+
+namespace emaphm::twin {
+namespace {
+
+double Mean(const std::vector<double>& v, std::size_t a, std::size_t b) {
+  double s = 0.0;
+  for (std::size_t k = a; k < b; ++k) s += v[k];
+  return s / static_cast<double>(b - a);
+}
+
+TEST(Faults, ScrewEfficiencyOfTheLeadAngle) {
+  const ScrewParams s;  // 5 mm lead on 16 mm: tan(lambda) = 5 / (16 pi) = 0.0995
+  const double lambda = std::atan(5.0 / (16.0 * std::numbers::pi));
+  EXPECT_NEAR(ScrewEfficiency(s, 0.0), 1.0, 1e-12);
+  EXPECT_NEAR(ScrewEfficiency(s, 0.005), std::tan(lambda) / std::tan(lambda + std::atan(0.005)), 1e-12);
+  EXPECT_NEAR(ScrewEfficiency(s, 0.005), 0.951, 1e-3);  // catalogue range for ground screws
+  EXPECT_LT(ScrewEfficiency(s, 0.012), ScrewEfficiency(s, 0.005));
+}
+
+TEST(Faults, AxialPlayOfTheSmallerBalls) {
+  // 45 deg contact: play = (3.15 - d) / sin 45.
+  EXPECT_NEAR(AxialPlay(3.15e-3, 3.0e-3, std::numbers::pi / 4), 0.15e-3 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(AxialPlay(3.15e-3, 2.5e-3, std::numbers::pi / 4), 0.65e-3 * std::sqrt(2.0), 1e-12);
+  const RigParams healthy;
+  EXPECT_NEAR(ApplyRigFault(healthy, "backlash1").screw.backlash, 0.2121e-3, 1e-7);
+  EXPECT_NEAR(ApplyRigFault(healthy, "backlash2").screw.backlash, 0.9192e-3, 1e-7);
+  EXPECT_EQ(ApplyRigFault(healthy, "normal").screw.backlash, 0.0);
+}
+
+TEST(Faults, BallDropOverAPit) {
+  // Sagitta of a 3.15 mm ball over a 1 mm pit: r - sqrt(r^2 - 0.25 mm^2).
+  const double r = 1.575e-3;
+  EXPECT_NEAR(BallDrop(3.15e-3, 1e-3, 1.0), r - std::sqrt(r * r - 0.25e-6), 1e-12);
+  EXPECT_EQ(BallDrop(3.15e-3, 4e-3, 0.2e-3), 0.2e-3);  // wider than the ball: to the pit's floor
+}
+
+TEST(Faults, LubricationStagesRaiseFrictionSealDragOnlyInStage2) {
+  const RigParams healthy;
+  const RigParams l1 = ApplyRigFault(healthy, "lackLubrication1");
+  const RigParams l2 = ApplyRigFault(healthy, "lackLubrication2");
+  EXPECT_GT(l1.friction.load_coefficient, healthy.friction.load_coefficient + 0.05);
+  EXPECT_GT(l1.friction.coulomb_extend, healthy.friction.coulomb_extend);
+  EXPECT_EQ(l1.friction.seal_drag, 0.0);
+  // 2 seals x 0.25 x 1 MPa x pi x 16 mm x 2 mm = 50.3 N.
+  EXPECT_NEAR(l2.friction.seal_drag, 50.27, 0.01);
+}
+
+TEST(Faults, SpallDragGrowsWithTheStages) {
+  const RigParams healthy;
+  double previous = 0.0;
+  for (int stage : {1, 2, 4, 6, 8}) {
+    const RigParams p = ApplyRigFault(healthy, "spalling" + std::to_string(stage));
+    double drag = 0.0;
+    for (const auto& s : p.screw.spalls) drag += s.drag_torque;
+    EXPECT_GT(drag, previous) << stage;
+    previous = drag;
+  }
+  EXPECT_EQ(ApplyRigFault(healthy, "spalling7").screw.spalls.size(), 3u);
+  EXPECT_THROW((void)ApplyRigFault(healthy, "spalling9"), InputError);
+  EXPECT_THROW((void)ApplyRigFault(healthy, "rust1"), InputError);
+}
+
+// The faults' signatures in the simulated traces: more current with dry friction, a position
+// step at the force reversal with backlash.
+TEST(Faults, SignaturesInTheSimulatedCycle) {
+  RigParams healthy = LoadRigParams(EMAPHM_SOURCE_DIR "/examples/twin/cranfield-rig.yaml");
+  const CycleRequest req{.load = 196.1, .noise = false};
+  const auto h = SimulateRigCycle(healthy, req);
+  const auto lub = SimulateRigCycle(ApplyRigFault(healthy, "lackLubrication2"), req);
+  EXPECT_GT(Mean(lub.cycle.current, 60, 120), Mean(h.cycle.current, 60, 120) + 0.01);
+  const auto bl = SimulateRigCycle(ApplyRigFault(healthy, "backlash2"), req);
+  // At +20 kgf the axial force reverses at the retraction: the nut crosses the play b, and the
+  // loop sees a position step of up to b.
+  const double play = ApplyRigFault(healthy, "backlash2").screw.backlash;
+  double largest = 0.0;
+  for (std::size_t k = 0; k < h.position_error.size(); ++k) {
+    largest = std::max(largest, std::fabs(bl.position_error[k] - h.position_error[k]));
+  }
+  EXPECT_GT(largest, 0.3 * play);
+  EXPECT_LT(largest, 1.5 * play);
+}
+
+}  // namespace
+}  // namespace emaphm::twin
