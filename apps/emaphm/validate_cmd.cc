@@ -52,13 +52,23 @@ int RunTransfer(const ValidateCranfieldArgs& args, const validation::ValidationO
                    {"simulated_fault_cycles", report.simulated_cycles},
                    {"simulated", validation::ValidationReportToJson(report.simulated)},
                    {"real", validation::ValidationReportToJson(report.real)}};
+  nlohmann::json sig = nlohmann::json::array();
+  for (const auto& r : report.signatures) {
+    sig.push_back({{"condition", r.condition}, {"load_N", JsonNumber(r.load)}, {"feature", r.feature},
+                   {"real_shift", JsonNumber(r.real_shift)},
+                   {"simulated_shift", JsonNumber(r.simulated_shift)},
+                   {"healthy_std", JsonNumber(r.healthy_std)}});
+  }
+  j["signatures"] = sig;
   if (!args.json_path.empty()) WriteJsonAtomically(args.json_path, j);
   if (!args.quiet && args.json_path != "-") {
     std::printf("Trained on real healthy cycles + %d simulated faulty cycles (twin %s):\n%s\n",
                 report.simulated_cycles, args.twin_path.c_str(),
                 validation::FormatValidationReport(report.simulated).c_str());
-    std::printf("Trained on real healthy + real faulty cycles of the same runs:\n%s",
+    std::printf("Trained on real healthy + real faulty cycles of the same runs:\n%s\n",
                 validation::FormatValidationReport(report.real).c_str());
+    std::printf("Fault signatures, recorded vs twin (training runs):\n%s",
+                twin::FormatSignatures(report.signatures).c_str());
   }
   return 0;
 }

@@ -14,8 +14,8 @@ drive:                       # current-regulated microstepping drive
   bus_voltage: 48.0          # C: typical DC bus for NEMA 34 drives
   current_bandwidth: 1.0e4   # C: rad/s current loop
   run_current: 4.0           # C: A amplitude set on the drive (below rated)
-  quiescent_power: 4.0       # T
-  efficiency: 0.87           # T
+  quiescent_power: 7.3       # T
+  efficiency: 0.83           # T
   supply_current_limit: 1.13 # T: the flat drive current at -40 kgf extension
 screw:
   lead: 5.0e-3               # R
@@ -24,13 +24,13 @@ screw:
   balls: 60                  # G: ~3 loaded turns of 16 balls each
   nut_length: 0.04           # G
   inertia: 3.0e-5            # G: 16 mm x 0.3 m steel screw (2.5e-5) + coupling
-  stiffness: 2.0e7           # G, T: N/m screw, nut and frame in series
+  stiffness: 4.4e6           # G, T: N/m screw, nut, load cell and frame in series
   backlash: 0.0              # R: anti-backlash (preloaded) nut
   backlash_force: 5.0        # G
 friction:                    # T (identified); nut, seals and motor losses as one force
-  coulomb_extend: 300.0
-  coulomb_retract: 300.0
-  load_coefficient: 0.2
+  coulomb_extend: 470.0
+  coulomb_retract: 440.0
+  load_coefficient: 0.5
   seal_drag: 0.0
   viscous: 500.0
   smoothing_speed: 1.0e-3
@@ -40,7 +40,7 @@ controller:                  # position loop on the potentiometer, T
   ki: 10.0
   period: 0.04
   max_speed: 0.1
-  max_acceleration: 1.0      # C: step-generator ramp
+  max_acceleration: 0.3      # C, T: step-generator ramp
 profile:                     # R: 120 mm in 5 s, 3 s dwell; files start one sample after motion start
   low: 0.020
   high: 0.140
@@ -53,6 +53,6 @@ sensors:                     # R: 25 Hz; noise levels from the dwell scatter of 
   samples: 324
   position_noise: 2.5e-4
   current_noise: 0.03
-  current_tau: 0.02
+  current_tau: 0.005
 electrical: ideal_current
 step: 1.0e-4

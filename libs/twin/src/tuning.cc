@@ -30,9 +30,8 @@ std::vector<ParameterSlot> TunedSlots() {
       {"drive.efficiency", [](RigParams& p) -> double& { return p.drive.efficiency; }, 0.3, 1.0},
       {"drive.supply_current_limit", [](RigParams& p) -> double& { return p.drive.supply_current_limit; }, 0.5, 3.0},
       {"screw.stiffness", [](RigParams& p) -> double& { return p.screw.stiffness; }, 1.0e5, 1.0e9},
-      {"sensors.current_tau", [](RigParams& p) -> double& { return p.sensors.current_tau; }, 1.0e-3, 0.5},
-      {"friction.viscous", [](RigParams& p) -> double& { return p.friction.viscous; }, 0.0, 1.0e5},
-      {"sensors.position_tau", [](RigParams& p) -> double& { return p.sensors.position_tau; }, 0.0, 0.5},
+      {"sensors.current_tau", [](RigParams& p) -> double& { return p.sensors.current_tau; }, 2.0e-3, 0.5},
+      {"controller.max_acceleration", [](RigParams& p) -> double& { return p.controller.max_acceleration; }, 0.02, 10.0},
   };
 }
 

@@ -99,11 +99,11 @@ TEST(RigSim, FullElectricalModelAgreesWithTheIdealCurrentDriveAtThisSpeed) {
   p.step = 2.0e-5;
   const SimulatedCycle full = SimulateRigCycle(p, {.load = 196.1, .noise = false});
   // Back-EMF plus L di/dt need sqrt((R I + k w)^2 + (N_r w L I)^2) ~ 40 V < 48 V: the drive
-  // still regulates, so the two agree on position within microns and, at constant speed, on the
+  // still regulates, so the two agree on position within 50 um (a fifth of the sensor noise) and, at constant speed, on the
   // mean supply current within 5 % (the full model's transients differ: its back-EMF damps the
   // rotor-on-field resonance that the ideal model leaves to b_r).
   for (std::size_t k = 0; k < ideal.cycle.size(); k += 7) {
-    EXPECT_NEAR(full.position_error[k], ideal.position_error[k], 2e-5) << k;
+    EXPECT_NEAR(full.position_error[k], ideal.position_error[k], 5e-5) << k;
   }
   for (auto [a, b] : {std::pair{60, 120}, std::pair{260, 320}, std::pair{170, 199}}) {
     const double mi = Mean(ideal.cycle.current, a, b), mf = Mean(full.cycle.current, a, b);

@@ -29,10 +29,28 @@ struct TransferOptions {
     const RigParams& twin, const std::vector<std::string>& conditions, const std::vector<int>& runs,
     const std::vector<double>& loads, const TransferOptions& options);
 
+/// Shift of a fault's mean feature from the healthy mean at the same load (training runs),
+/// in the recorded and in the simulated cycles: the evidence of what the twin's fault models
+/// reproduce and what they miss.
+struct SignatureRow {
+  std::string condition;
+  double load = 0.0;  ///< [N]
+  std::string feature;   ///< validation feature name
+  double real_shift = 0.0, simulated_shift = 0.0;
+  double healthy_std = 0.0;  ///< of the feature over the healthy training cycles at that load
+};
+/// The signature features compared (steady current and tracking-error spread per movement).
+[[nodiscard]] std::vector<std::string> SignatureFeatures();
+[[nodiscard]] std::vector<SignatureRow> CompareSignatures(
+    const std::vector<validation::CycleRecord>& real, const std::vector<validation::CycleRecord>& simulated,
+    const std::vector<int>& train_runs);
+[[nodiscard]] std::string FormatSignatures(const std::vector<SignatureRow>& rows);
+
 struct TransferReport {
   validation::ValidationReport simulated;  ///< trained on real healthy + simulated faults
   validation::ValidationReport real;       ///< trained on real healthy + real faults
   int simulated_cycles = 0;
+  std::vector<SignatureRow> signatures;    ///< real vs simulated fault shifts (training runs)
 };
 
 /// Runs both protocols on the real `records` (all conditions). Throws InputError when the

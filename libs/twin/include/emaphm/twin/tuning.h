@@ -8,8 +8,8 @@
 //   sum_levels sum_k ((e_sim,k - ebar_k) / sigma_e)^2 + ((i_sim,k - ibar_k) / sigma_i)^2,
 // e_sim, i_sim the noise-free simulated traces at that load. Parameters: the position loop
 // (K_p, K_i), friction by direction and load (F_c+, F_c-, mu), the drive's current law
-// (P_q, eta_d) and supply-current limit, the axial stiffness (compliance), the viscous
-// friction and the sensors' lags, each bounded to a physical range.
+// (P_q, eta_d) and supply-current limit, the axial stiffness (compliance), the step
+// generator's acceleration ramp and the current sensor's lag, each bounded to a physical range.
 
 #include <map>
 #include <string>
