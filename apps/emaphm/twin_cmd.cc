@@ -1,7 +1,8 @@
-// emaphm twin tune | check: the digital twin of the Cranfield rig tuned to healthy recorded
+// emaphm twin tune | check | figures: the digital twin of the Cranfield rig tuned to healthy recorded
 // cycles and checked on other runs (docs/twin.md).
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -11,7 +12,10 @@
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
 #include "emaphm/io/cranfield_import.h"
+#include "emaphm/twin/faults.h"
+#include "emaphm/twin/figures.h"
 #include "emaphm/twin/rig_params.h"
+#include "emaphm/twin/rig_sim.h"
 #include "emaphm/twin/tuning.h"
 
 namespace emaphm::cli {
@@ -103,6 +107,38 @@ int RunTune(const TwinArgs& a, bool tune) {
   return 0;
 }
 
+struct FigureArgs {
+  std::string rig_path, data_dir, output_dir;
+  double load_kgf = 20.0;
+  std::vector<std::string> conditions{"normal", "lackLubrication2", "backlash2", "spalling8"};
+};
+
+int RunFigures(const FigureArgs& a) {
+  const twin::RigParams rig = twin::LoadRigParams(a.rig_path);
+  const double load = a.load_kgf * 9.80665;
+  for (const auto& condition : a.conditions) {
+    const io::RecordedCyclesFile file = io::ReadCranfieldFile(a.data_dir + "/" + condition + ".csv");
+    std::vector<validation::RigCycle> cycles;
+    for (const TimeSeries& ts : file.cycles) {
+      validation::RigCycle c = validation::RigCycleFromTimeSeries(ts);
+      if (std::fabs(c.load - load) <= 0.005 * std::fabs(load)) cycles.push_back(std::move(c));
+    }
+    if (cycles.empty()) {
+      throw InputError(fmt::format("{}: no cycle at {:g} kgf", file.path, a.load_kgf));
+    }
+    twin::CheckCyclesFitRig(rig, cycles);
+    const auto sim = twin::SimulateRigCycle(twin::ApplyRigFault(rig, condition),
+                                            {.load = load, .noise = false, .condition = condition});
+    twin::OverlayTraces traces{fmt::format("{} at {:g} kgf: {} recorded cycles and the twin",
+                                           condition, a.load_kgf, cycles.size()), {}, &sim.cycle};
+    for (const auto& c : cycles) traces.recorded.push_back(&c);
+    const std::string path = fmt::format("{}/twin-{}-{:g}kgf.svg", a.output_dir, condition, a.load_kgf);
+    WriteFileAtomically(path, twin::OverlaySvg(traces));
+    std::printf("wrote %s\n", path.c_str());
+  }
+  return 0;
+}
+
 void AddCommon(CLI::App* cmd, TwinArgs* a) {
   cmd->add_option("rig", a->rig_path, "rig configuration YAML (examples/twin/cranfield-rig.yaml)")
       ->required();
@@ -129,6 +165,15 @@ void RegisterTwin(CLI::App& app, int& exit_code) {
       "check", "RMS errors of the twin against healthy runs, next to the run-to-run scatter");
   AddCommon(c, check.get());
   c->callback([check, &exit_code] { exit_code = RunTune(*check, false); });
+  auto fig = std::make_shared<FigureArgs>();
+  CLI::App* f = group->add_subcommand(
+      "figures", "SVG overlays of recorded cycles and the twin (healthy and one stage of each fault)");
+  f->add_option("rig", fig->rig_path, "tuned rig configuration YAML")->required();
+  f->add_option("--data", fig->data_dir, "directory of the Cranfield CSV files")->required();
+  f->add_option("-o,--output-dir", fig->output_dir, "directory for the SVG files")->required();
+  f->add_option("--load", fig->load_kgf, "load level [kgf] (default 20)");
+  f->add_option("--conditions", fig->conditions, "conditions to draw")->delimiter(',');
+  f->callback([fig, &exit_code] { exit_code = RunFigures(*fig); });
 }
 
 }  // namespace emaphm::cli
