@@ -35,6 +35,7 @@ struct ValidateCranfieldArgs {
   std::string train_faults = "real";  ///< --train-faults real|simulated
   std::string twin_path;              ///< --twin: tuned rig configuration for simulated faults
   std::vector<int> train_runs{1, 2, 3, 4};
+  bool absolute_faults = false;  ///< --absolute-simulated-faults
 };
 
 // --train-faults simulated: the transfer test of the rig twin (docs/validation-cranfield.md).
@@ -45,10 +46,12 @@ int RunTransfer(const ValidateCranfieldArgs& args, const validation::ValidationO
   const twin::RigParams rig = twin::LoadRigParams(args.twin_path);
   twin::TransferOptions transfer;
   transfer.train_runs = args.train_runs;
+  transfer.relative_to_healthy = !args.absolute_faults;
   const twin::TransferReport report = twin::RunTransferTest(rig, records, transfer, options);
   nlohmann::json j{{"schema", "emaphm.validation.transfer/1"},
                    {"twin", args.twin_path},
                    {"train_runs", args.train_runs},
+                   {"relative_to_healthy", transfer.relative_to_healthy},
                    {"simulated_fault_cycles", report.simulated_cycles},
                    {"simulated", validation::ValidationReportToJson(report.simulated)},
                    {"real", validation::ValidationReportToJson(report.real)}};
@@ -155,6 +158,9 @@ void RegisterValidate(CLI::App& app, int& exit_code) {
                   "with real faults")
       ->check(CLI::IsMember({"real", "simulated"}));
   cmd->add_option("--twin", args->twin_path, "tuned rig configuration (emaphm twin tune -o)");
+  cmd->add_flag("--absolute-simulated-faults", args->absolute_faults,
+                "with --train-faults simulated: use the simulated faulty cycles' features as they "
+                "are, not as real healthy + (twin faulty - twin healthy)");
   cmd->add_option("--train-runs", args->train_runs,
                   "with --train-faults simulated: training runs (default 1,2,3,4)")
       ->delimiter(',');

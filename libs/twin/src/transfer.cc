@@ -105,6 +105,7 @@ std::vector<validation::CycleRecord> SimulateFaultRecords(const RigParams& twin,
                                                           const std::vector<std::string>& conditions,
                                                           const std::vector<int>& runs,
                                                           const std::vector<double>& loads,
+                                                          const std::vector<validation::CycleRecord>& healthy,
                                                           const TransferOptions& options) {
   std::vector<validation::CycleRecord> out;
   for (const auto& condition : conditions) {
@@ -112,6 +113,11 @@ std::vector<validation::CycleRecord> SimulateFaultRecords(const RigParams& twin,
     const RigParams faulty = ApplyRigFault(twin, condition, options.physics);
     for (int run : runs) {
       for (double load : loads) {
+        std::vector<const validation::CycleRecord*> base;
+        for (const auto& h : healthy) {
+          if (h.run == run && std::fabs(h.load - load) <= 0.005 * std::fabs(load)) base.push_back(&h);
+        }
+        if (options.relative_to_healthy && base.empty()) continue;  // no real cycle to carry it
         for (int c = 0; c < options.cycles_per_level; ++c) {
           const std::string name = fmt::format("{}/{}/{:.1f}/{}", condition, run, load, c);
           CycleRequest req{.load = load, .noise = true,
@@ -119,7 +125,18 @@ std::vector<validation::CycleRecord> SimulateFaultRecords(const RigParams& twin,
                            .cycle = c, .condition = condition};
           SimulatedCycle s = SimulateRigCycle(faulty, req);
           s.cycle.source = "twin:" + name;
-          out.push_back(validation::MakeCycleRecord(s.cycle, {}, {}));
+          validation::CycleRecord record = validation::MakeCycleRecord(s.cycle, {}, {});
+          if (options.relative_to_healthy) {
+            req.condition = "normal";
+            SimulatedCycle h = SimulateRigCycle(twin, req);
+            h.cycle.source = s.cycle.source;
+            const validation::CycleRecord twin_healthy = validation::MakeCycleRecord(h.cycle, {}, {});
+            const validation::CycleRecord& real = *base[static_cast<std::size_t>(c) % base.size()];
+            for (std::size_t f = 0; f < record.features.size(); ++f) {
+              record.features[f] = real.features[f] + record.features[f] - twin_healthy.features[f];
+            }
+          }
+          out.push_back(std::move(record));
         }
       }
     }
@@ -155,7 +172,7 @@ TransferReport RunTransferTest(const RigParams& twin,
   TransferReport out;
   std::vector<validation::CycleRecord> sim_train = healthy_train;
   const auto simulated = SimulateFaultRecords(
-      twin, {conditions.begin(), conditions.end()}, options.train_runs, loads, options);
+      twin, {conditions.begin(), conditions.end()}, options.train_runs, loads, healthy_train, options);
   out.simulated_cycles = static_cast<int>(simulated.size());
   sim_train.insert(sim_train.end(), simulated.begin(), simulated.end());
   out.signatures = CompareSignatures(real_train, simulated, options.train_runs);

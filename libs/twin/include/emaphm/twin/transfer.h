@@ -18,6 +18,10 @@ struct TransferOptions {
   std::vector<int> train_runs{1, 2, 3, 4};  ///< real runs for training; the others are tested
   int cycles_per_level = 5;  ///< simulated cycles per fault condition, training run and load
   uint64_t seed = 1;
+  /// Fault cycles as real healthy cycle + (twin faulty - twin healthy, same seed) in feature
+  /// space, so the twin's own healthy misfit does not enter the fault signatures (false: the
+  /// simulated faulty cycles' features as they are).
+  bool relative_to_healthy = true;
   FaultPhysics physics;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
@@ -25,9 +29,13 @@ struct TransferOptions {
 /// Simulated faulty cycles as validation records: for every fault condition among `conditions`
 /// (labels other than "normal"), every run of `runs` and every load, `cycles_per_level` cycles
 /// with sensor noise, seeded by (seed, condition, run, cycle) so the set does not depend on order.
+/// With `relative_to_healthy`, each record is the c-th real healthy record of that run and load
+/// (cyclically) plus the feature difference of the faulty and the healthy twin cycle of the same
+/// seed; `healthy` must then hold such records.
 [[nodiscard]] std::vector<validation::CycleRecord> SimulateFaultRecords(
     const RigParams& twin, const std::vector<std::string>& conditions, const std::vector<int>& runs,
-    const std::vector<double>& loads, const TransferOptions& options);
+    const std::vector<double>& loads, const std::vector<validation::CycleRecord>& healthy,
+    const TransferOptions& options);
 
 /// Shift of a fault's mean feature from the healthy mean at the same load (training runs),
 /// in the recorded and in the simulated cycles: the evidence of what the twin's fault models
