@@ -119,7 +119,9 @@ void ReadSections(const yaml::Node& root, RigParams* p) {
                      {"dwell", &pr.dwell, 0.0, 100.0},
                      {"lead_in", &pr.lead_in, 0.0, 100.0},
                      {"settle", &pr.settle, 0.0, 100.0}});
-    if (!(pr.high > pr.low)) throw n->Error("profile: high must exceed low (a trapezoid)");
+    if (!(pr.high > pr.low)) {
+      throw (n->Has("high") ? n->Child("high") : *n).Error("high must exceed low (a trapezoid)");
+    }
   }
   if (const auto n = section("sensors")) {
     auto& s = p->sensors;

@@ -134,6 +134,8 @@ TEST(RigParams, BadConfigurationNamesFileLineAndKey) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("trapezoid"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("rig.yaml:3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("profile.high"), std::string::npos) << e.what();
   }
   try {
     (void)ParseRigParams("screw:\n  lead: -1\n", "rig.yaml");
