@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "emaphm/core/error.h"
 #include "emaphm/twin/rig_sim.h"
 
@@ -26,29 +28,35 @@ std::vector<validation::RigCycle> Synthetic(const RigParams& truth) {
 TEST(Tuning, RecoversKnownParametersFromSimulatedCycles) {
   RigParams truth = Example();
   truth.step = 2.0e-4;
+  truth.sensors.position_noise *= 0.1;  // the recovery, not the noise, is under test
+  truth.sensors.current_noise *= 0.1;
   const auto cycles = Synthetic(truth);
   RigParams start = truth;
-  start.controller.kp = 4.0;
-  start.friction.coulomb_extend = 200.0;
+  start.controller.kp = 4.5;
+  start.friction.coulomb_extend = 400.0;
   start.drive.efficiency = 0.78;
   TuningOptions options;
   options.runs = {1};
   options.parameters = {"controller.kp", "friction.coulomb_extend", "drive.efficiency"};
-  options.max_iterations = 15;
+  options.max_iterations = 12;
   const TuningSummary s = TuneRig(start, cycles, options);
   ASSERT_TRUE(s.usable) << s.report;
   EXPECT_LT(s.final_cost, 0.5 * s.initial_cost);
-  EXPECT_NEAR(s.params.controller.kp, truth.controller.kp, 0.05 * truth.controller.kp);
-  EXPECT_NEAR(s.params.friction.coulomb_extend, truth.friction.coulomb_extend, 20.0);
-  EXPECT_NEAR(s.params.drive.efficiency, truth.drive.efficiency, 0.01);
+  EXPECT_NEAR(s.params.controller.kp, truth.controller.kp, 0.03 * truth.controller.kp);
+  EXPECT_NEAR(s.params.friction.coulomb_extend, truth.friction.coulomb_extend, 10.0);
+  EXPECT_NEAR(s.params.drive.efficiency, truth.drive.efficiency, 0.005);
   ASSERT_EQ(s.parameters.size(), 3u);
   EXPECT_EQ(s.parameters[0].name, "controller.kp");
-  EXPECT_EQ(s.parameters[0].initial, 4.0);
-  // The tuned twin's RMS errors on the same kind of cycles sit at the noise (ratio near 1).
+  EXPECT_EQ(s.parameters[0].initial, 4.5);
+  // The tuned twin's RMS errors on the same cycles are within the 2 x the scatter, and
+  // the start's are not.
   for (const auto& m : CheckTwin(s.params, cycles, {1}, {1})) {
-    EXPECT_LT(m.current.ratio(), 1.3) << m.movement << " " << m.load;
-    EXPECT_LT(m.position_error.ratio(), 1.3) << m.movement << " " << m.load;
+    EXPECT_LT(m.current.ratio(), 2.0) << m.movement << " " << m.load;
+    EXPECT_LT(m.position_error.ratio(), 2.0) << m.movement << " " << m.load;
   }
+  double worst_start = 0.0;
+  for (const auto& m : CheckTwin(start, cycles, {1}, {1})) worst_start = std::max(worst_start, m.current.ratio());
+  EXPECT_GT(worst_start, 2.0);
 }
 
 TEST(Tuning, HealthyTracesAreMeansPerLoadLevel) {
