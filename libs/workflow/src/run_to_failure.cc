@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "emaphm/core/error.h"
@@ -21,6 +22,7 @@ namespace emaphm::workflow {
 
 namespace dg = emaphm::degradation;
 namespace dx = emaphm::diagnosis;
+namespace pg = emaphm::prognostics;
 
 namespace {
 
@@ -166,6 +168,27 @@ RunToFailureBench::Impl::Impl(const RtfScenario& s) {
 
 RunToFailureBench::Impl::~Impl() = default;
 
+pg::LostMotionEstimate RunToFailureBench::Impl::LostMotion(const TimeSeries& ts) const {
+  const auto channel = [&](const char* name) -> const std::vector<double>& {
+    const Channel* c = ts.Find(name);
+    if (c == nullptr) {
+      throw InputError(SourceMark{check->scenario().file, 0, 0}, "logging.channels",
+                       fmt::format("the screw-wear health check must log '{}'", name));
+    }
+    return c->values;
+  };
+  const ema::EmaParams& p = check->scenario().params.test;
+  pg::LostMotionOptions o;
+  o.transmission = p.screw.lead / (2.0 * std::numbers::pi * p.gearbox.ratio);
+  try {
+    return pg::EstimateLostMotion(ts.time(), channel("test.sensor.motor_angle"),
+                                  channel("test.sensor.ram_position"),
+                                  channel("bed.sensor.load_cell"), o);
+  } catch (const InputError& e) {
+    throw InputError(SourceMark{check->scenario().file, 0, 0}, "profiles.load", e.what());
+  }
+}
+
 MissionRun RunToFailureBench::Impl::RunMission(std::size_t j, const ema::ParameterSetting& target,
                                                uint64_t seed, double thermal_step,
                                                double settle) const {
@@ -203,6 +226,12 @@ HealthCheck RunToFailureBench::Impl::RunCheck(const ema::ParameterSetting& targe
   const double duration = r.series.time().back() - r.series.time().front();
   out.current_limit_fraction = r.summary.time_at_current_limit / duration;
   out.max_tracking_error = r.summary.max_tracking_error;
+  if (mechanism == dg::Mechanism::kScrewWear) {
+    const pg::LostMotionEstimate lm = LostMotion(r.series);
+    out.severity = lm.backlash;
+    out.sigma = lm.sigma;
+    return out;
+  }
   dx::ExtractOptions eo = diagnosis.options.extract;
   eo.source_name = fmt::format("{} (health check, seed {})", check->scenario().file, seed);
   const dx::SampleData samples = dx::ExtractSamples(r.series, diagnosis.options.signals, eo);

@@ -78,7 +78,7 @@ RtfScenario LoadRunToFailureScenario(const std::string& path) {
   if (duty.Has("settle_time")) s.settle_time = duty.RequireInRange("settle_time", 0.0, 1e6);
   ParseMissions(root.Child("missions"), &s);
   const yaml::Node check = root.Child("health_check");
-  check.CheckKeys({"scenario", "diagnosis", "interval"});
+  check.CheckKeys({"scenario", "diagnosis", "interval", "after_detection"});
   s.check_scenario = ResolveFile(check.Child("scenario"), base);
   s.diagnosis_config = ResolveFile(check.Child("diagnosis"), base);
   s.check_interval = check.RequirePositive("interval");
@@ -86,6 +86,16 @@ RtfScenario LoadRunToFailureScenario(const std::string& path) {
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
     throw check.Child("interval")
         .Error(fmt::format("must be a multiple of duty.segment_time ({} s)", s.segment_time));
+  }
+  if (const auto n = check.Optional("after_detection")) {
+    n->CheckKeys({"severity", "interval"});
+    s.detection_severity = n->RequirePositive("severity");
+    s.detected_check_interval = n->RequirePositive("interval");
+    const double parts = s.segment_time / s.detected_check_interval;
+    if (parts < 1.0 || std::abs(parts - std::round(parts)) > 1e-9 * parts) {
+      throw n->Child("interval")
+          .Error(fmt::format("must divide duty.segment_time ({} s)", s.segment_time));
+    }
   }
   if (const auto n = root.Optional("end_of_life")) ParseEndOfLife(*n, &s.end_of_life);
   s.max_service_time = OptionalPositive(root, "max_service_time", s.max_service_time);

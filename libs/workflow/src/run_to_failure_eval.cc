@@ -67,11 +67,6 @@ RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
     : scenario_(scenario), progression_(config.progression) {
   threshold_ = std::isnan(scenario.end_of_life.severity) ? config.prognoser.end_of_life_severity
                                                          : scenario.end_of_life.severity;
-  if (progression_.mechanism == dg::Mechanism::kScrewWear) {
-    throw InputError(SourceMark{config.source, 0, 0}, "mechanism",
-                     "run-to-failure health checks measure the winding short and the bearing "
-                     "friction only (the diagnosis has no backlash estimate yet)");
-  }
   if (progression_.mechanism == dg::Mechanism::kInsulation && threshold_ > 1.0) {
     throw InputError(SourceMark{scenario.source, 0, 0}, "end_of_life.severity",
                      "a shorted fraction must be <= 1");
@@ -130,54 +125,69 @@ RtfTrajectory SimulateRunToFailure(const RunToFailureBench& bench, uint64_t seed
   double m[dg::kMaxRateParameters] = {1.0, 1.0};
   for (int k = 0; k < np; ++k)
     m[k] = tr.multipliers[k] = std::exp(dg::RateScatter(model, k) * unit.Normal());
-  const double drift = dg::RateVolatility(model) * std::sqrt(sc.segment_time);
+  const double volatility = dg::RateVolatility(model);
   dg::ProgressionState state = dg::StateFromSeverity(model, 0.0, 0.0);
   const double ambient = impl.thermal.front().ambient;
   ThermalState thermal{ambient, ambient, ambient};
   const long per_check = std::lround(sc.check_interval / sc.segment_time);
   const long segments = static_cast<long>(std::ceil(sc.max_service_time / sc.segment_time));
+  // After a check has measured the detection severity, each segment is carried in `detected`
+  // parts with a check after each (the mission and its run stay the segment's).
+  const long detected =
+      std::isfinite(sc.detected_check_interval)
+          ? std::lround(sc.segment_time / sc.detected_check_interval)
+          : 1;
+  long parts = 1;
   dg::Stress since_check{0.0, 0.0};
+  double since_time = 0.0;
   for (long k = 0; k < segments; ++k) {
     const double t0 = static_cast<double>(k) * sc.segment_time;
     const std::size_t j = DrawMission(sc.missions, use.Uniform());
     const MissionRun run = impl.RunMission(j, Target(model, state), segment_seeds.NextU64(),
                                            sc.thermal_step, sc.settle_time);
     ++tr.segments;
-    const dg::Stress stress = CarryThermal(run, impl.thermal[j], sc.segment_time, model, &thermal);
-    tr.peak_winding_temperature = thermal.peak_winding;
-    const double crossing =
-        AdvanceSegment(model, stress, sc.segment_time, m, bench.end_of_life_severity(), &state);
-    if (std::isfinite(crossing)) {
-      tr.end_of_life = t0 + crossing;
-      tr.cause = EndOfLifeCause::kSeverity;
-      return tr;
+    const double dt = sc.segment_time / static_cast<double>(parts);
+    const long segment_parts = parts;
+    for (long p = 0; p < segment_parts; ++p) {
+      const dg::Stress stress = CarryThermal(run, impl.thermal[j], dt, model, &thermal);
+      tr.peak_winding_temperature = thermal.peak_winding;
+      const double crossing =
+          AdvanceSegment(model, stress, dt, m, bench.end_of_life_severity(), &state);
+      if (std::isfinite(crossing)) {
+        tr.end_of_life = t0 + static_cast<double>(p) * dt + crossing;
+        tr.cause = EndOfLifeCause::kSeverity;
+        return tr;
+      }
+      since_check.thermal_acceleration += stress.thermal_acceleration * dt;
+      since_check.ram_power += stress.ram_power * dt;
+      since_time += dt;
+      if (volatility > 0.0) {
+        for (int q = 0; q < np; ++q) m[q] *= std::exp(volatility * std::sqrt(dt) * unit.Normal());
+      }
+      if (segment_parts == 1 && (k + 1) % per_check != 0) continue;
+      const double t1 = t0 + static_cast<double>(p + 1) * dt;
+      const HealthCheck check =
+          impl.RunCheck(Target(model, state), check_seeds.NextU64(), model.mechanism);
+      ++tr.checks;
+      const RtfEndOfLife& eol = sc.end_of_life;
+      if (check.current_limit_fraction > eol.current_limit_fraction ||
+          check.max_tracking_error > eol.tracking_tolerance) {
+        tr.end_of_life = t1;
+        tr.cause = check.current_limit_fraction > eol.current_limit_fraction
+                       ? EndOfLifeCause::kCurrentLimit
+                       : EndOfLifeCause::kTracking;
+        return tr;
+      }
+      tr.series.time.push_back(t1);
+      tr.series.value.push_back(check.severity);
+      tr.series.sigma.push_back(check.sigma);
+      tr.series.stress.push_back({since_check.thermal_acceleration / since_time,
+                                  since_check.ram_power / since_time});
+      tr.true_severity.push_back(dg::Severity(model, state));
+      since_check = {0.0, 0.0};
+      since_time = 0.0;
+      if (check.severity >= sc.detection_severity) parts = detected;
     }
-    since_check.thermal_acceleration += stress.thermal_acceleration * sc.segment_time;
-    since_check.ram_power += stress.ram_power * sc.segment_time;
-    if (drift > 0.0) {
-      for (int p = 0; p < np; ++p) m[p] *= std::exp(drift * unit.Normal());
-    }
-    if ((k + 1) % per_check != 0) continue;
-    const double t1 = t0 + sc.segment_time;
-    const HealthCheck check =
-        impl.RunCheck(Target(model, state), check_seeds.NextU64(), model.mechanism);
-    ++tr.checks;
-    const RtfEndOfLife& eol = sc.end_of_life;
-    if (check.current_limit_fraction > eol.current_limit_fraction ||
-        check.max_tracking_error > eol.tracking_tolerance) {
-      tr.end_of_life = t1;
-      tr.cause = check.current_limit_fraction > eol.current_limit_fraction
-                     ? EndOfLifeCause::kCurrentLimit
-                     : EndOfLifeCause::kTracking;
-      return tr;
-    }
-    tr.series.time.push_back(t1);
-    tr.series.value.push_back(check.severity);
-    tr.series.sigma.push_back(check.sigma);
-    tr.series.stress.push_back({since_check.thermal_acceleration / sc.check_interval,
-                                since_check.ram_power / sc.check_interval});
-    tr.true_severity.push_back(dg::Severity(model, state));
-    since_check = {0.0, 0.0};
   }
   return tr;
 }

@@ -6,6 +6,7 @@
 
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/ema/run.h"
+#include "emaphm/prognostics/lost_motion.h"
 #include "emaphm/workflow/run_to_failure.h"
 
 namespace emaphm::workflow {
@@ -59,6 +60,8 @@ struct RunToFailureBench::Impl {
   ~Impl();
   [[nodiscard]] MissionRun RunMission(std::size_t mission, const ema::ParameterSetting& target,
                                       uint64_t seed, double thermal_step, double settle) const;
+  /// The screw's lost-motion measurement on a check's series (prognostics/lost_motion.h).
+  [[nodiscard]] prognostics::LostMotionEstimate LostMotion(const TimeSeries& ts) const;
   [[nodiscard]] HealthCheck RunCheck(const ema::ParameterSetting& target, uint64_t seed,
                                      degradation::Mechanism mechanism) const;
 

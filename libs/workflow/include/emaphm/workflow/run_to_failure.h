@@ -21,7 +21,9 @@
 // segment). Every `check_interval` a full-fidelity health check runs the check scenario with the
 // current fault-target value; diagnosis::Diagnose (bundled calibration) gives the severity
 // measurement (mean of the windows' estimates, sigma below) and the check's RunSummary the
-// functional criteria.
+// functional criteria. Screw wear has no diagnosis estimate: its measurement is the lost-motion
+// indicator (prognostics/lost_motion.h) on the check's motor angle, ram position and load cell,
+// which needs a check under a reversing load.
 //
 // End of life: the first of (a) the severity reaching the threshold, at the exact crossing
 // inside the segment (degradation::TimeToSeverity at the segment's stress), (b) a functional
@@ -77,6 +79,11 @@ struct RtfScenario {
   std::string check_scenario;      ///< full-fidelity health-check scenario
   std::string diagnosis_config;    ///< diagnosis config with its calibration
   double check_interval = 3600.0;  ///< [s] a multiple of segment_time
+  /// Adaptive checking (`health_check.after_detection`): once a check measures a severity >=
+  /// detection_severity, the checks come every detected_check_interval (a divisor of
+  /// segment_time; each segment's mission is then carried in that many parts). NaN = off.
+  double detection_severity = std::numeric_limits<double>::quiet_NaN();
+  double detected_check_interval = std::numeric_limits<double>::quiet_NaN();  ///< [s]
   RtfEndOfLife end_of_life;
   double max_service_time = 1.0e6;  ///< [s] a unit not failed by then has no end of life
   double thermal_step = 0.5;        ///< [s] bin and step of the carried thermal network

@@ -1,0 +1,20 @@
+# Full-fidelity health check of the screw-wear run-to-failure scenario (../rtf-screw-wear.yaml):
+# the same 0.5 Hz +-20 mm sine as health-check.yaml, against a load that reverses, a rectangular
+# -3 / +3 kN wave of period 1.5 s (four reversals in 3 s). While the load holds the nut on one
+# flank the play is taken up on that side; each reversal shifts the drivetrain deflection
+# r theta_m - x by the backlash, which the lost-motion indicator (prognostics/lost_motion.h)
+# reads from the motor angle, the ram position and the load cell.
+name: rtf-health-check-screw
+description: health check, sine position against a reversing rectangular -3 / +3 kN load, 3 s
+configuration: test-bed
+fidelity: full
+duration: 3
+seed: 1
+solver: {method: rk4, step: 1.0e-4}
+logging:
+  rate: 1000
+  channels: ["cmd.*", "test.sensor.*", "bed.sensor.*", "test.drive.*", "test.motor.speed",
+             "test.motor.torque", "test.ram.position"]
+profiles:
+  position: {type: sine, offset: 0.05, amplitude: 0.02, frequency: 0.5}
+  load: {type: rectangular, low: -3000, high: 3000, period: 1.5, duty: 0.5}
