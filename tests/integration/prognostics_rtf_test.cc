@@ -115,6 +115,74 @@ TEST_F(RtfCli, TrajectoryEndsAtTheExactCrossing) {
   EXPECT_NEAR(segs[1].point.ram_force, 3000 * 0.012, 0.1 * 3000 * 0.012);
 }
 
+// Adaptive checking: once a check measures the detection severity the checks come every
+// `after_detection.interval`; the unit's physics is unchanged (same missions, same segment runs,
+// the damage exact in the cumulative stress), so its truth end of life is the fixed schedule's.
+TEST_F(RtfCli, AdaptiveChecksAfterDetectionKeepThePhysics) {
+  std::string text = kScenario;
+  text.replace(text.find("  interval: 1800\n"), 16,
+               "  interval: 1800\n  after_detection: {severity: 0.02, interval: 300}\n");
+  const prognostics::PrognosticsConfig config = prognostics::LoadPrognosticsConfig(config_);
+  const workflow::RtfScenario fixed = workflow::LoadRunToFailureScenario(scenario_);
+  const workflow::RtfScenario adaptive =
+      workflow::LoadRunToFailureScenario(Write("adaptive.yaml", text));
+  ASSERT_DOUBLE_EQ(adaptive.detected_check_interval, 300.0);
+  const workflow::RtfTrajectory a =
+      workflow::SimulateRunToFailure(workflow::RunToFailureBench(fixed, config), 11);
+  const workflow::RtfTrajectory b =
+      workflow::SimulateRunToFailure(workflow::RunToFailureBench(adaptive, config), 11);
+  ASSERT_EQ(b.cause, workflow::EndOfLifeCause::kSeverity);
+  EXPECT_NEAR(b.end_of_life, a.end_of_life, 1e-6 * a.end_of_life);
+  EXPECT_EQ(b.segments, a.segments);
+  const auto& t = b.series.time;
+  std::size_t first = 0;
+  while (first < t.size() && !(b.series.value[first] >= 0.02)) ++first;
+  ASSERT_LT(first + 2, t.size()) << "detected too late for the test";
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    EXPECT_NEAR(t[i] - t[i - 1], i <= first ? 1800.0 : 300.0, 1e-6) << i;
+  }
+  EXPECT_LE(b.end_of_life, t.back() + 300.0);
+  EXPECT_GT(b.checks, a.checks);
+
+  text.replace(text.find("interval: 300}"), 14, "interval: 700}");
+  const std::string bad = Write("bad-adaptive.yaml", text);
+  const CliResult r = Cli({"prognose", "evaluate", config_, "--scenario", bad, "--runs", "1",
+                           "--json", Path("bad.json")});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("'health_check.after_detection.interval': must divide"));
+  EXPECT_FALSE(fs::exists(Path("bad.json")));
+}
+
+// Screw wear: the health check under a reversing load gives the lost-motion estimate of the
+// backlash (no diagnosis estimate exists); it tracks the simulated screw's dead zone.
+TEST_F(RtfCli, ScrewWearIsMeasuredByTheLostMotionIndicator) {
+  // k = 6.4e-5 (8x the bundled screw): the median unit reaches 100 um in about 3 h.
+  const std::string config = Write("screw.yaml", R"(mechanism: screw_wear
+law: {wear_coefficient: 6.4e-5, feedback_severity: 50.0e-6, coefficient_scatter: 0.3}
+end_of_life_severity: 100.0e-6
+usage:
+  mission_duration: 600
+  segments:
+    - {name: cycling, fraction: 1.0, ram_force: 5000, ram_speed: 0.012}
+filter: {particles: 300}
+prediction: {samples: 300, interval: 1800}
+)");
+  std::string text = kScenario;
+  text.replace(text.find("rtf/health-check.yaml"), 21, "rtf/health-check-screw.yaml");
+  text.replace(text.find("severity: 0.1"), 13, "severity: 100.0e-6");
+  const workflow::RtfScenario scenario =
+      workflow::LoadRunToFailureScenario(Write("rtf-screw.yaml", text));
+  const workflow::RunToFailureBench bench(scenario, prognostics::LoadPrognosticsConfig(config));
+  const workflow::RtfTrajectory tr = workflow::SimulateRunToFailure(bench, 11);
+  ASSERT_EQ(tr.cause, workflow::EndOfLifeCause::kSeverity);
+  ASSERT_GE(tr.series.time.size(), 3u);
+  for (std::size_t i = 0; i < tr.series.time.size(); ++i) {
+    EXPECT_GT(tr.series.sigma[i], 0.0);
+    EXPECT_LT(tr.series.sigma[i], 3.0e-6);
+    EXPECT_NEAR(tr.series.value[i], tr.true_severity[i], 2.0e-6) << i;
+  }
+}
+
 TEST_F(RtfCli, SameBytesWhateverTheThreadCount) {
   const CliResult one = Cli({"prognose", "evaluate", config_, "--scenario", scenario_, "--runs",
                              "3", "--threads", "1", "--json", Path("one.json")});
