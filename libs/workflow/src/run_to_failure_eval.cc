@@ -60,6 +60,41 @@ dg::DutySegment EquivalentSegment(const dg::ProgressionModel& m, const RtfMissio
   return seg;
 }
 
+// Lags of the thermal-memory autocovariance [segments]: ten segments cover several surface time
+// constants of the bundled network (3000 s against 1200 s segments).
+constexpr int kMemoryLags = 10;
+
+// The part of the cumulative stress's variance rate the independent-missions model leaves out.
+// Segment k's stress is its mission's mean plus a deviation set by the thermal state it started
+// from: s_k = mu_{j_k} + e_k. The missions are drawn independently, so the mission means add
+// tau sigma_mu^2 (the usage's own variance rate); the deviations add
+//   tau [gamma_0^ee + 2 sum_{l=1..L} (gamma_l^de + gamma_l^ed + gamma_l^ee)],
+// d_k = mu_{j_k} - mu (mu the fraction-weighted mean), gamma_l^ab = (1/N) sum_k a_k b_{k+l}:
+// a hot mission warms the segments after it. Zero for wear (no thermal memory in |F v|).
+double ThermalMemoryVarianceRate(const std::vector<RtfMission>& missions,
+                                 const std::vector<std::size_t>& drawn,
+                                 const std::vector<double>& stress,
+                                 const std::vector<double>& mission_mean, double tau) {
+  double mu = 0.0;
+  for (std::size_t j = 0; j < missions.size(); ++j) mu += missions[j].fraction * mission_mean[j];
+  const std::size_t n = drawn.size();
+  std::vector<double> d(n), e(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    d[k] = mission_mean[drawn[k]] - mu;
+    e[k] = stress[k] - mission_mean[drawn[k]];
+  }
+  const auto gamma = [&](const std::vector<double>& a, const std::vector<double>& b, int lag) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k + lag < n; ++k) sum += a[k] * b[k + lag];
+    return sum / static_cast<double>(n);
+  };
+  double total = gamma(e, e, 0);
+  for (int l = 1; l <= kMemoryLags; ++l) {
+    total += 2.0 * (gamma(d, e, l) + gamma(e, d, l) + gamma(e, e, l));
+  }
+  return tau * total;
+}
+
 }  // namespace
 
 RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
@@ -87,6 +122,8 @@ RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
   const std::size_t n = scenario.missions.size();
   std::vector<double> af(n, 0.0), winding(n, 0.0);
   std::vector<int> count(n, 0);
+  std::vector<std::size_t> drawn;
+  std::vector<double> segment_af;
   const int warm_up =
       static_cast<int>(std::ceil(WarmUp(impl_->thermal.front().params) / scenario.segment_time));
   for (int k = 0; k < warm_up + kCharacterisationSegments; ++k) {
@@ -95,6 +132,8 @@ RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
     const dg::Stress stress =
         CarryThermal(nominal[j], impl_->thermal[j], scenario.segment_time, progression_, &state);
     if (k < warm_up) continue;
+    drawn.push_back(j);
+    segment_af.push_back(stress.thermal_acceleration);
     af[j] += stress.thermal_acceleration;
     winding[j] += 0.5 * (start + state.winding);
     ++count[j];
@@ -109,6 +148,11 @@ RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
     const dg::Stress mean{af[j] / count[j], nominal[j].ram_power};
     mission_usage_.segments.push_back(
         EquivalentSegment(progression_, scenario.missions[j], mean, winding[j] / count[j]));
+  }
+  if (progression_.mechanism == dg::Mechanism::kInsulation) {
+    for (std::size_t j = 0; j < n; ++j) af[j] /= count[j];
+    memory_variance_rate_ = ThermalMemoryVarianceRate(scenario.missions, drawn, segment_af, af,
+                                                      scenario.segment_time);
   }
 }
 
@@ -200,9 +244,13 @@ RtfEvaluation EvaluateRunToFailure(const pg::PrognosticsConfig& config, const Rt
   const RunToFailureBench bench(scenario, config);
   pg::PrognoserOptions options = config.prognoser;
   options.end_of_life_severity = bench.end_of_life_severity();
-  const pg::PrognoserModel base = pg::MakePrognoserModel(
+  pg::PrognoserModel base = pg::MakePrognoserModel(
       config.progression,
       scenario.expected_usage_from_missions ? bench.mission_usage() : config.usage, options);
+  if (scenario.expected_usage_from_missions) {
+    base.stress_variance_rate =
+        std::max(0.0, base.stress_variance_rate + bench.memory_variance_rate());
+  }
   const double lower = 0.5 - 0.5 * config.interval_probability;
   RtfEvaluation out;
   std::vector<pg::RunEvaluation> per_run(static_cast<std::size_t>(runs));

@@ -127,6 +127,15 @@ class RunToFailureBench {
   /// that drew it, as a usage segment with AF(T) = <AF> and F = <P> at v = 1 m/s
   /// (mission_duration = segment_time).
   [[nodiscard]] const degradation::Usage& mission_usage() const { return mission_usage_; }
+  /// [stress^2 s] what the thermal memory adds to the variance rate of the cumulative stress
+  /// over the independent-missions value tau sigma^2 of mission_usage(): segment k's stress is
+  /// its mission's mean plus a deviation e_k set by the thermal state it starts from, and a hot
+  /// mission warms the segments after it. From the same characterisation sequence,
+  ///   tau [gamma_0^ee + 2 sum_{l=1..10} (gamma_l^de + gamma_l^ed + gamma_l^ee)],
+  /// d_k the mission mean's deviation from the mean, gamma_l^ab the lag-l cross-covariance.
+  /// Insulation only (0 for wear: |F v| has no memory). The prognoser's variance rate is the
+  /// sum (`expected_usage: missions`).
+  [[nodiscard]] double memory_variance_rate() const { return memory_variance_rate_; }
 
   struct Impl;
   [[nodiscard]] const Impl& impl() const { return *impl_; }
@@ -136,6 +145,7 @@ class RunToFailureBench {
   degradation::ProgressionModel progression_;
   double threshold_ = 0.0;
   degradation::Usage mission_usage_;
+  double memory_variance_rate_ = 0.0;
   std::unique_ptr<Impl> impl_;
 };
 
