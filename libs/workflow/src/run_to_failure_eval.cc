@@ -60,17 +60,12 @@ dg::DutySegment EquivalentSegment(const dg::ProgressionModel& m, const RtfMissio
   return seg;
 }
 
+}  // namespace
+
 // Lags of the thermal-memory autocovariance [segments]: ten segments cover several surface time
 // constants of the bundled network (3000 s against 1200 s segments).
 constexpr int kMemoryLags = 10;
 
-// The part of the cumulative stress's variance rate the independent-missions model leaves out.
-// Segment k's stress is its mission's mean plus a deviation set by the thermal state it started
-// from: s_k = mu_{j_k} + e_k. The missions are drawn independently, so the mission means add
-// tau sigma_mu^2 (the usage's own variance rate); the deviations add
-//   tau [gamma_0^ee + 2 sum_{l=1..L} (gamma_l^de + gamma_l^ed + gamma_l^ee)],
-// d_k = mu_{j_k} - mu (mu the fraction-weighted mean), gamma_l^ab = (1/N) sum_k a_k b_{k+l}:
-// a hot mission warms the segments after it. Zero for wear (no thermal memory in |F v|).
 double ThermalMemoryVarianceRate(const std::vector<RtfMission>& missions,
                                  const std::vector<std::size_t>& drawn,
                                  const std::vector<double>& stress,
@@ -94,8 +89,6 @@ double ThermalMemoryVarianceRate(const std::vector<RtfMission>& missions,
   }
   return tau * total;
 }
-
-}  // namespace
 
 RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
                                      const pg::PrognosticsConfig& config)

@@ -47,6 +47,18 @@ struct ThermalSetting {
                                                const degradation::ProgressionModel& model,
                                                ThermalState* state);
 
+/// What thermal memory adds to the variance rate of the cumulative stress over the
+/// independent-missions value (RunToFailureBench::memory_variance_rate): segment k (mission
+/// drawn[k], stress stress[k]) is its mission's mean plus a deviation, s_k = mu_j + e_k;
+///   tau [gamma_0^ee + 2 sum_{l=1..10} (gamma_l^de + gamma_l^ed + gamma_l^ee)],
+/// d_k = mu_{j_k} - sum_j fraction_j mu_j, gamma_l^ab = (1/N) sum_k a_k b_{k+l}. The mission
+/// means' own lag covariances are left out: the draws are independent.
+[[nodiscard]] double ThermalMemoryVarianceRate(const std::vector<RtfMission>& missions,
+                                               const std::vector<std::size_t>& drawn,
+                                               const std::vector<double>& stress,
+                                               const std::vector<double>& mission_mean,
+                                               double tau);
+
 /// What a health check gives.
 struct HealthCheck {
   double severity = 0.0;  ///< mean of the windows' severity estimates (NaN: none)

@@ -10,6 +10,7 @@
 
 #include "../src/run_to_failure_internal.h"
 #include "emaphm/core/error.h"
+#include "emaphm/core/random.h"
 
 namespace emaphm::workflow {
 namespace {
@@ -134,6 +135,30 @@ TEST(RunToFailureThermal, CopperLossFollowsTheCarriedTemperature) {
 }
 
 // E_cu = 10 t J, F = 1000 N, v = 0.01 sin-free constant: heat 10 W in every bin, P = 10 W.
+// Thermal memory of the future use: missions A (mean 1) and B (mean 3) drawn independently
+// with probability 1/2 (d_k = -1 or +1), and each segment warmed by the one before it,
+// e_k = c d_{k-1}. Then gamma_0^ee = c^2, gamma_1^de = c, and every other term has zero
+// expectation: the variance rate added is tau (c^2 + 2 c) = 1.25 tau for c = 0.5, within the
+// sampling error of 20,000 segments (about 0.03). Without memory (e = 0) it is exactly zero.
+TEST(RunToFailureUsage, ThermalMemoryVarianceRateOfAnAutoregressiveSequence) {
+  const std::vector<RtfMission> missions = {{"A", 0.5, {}}, {"B", 0.5, {}}};
+  const std::vector<double> mean = {1.0, 3.0};
+  RandomStream rng(3, "memory");
+  std::vector<std::size_t> drawn;
+  std::vector<double> stress, plain;
+  double previous = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const std::size_t j = rng.Uniform() < 0.5 ? 0 : 1;
+    drawn.push_back(j);
+    stress.push_back(mean[j] + 0.5 * previous);
+    plain.push_back(mean[j]);
+    previous = mean[j] - 2.0;
+  }
+  EXPECT_NEAR(ThermalMemoryVarianceRate(missions, drawn, stress, mean, 1200.0) / 1200.0, 1.25,
+              0.05);
+  EXPECT_EQ(ThermalMemoryVarianceRate(missions, drawn, plain, mean, 1200.0), 0.0);
+}
+
 TEST(RunToFailureMission, SummaryOfAHandMadeRun) {
   TimeSeries ts;
   for (int i = 0; i <= 200; ++i) ts.time().push_back(0.01 * i);
