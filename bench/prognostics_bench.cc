@@ -115,19 +115,22 @@ BENCHMARK(BM_EvaluateOneTrajectory)->DenseRange(0, 2)->Unit(benchmark::kMillisec
 // prognoser. The end-of-life threshold is raised out of reach so every iteration is the whole
 // 24 h; the bench (test beds, calibration, usage characterisation) is built outside the loop.
 void BM_RunToFailure24h(benchmark::State& state) {
-  const bool insulation = state.range(0) == 1;
+  // 0 bearing wear, 1 insulation (checks every 300 s once a short is measured), 2 screw wear
+  // (lost-motion indicator on a reversing-load check).
+  const int example = static_cast<int>(state.range(0));
+  const char* const names[3] = {"bearing-wear", "winding-insulation", "screw-wear"};
   const std::string dir = std::string(EMAPHM_SOURCE_DIR) + "/examples/prognostics/";
-  pg::PrognosticsConfig c = pg::LoadPrognosticsConfig(
-      dir + (insulation ? "winding-insulation.yaml" : "bearing-wear.yaml"));
-  emaphm::workflow::RtfScenario s = emaphm::workflow::LoadRunToFailureScenario(
-      dir + (insulation ? "rtf-winding-insulation.yaml" : "rtf-bearing-wear.yaml"));
+  pg::PrognosticsConfig c = pg::LoadPrognosticsConfig(dir + names[example] + ".yaml");
+  emaphm::workflow::RtfScenario s =
+      emaphm::workflow::LoadRunToFailureScenario(dir + "rtf-" + names[example] + ".yaml");
   s.max_service_time = 86400.0;
-  s.end_of_life.severity = 0.99;
+  s.end_of_life.severity = example == 2 ? 1.0e-3 : 0.99;  // out of reach: the whole day
   s.end_of_life.current_limit_fraction = s.end_of_life.tracking_tolerance = 1e9;
   const emaphm::workflow::RunToFailureBench bench(s, c);
   pg::PrognoserOptions po = c.prognoser;
   po.end_of_life_severity = bench.end_of_life_severity();
-  const pg::PrognoserModel model = pg::MakePrognoserModel(c.progression, bench.mission_usage(), po);
+  pg::PrognoserModel model = pg::MakePrognoserModel(c.progression, bench.mission_usage(), po);
+  model.stress_variance_rate += bench.memory_variance_rate();
   pg::PrognoserData data(model);
   uint64_t seed = 1;
   int checks = 0;
@@ -139,9 +142,9 @@ void BM_RunToFailure24h(benchmark::State& state) {
     checks = tr.checks;
   }
   state.counters["checks"] = checks;
-  state.SetLabel(insulation ? "insulation" : "bearing wear");
+  state.SetLabel(names[example]);
 }
-BENCHMARK(BM_RunToFailure24h)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RunToFailure24h)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 
