@@ -115,8 +115,8 @@ BENCHMARK(BM_EvaluateOneTrajectory)->DenseRange(0, 2)->Unit(benchmark::kMillisec
 // prognoser. The end-of-life threshold is raised out of reach so every iteration is the whole
 // 24 h; the bench (test beds, calibration, usage characterisation) is built outside the loop.
 void BM_RunToFailure24h(benchmark::State& state) {
-  // 0 bearing wear, 1 insulation (checks every 300 s once a short is measured), 2 screw wear
-  // (lost-motion indicator on a reversing-load check).
+  // 0 bearing wear, 1 insulation, 2 screw wear (lost-motion indicator on a reversing-load
+  // check).
   const int example = static_cast<int>(state.range(0));
   const char* const names[3] = {"bearing-wear", "winding-insulation", "screw-wear"};
   const std::string dir = std::string(EMAPHM_SOURCE_DIR) + "/examples/prognostics/";

@@ -22,9 +22,6 @@ health_check:
   scenario: rtf/health-check.yaml
   diagnosis: ../diagnosis/landing-gear.yaml
   interval: 3600
-  after_detection:                # once a check measures a short, check every 5 min of cycling
-    severity: 0.04
-    interval: 300
 end_of_life:
   severity: 0.3                   # shorted fraction of phase a's turns
   current_limit_fraction: 0.05

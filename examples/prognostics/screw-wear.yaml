@@ -1,7 +1,8 @@
 # Ball-screw wear: backlash grows with the load carried and the travel (Archard on the ball
 # tracks), accelerated to fail in about a day of the landing-gear duty (docs/prognostics.md).
-# The diagnosis has no backlash estimator yet: data must carry a backlash estimate and its sigma
-# (set `data` below), or use the synthetic evaluation.
+# The diagnosis has no backlash estimator: recorded data must carry a backlash estimate and its
+# sigma (`data` below); the simulated run-to-failure (rtf-screw-wear.yaml) measures it with the
+# lost-motion indicator on a reversing-load check (prognostics/lost_motion.h).
 description: Ball-screw wear to 100 um of backlash on the landing-gear EMA
 mechanism: screw_wear
 law:                             # degradation/wear.h; omitted keys keep ScrewWearDefaults()
