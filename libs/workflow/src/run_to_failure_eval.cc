@@ -62,16 +62,39 @@ dg::DutySegment EquivalentSegment(const dg::ProgressionModel& m, const RtfMissio
 
 }  // namespace
 
+// Lags of the thermal-memory autocovariance [segments]: ten segments cover several surface time
+// constants of the bundled network (3000 s against 1200 s segments).
+constexpr int kMemoryLags = 10;
+
+double ThermalMemoryVarianceRate(const std::vector<RtfMission>& missions,
+                                 const std::vector<std::size_t>& drawn,
+                                 const std::vector<double>& stress,
+                                 const std::vector<double>& mission_mean, double tau) {
+  double mu = 0.0;
+  for (std::size_t j = 0; j < missions.size(); ++j) mu += missions[j].fraction * mission_mean[j];
+  const std::size_t n = drawn.size();
+  std::vector<double> d(n), e(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    d[k] = mission_mean[drawn[k]] - mu;
+    e[k] = stress[k] - mission_mean[drawn[k]];
+  }
+  const auto gamma = [&](const std::vector<double>& a, const std::vector<double>& b, int lag) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k + lag < n; ++k) sum += a[k] * b[k + lag];
+    return sum / static_cast<double>(n);
+  };
+  double total = gamma(e, e, 0);
+  for (int l = 1; l <= kMemoryLags; ++l) {
+    total += 2.0 * (gamma(d, e, l) + gamma(e, d, l) + gamma(e, e, l));
+  }
+  return tau * total;
+}
+
 RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
                                      const pg::PrognosticsConfig& config)
     : scenario_(scenario), progression_(config.progression) {
   threshold_ = std::isnan(scenario.end_of_life.severity) ? config.prognoser.end_of_life_severity
                                                          : scenario.end_of_life.severity;
-  if (progression_.mechanism == dg::Mechanism::kScrewWear) {
-    throw InputError(SourceMark{config.source, 0, 0}, "mechanism",
-                     "run-to-failure health checks measure the winding short and the bearing "
-                     "friction only (the diagnosis has no backlash estimate yet)");
-  }
   if (progression_.mechanism == dg::Mechanism::kInsulation && threshold_ > 1.0) {
     throw InputError(SourceMark{scenario.source, 0, 0}, "end_of_life.severity",
                      "a shorted fraction must be <= 1");
@@ -92,6 +115,8 @@ RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
   const std::size_t n = scenario.missions.size();
   std::vector<double> af(n, 0.0), winding(n, 0.0);
   std::vector<int> count(n, 0);
+  std::vector<std::size_t> drawn;
+  std::vector<double> segment_af;
   const int warm_up =
       static_cast<int>(std::ceil(WarmUp(impl_->thermal.front().params) / scenario.segment_time));
   for (int k = 0; k < warm_up + kCharacterisationSegments; ++k) {
@@ -100,6 +125,8 @@ RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
     const dg::Stress stress =
         CarryThermal(nominal[j], impl_->thermal[j], scenario.segment_time, progression_, &state);
     if (k < warm_up) continue;
+    drawn.push_back(j);
+    segment_af.push_back(stress.thermal_acceleration);
     af[j] += stress.thermal_acceleration;
     winding[j] += 0.5 * (start + state.winding);
     ++count[j];
@@ -114,6 +141,11 @@ RunToFailureBench::RunToFailureBench(const RtfScenario& scenario,
     const dg::Stress mean{af[j] / count[j], nominal[j].ram_power};
     mission_usage_.segments.push_back(
         EquivalentSegment(progression_, scenario.missions[j], mean, winding[j] / count[j]));
+  }
+  if (progression_.mechanism == dg::Mechanism::kInsulation) {
+    for (std::size_t j = 0; j < n; ++j) af[j] /= count[j];
+    memory_variance_rate_ = ThermalMemoryVarianceRate(scenario.missions, drawn, segment_af, af,
+                                                      scenario.segment_time);
   }
 }
 
@@ -130,54 +162,69 @@ RtfTrajectory SimulateRunToFailure(const RunToFailureBench& bench, uint64_t seed
   double m[dg::kMaxRateParameters] = {1.0, 1.0};
   for (int k = 0; k < np; ++k)
     m[k] = tr.multipliers[k] = std::exp(dg::RateScatter(model, k) * unit.Normal());
-  const double drift = dg::RateVolatility(model) * std::sqrt(sc.segment_time);
+  const double volatility = dg::RateVolatility(model);
   dg::ProgressionState state = dg::StateFromSeverity(model, 0.0, 0.0);
   const double ambient = impl.thermal.front().ambient;
   ThermalState thermal{ambient, ambient, ambient};
   const long per_check = std::lround(sc.check_interval / sc.segment_time);
   const long segments = static_cast<long>(std::ceil(sc.max_service_time / sc.segment_time));
+  // After a check has measured the detection severity, each segment is carried in `detected`
+  // parts with a check after each (the mission and its run stay the segment's).
+  const long detected =
+      std::isfinite(sc.detected_check_interval)
+          ? std::lround(sc.segment_time / sc.detected_check_interval)
+          : 1;
+  long parts = 1;
   dg::Stress since_check{0.0, 0.0};
+  double since_time = 0.0;
   for (long k = 0; k < segments; ++k) {
     const double t0 = static_cast<double>(k) * sc.segment_time;
     const std::size_t j = DrawMission(sc.missions, use.Uniform());
     const MissionRun run = impl.RunMission(j, Target(model, state), segment_seeds.NextU64(),
                                            sc.thermal_step, sc.settle_time);
     ++tr.segments;
-    const dg::Stress stress = CarryThermal(run, impl.thermal[j], sc.segment_time, model, &thermal);
-    tr.peak_winding_temperature = thermal.peak_winding;
-    const double crossing =
-        AdvanceSegment(model, stress, sc.segment_time, m, bench.end_of_life_severity(), &state);
-    if (std::isfinite(crossing)) {
-      tr.end_of_life = t0 + crossing;
-      tr.cause = EndOfLifeCause::kSeverity;
-      return tr;
+    const double dt = sc.segment_time / static_cast<double>(parts);
+    const long segment_parts = parts;
+    for (long p = 0; p < segment_parts; ++p) {
+      const dg::Stress stress = CarryThermal(run, impl.thermal[j], dt, model, &thermal);
+      tr.peak_winding_temperature = thermal.peak_winding;
+      const double crossing =
+          AdvanceSegment(model, stress, dt, m, bench.end_of_life_severity(), &state);
+      if (std::isfinite(crossing)) {
+        tr.end_of_life = t0 + static_cast<double>(p) * dt + crossing;
+        tr.cause = EndOfLifeCause::kSeverity;
+        return tr;
+      }
+      since_check.thermal_acceleration += stress.thermal_acceleration * dt;
+      since_check.ram_power += stress.ram_power * dt;
+      since_time += dt;
+      if (volatility > 0.0) {
+        for (int q = 0; q < np; ++q) m[q] *= std::exp(volatility * std::sqrt(dt) * unit.Normal());
+      }
+      if (segment_parts == 1 && (k + 1) % per_check != 0) continue;
+      const double t1 = t0 + static_cast<double>(p + 1) * dt;
+      const HealthCheck check =
+          impl.RunCheck(Target(model, state), check_seeds.NextU64(), model.mechanism);
+      ++tr.checks;
+      const RtfEndOfLife& eol = sc.end_of_life;
+      if (check.current_limit_fraction > eol.current_limit_fraction ||
+          check.max_tracking_error > eol.tracking_tolerance) {
+        tr.end_of_life = t1;
+        tr.cause = check.current_limit_fraction > eol.current_limit_fraction
+                       ? EndOfLifeCause::kCurrentLimit
+                       : EndOfLifeCause::kTracking;
+        return tr;
+      }
+      tr.series.time.push_back(t1);
+      tr.series.value.push_back(check.severity);
+      tr.series.sigma.push_back(check.sigma);
+      tr.series.stress.push_back({since_check.thermal_acceleration / since_time,
+                                  since_check.ram_power / since_time});
+      tr.true_severity.push_back(dg::Severity(model, state));
+      since_check = {0.0, 0.0};
+      since_time = 0.0;
+      if (check.severity >= sc.detection_severity) parts = detected;
     }
-    since_check.thermal_acceleration += stress.thermal_acceleration * sc.segment_time;
-    since_check.ram_power += stress.ram_power * sc.segment_time;
-    if (drift > 0.0) {
-      for (int p = 0; p < np; ++p) m[p] *= std::exp(drift * unit.Normal());
-    }
-    if ((k + 1) % per_check != 0) continue;
-    const double t1 = t0 + sc.segment_time;
-    const HealthCheck check =
-        impl.RunCheck(Target(model, state), check_seeds.NextU64(), model.mechanism);
-    ++tr.checks;
-    const RtfEndOfLife& eol = sc.end_of_life;
-    if (check.current_limit_fraction > eol.current_limit_fraction ||
-        check.max_tracking_error > eol.tracking_tolerance) {
-      tr.end_of_life = t1;
-      tr.cause = check.current_limit_fraction > eol.current_limit_fraction
-                     ? EndOfLifeCause::kCurrentLimit
-                     : EndOfLifeCause::kTracking;
-      return tr;
-    }
-    tr.series.time.push_back(t1);
-    tr.series.value.push_back(check.severity);
-    tr.series.sigma.push_back(check.sigma);
-    tr.series.stress.push_back({since_check.thermal_acceleration / sc.check_interval,
-                                since_check.ram_power / sc.check_interval});
-    tr.true_severity.push_back(dg::Severity(model, state));
-    since_check = {0.0, 0.0};
   }
   return tr;
 }
@@ -190,9 +237,13 @@ RtfEvaluation EvaluateRunToFailure(const pg::PrognosticsConfig& config, const Rt
   const RunToFailureBench bench(scenario, config);
   pg::PrognoserOptions options = config.prognoser;
   options.end_of_life_severity = bench.end_of_life_severity();
-  const pg::PrognoserModel base = pg::MakePrognoserModel(
+  pg::PrognoserModel base = pg::MakePrognoserModel(
       config.progression,
       scenario.expected_usage_from_missions ? bench.mission_usage() : config.usage, options);
+  if (scenario.expected_usage_from_missions) {
+    base.stress_variance_rate =
+        std::max(0.0, base.stress_variance_rate + bench.memory_variance_rate());
+  }
   const double lower = 0.5 - 0.5 * config.interval_probability;
   RtfEvaluation out;
   std::vector<pg::RunEvaluation> per_run(static_cast<std::size_t>(runs));

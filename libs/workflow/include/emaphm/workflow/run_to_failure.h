@@ -21,7 +21,9 @@
 // segment). Every `check_interval` a full-fidelity health check runs the check scenario with the
 // current fault-target value; diagnosis::Diagnose (bundled calibration) gives the severity
 // measurement (mean of the windows' estimates, sigma below) and the check's RunSummary the
-// functional criteria.
+// functional criteria. Screw wear has no diagnosis estimate: its measurement is the lost-motion
+// indicator (prognostics/lost_motion.h) on the check's motor angle, ram position and load cell,
+// which needs a check under a reversing load.
 //
 // End of life: the first of (a) the severity reaching the threshold, at the exact crossing
 // inside the segment (degradation::TimeToSeverity at the segment's stress), (b) a functional
@@ -77,6 +79,11 @@ struct RtfScenario {
   std::string check_scenario;      ///< full-fidelity health-check scenario
   std::string diagnosis_config;    ///< diagnosis config with its calibration
   double check_interval = 3600.0;  ///< [s] a multiple of segment_time
+  /// Adaptive checking (`health_check.after_detection`): once a check measures a severity >=
+  /// detection_severity, the checks come every detected_check_interval (a divisor of
+  /// segment_time; each segment's mission is then carried in that many parts). NaN = off.
+  double detection_severity = std::numeric_limits<double>::quiet_NaN();
+  double detected_check_interval = std::numeric_limits<double>::quiet_NaN();  ///< [s]
   RtfEndOfLife end_of_life;
   double max_service_time = 1.0e6;  ///< [s] a unit not failed by then has no end of life
   double thermal_step = 0.5;        ///< [s] bin and step of the carried thermal network
@@ -120,6 +127,15 @@ class RunToFailureBench {
   /// that drew it, as a usage segment with AF(T) = <AF> and F = <P> at v = 1 m/s
   /// (mission_duration = segment_time).
   [[nodiscard]] const degradation::Usage& mission_usage() const { return mission_usage_; }
+  /// [stress^2 s] what the thermal memory adds to the variance rate of the cumulative stress
+  /// over the independent-missions value tau sigma^2 of mission_usage(): segment k's stress is
+  /// its mission's mean plus a deviation e_k set by the thermal state it starts from, and a hot
+  /// mission warms the segments after it. From the same characterisation sequence,
+  ///   tau [gamma_0^ee + 2 sum_{l=1..10} (gamma_l^de + gamma_l^ed + gamma_l^ee)],
+  /// d_k the mission mean's deviation from the mean, gamma_l^ab the lag-l cross-covariance.
+  /// Insulation only (0 for wear: |F v| has no memory). The prognoser's variance rate is the
+  /// sum (`expected_usage: missions`).
+  [[nodiscard]] double memory_variance_rate() const { return memory_variance_rate_; }
 
   struct Impl;
   [[nodiscard]] const Impl& impl() const { return *impl_; }
@@ -129,6 +145,7 @@ class RunToFailureBench {
   degradation::ProgressionModel progression_;
   double threshold_ = 0.0;
   degradation::Usage mission_usage_;
+  double memory_variance_rate_ = 0.0;
   std::unique_ptr<Impl> impl_;
 };
 
