@@ -58,9 +58,11 @@ double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& 
   if (grad != nullptr) std::fill(grad, grad + kNumParams, 0.0);
   switch (eq) {
     case Equation::kTorque: {
-      const double inv = 1.0 / sc.torque;
+      // In measured-current units, r_tau / kappa (header).
+      const double inv = 1.0 / (sc.torque * s.kappa);
+      const double r = TorqueResidual(m, s, b);
       if (grad != nullptr) {
-        grad[kKappa] = m.torque_constant * b.i_eq * inv;
+        grad[kKappa] = (s.kappa * m.torque_constant * b.i_eq - r) * inv / s.kappa;
         grad[kCoulomb] = -SmoothSign(b.w / m.friction_smoothing_speed) * inv;
         grad[kViscous] = -b.w * inv;
         grad[kInertia] = -b.dw * inv;
@@ -69,7 +71,7 @@ double Residual(Equation eq, const ReducedModelParams& m, const ResidualScales& 
               m.Scale() * b.force / (s.efficiency_drive * s.efficiency_drive) * inv;
         }
       }
-      return TorqueResidual(m, s, b) * inv;
+      return r * inv;
     }
     case Equation::kPower: {
       const double inv = 1.0 / sc.power;

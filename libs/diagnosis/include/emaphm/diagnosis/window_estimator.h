@@ -4,7 +4,13 @@
 //
 // Unknowns p = (kappa, tau_c, b, R_ref, g, bias, J, eta_d). Residuals per bin j
 // (reduced_model.h):
-//   r_tau,j / sigma_tau,  r_P,j / sigma_P,  r_x,j / sigma_x
+//   r_tau,j / (kappa sigma_tau),  r_P,j / sigma_P,  r_x,j / sigma_x
+// The torque residual is taken in measured-current units, r_tau / kappa = k_t i_eq - M(p) / kappa
+// (M the modelled torque): its scatter (torque ripple and current noise the bins do not
+// explain, ~0.03 N m) is in the current, so r_tau itself scales with kappa, and minimising it
+// rewarded a smaller kappa (an attenuation bias): on a light load, where the load term that does
+// not scale is small, kappa came out 0.12 low at 0 N and 0.05 low at 500 N on a nominal unit
+// (tau_c, b and J shrinking with it), now within +-0.006 (docs/diagnosis.md §11).
 // minimised as sum rho(r^2) with a Huber (or Cauchy) loss rho, p inside box bounds, plus
 // Gaussian prior terms
 //   ((R_ref - R_0) / (p_R R_0))^2, ((b - b_0) / p_b)^2, ((J - J_0) / (p_J J_0))^2,
