@@ -115,14 +115,23 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
     const double v = out.indicators.value[i];
     const double sw = out.indicators.sigma[i];
     const bool tested = th_.z_window[i] > 0.0 && std::isfinite(sw) && sw > 0.0;
-    // Not identifiable, or a window that cannot resolve the threshold (its detection limit
-    // z sigma exceeds h, e.g. a light load for the winding): hold the state.
-    if (!std::isfinite(v) || (tested && th_.z_window[i] * sw > th_.h[i])) {
+    if (!std::isfinite(v)) {
       out.alarm[i] = alarm_[i];
       continue;
     }
     const double d = IndicatorTwoSided(i) ? std::abs(v - th_.mean[i]) : v - th_.mean[i];
-    out.exceed[i] = d > th_.h[i];  // with z sigma <= h, d > h is also significant at z sigma
+    // A window whose detection limit z sigma exceeds h (a light load for the winding) cannot
+    // show d < h; it still shows an exceedance significant at z sigma in its own window (d > z
+    // sigma > h). Otherwise it holds the state and the persistence counts.
+    if (tested && th_.z_window[i] * sw > th_.h[i]) {
+      out.exceed[i] = d > th_.z_window[i] * sw;
+      if (!out.exceed[i]) {
+        out.alarm[i] = alarm_[i];
+        continue;
+      }
+    } else {
+      out.exceed[i] = d > th_.h[i];  // with z sigma <= h, d > h is also significant at z sigma
+    }
     const bool low = d < opt_.clear_ratio * th_.h[i];
     above_[i] = out.exceed[i] ? above_[i] + 1 : 0;
     below_[i] = low ? below_[i] + 1 : 0;
