@@ -144,6 +144,36 @@ TEST(Detection, AnExceedanceMustBeSignificantInItsOwnWindow) {
   EXPECT_FALSE(det.Step(m, mid).exceed[kIndWinding]);
 }
 
+TEST(Detection, AWindowThatCannotResolveTheThresholdStillShowsALargeExceedance) {
+  ReducedModelParams m;
+  Thresholds th;
+  th.h = {0.05, 0.01, 2e-4, 0.005, 3.0};
+  th.z_window = {5.0, 5.0, 5.0, 5.0, 0.0};
+  DetectionOptions o;
+  o.persistence = 2;
+  Detector det(th, o);
+  // sigma_kappa 0.0065: sigma_w 0.0195, detection limit 5 sigma_w = 0.0975 > h = 0.05.
+  // kappa 0.9: d_w = 0.3 > 0.0975, significant in the window itself: it exceeds (a light-load
+  // window seeing a 30 % short), and two of them confirm.
+  WindowEstimate weak_short = Window(0.9, 0.02, 0.0);
+  weak_short.sigma[kKappa] = 0.0065;
+  EXPECT_TRUE(det.Step(m, weak_short).exceed[kIndWinding]);
+  // A weak window with d_w = 0.09 < 0.0975 holds the count (neither exceeds nor resets it).
+  WindowEstimate weak_small = Window(0.97, 0.02, 0.0);
+  weak_small.sigma[kKappa] = 0.0065;
+  const WindowDiagnosis held = det.Step(m, weak_small);
+  EXPECT_FALSE(held.exceed[kIndWinding]);
+  EXPECT_FALSE(held.alarm[kIndWinding]);
+  EXPECT_TRUE(det.Step(m, weak_short).alarm[kIndWinding]);  // second exceeding window
+  // Healthy but weak (d_w = 0 < h but not resolved): holds the alarm, does not clear it.
+  WindowEstimate healthy_weak = Window(1.0, 0.02, 0.0);
+  healthy_weak.sigma[kKappa] = 0.0065;
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(det.Step(m, healthy_weak).alarm[kIndWinding]);
+  // Resolving healthy windows clear it after the persistence.
+  EXPECT_TRUE(det.Step(m, Window(1.0, 0.02, 0.0)).alarm[kIndWinding]);
+  EXPECT_FALSE(det.Step(m, Window(1.0, 0.02, 0.0)).alarm[kIndWinding]);
+}
+
 TEST(Detection, PowerResidualEntersWithItsFitWeight) {
   ReducedModelParams m;
   WindowEstimate e = Window(1.0, 0.02, 0.0);

@@ -105,6 +105,34 @@ TEST(WindowEstimator, CovarianceMatchesScatterOverNoiseSeeds) {
   EXPECT_GT(sd / sig, 0.6) << sd << " vs " << sig;
 }
 
+TEST(WindowEstimator, KappaIsUnbiasedWithoutLoad) {
+  // No load: every torque term (tau_c, b w, J dw) scales with kappa like the measured current,
+  // so only J's prior and the power equation fix the scale, and the current noise (0.3 A per
+  // phase, ~0.03 N m per bin as in the simulator) is in the measured side. A torque residual in
+  // torque units, kappa k_t i - M, shrinks with kappa and rewarded a smaller one: kappa 0.39-0.49
+  // over these seeds (sigma 0.07, so the window was also flagged not identifiable). In
+  // measured-current units (k_t i - M / kappa) it is unbiased: mean of the 12 seeds within 3
+  // standard errors of 1 (plus 0.004 for the bin-averaging error); sigma ~0.036.
+  double sum = 0.0, sum2 = 0.0;
+  const int runs = 12;
+  for (int r = 0; r < runs; ++r) {
+    auto o = Plant();
+    o.seed = 300 + r;
+    o.load_mean = 0.0;
+    o.load_step = 0.0;
+    o.force_noise = 0.0;
+    o.current_noise = 0.3;
+    o.duration = 1.1;
+    const WindowEstimate e = EstimateRun(o, 0.0, 1.0);
+    ASSERT_TRUE(e.electrical_identifiable) << "seed " << o.seed << ": kappa " << e.value[kKappa] << ", flags " << e.flags;
+    sum += e.value[kKappa];
+    sum2 += e.value[kKappa] * e.value[kKappa];
+  }
+  const double mean = sum / runs;
+  const double se = std::sqrt((sum2 - runs * mean * mean) / (runs - 1) / runs);
+  EXPECT_LT(std::abs(mean - 1.0), 3.0 * se + 0.004) << mean << " +- " << se;
+}
+
 TEST(WindowEstimator, CurrentLimitedSamplesAreExcludedAndFlagged) {
   auto o = Plant();
   o.model.current_limit = 3.4;  // the high-load phase drives the demand beyond the limit
