@@ -150,11 +150,12 @@ TEST_F(DiagnosisEfficiency, WindingShortOnLowEfficiencyUnitIsDetectedAndSized) {
   // still sees mostly healthy bins and the one ending at 30.5 s moves in one direction only
   // (not identifiable). The delay depends on the onset's phase against the 0.25 s window grid
   // and the motion; the bundled scenarios' onsets give <= 1.0 s (docs/diagnosis.md section 8).
-  // Since the per-window significance gate (issue 13, docs/diagnosis.md section 4) windows that
-  // cannot resolve the winding threshold hold the state, and this onset is confirmed at 2.75 s
-  // (a measured regression against 1.25 s, reported in section 11; the bound below is that).
+  // The per-window significance gate (issue 13, docs/diagnosis.md section 4) held windows that
+  // could not resolve the winding threshold, and this onset was confirmed at 2.75 s; since such
+  // windows decide an exceedance significant in themselves, and kappa is unbiased on the light
+  // phases (current-unit torque residual), it is 1.25 s again.
   ::testing::Test::RecordProperty("delay_s", std::to_string(confirmed - kShortOnset));
-  EXPECT_LE(confirmed - kShortOnset, 2.75 + 1e-9);
+  EXPECT_LE(confirmed - kShortOnset, 1.25 + 1e-9);
   std::vector<double> sev;
   for (const auto& w : r.windows) {
     const double s = w.diagnosis.severity[kModeWindingShort];
