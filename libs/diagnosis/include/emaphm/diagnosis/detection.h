@@ -97,8 +97,9 @@ struct Thresholds {
   std::array<double, kNumIndicators> mean{};    ///< healthy mean, subtracted before testing
   std::array<double, kNumIndicators> stddev{};  ///< healthy spread
   double z = 0.0;                               ///< Gaussian quantile used
-  /// Per-window significance: indicator i decides only where z_window_i sigma_i,window <= h_i
-  /// (0 = always decides).
+  /// Per-window significance: where z_window_i sigma_i,window > h_i (the window cannot resolve
+  /// h) indicator i exceeds only if d > z_window_i sigma_i,window, and otherwise holds the state
+  /// and the persistence counts (0 = always decides against h).
   std::array<double, kNumIndicators> z_window{};
   double window_probability = 0.0;  ///< per-window exceedance probability per indicator
 };
