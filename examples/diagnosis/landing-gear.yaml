@@ -30,7 +30,9 @@ window:
   length: 1.0                # s
   step: 0.25                 # s (75% overlap)
   bin: 0.01                  # s, averaging bin of the reduced model
-  limit_guard: 0.005         # s, samples this close to current limiting are excluded
+  limit_guard: 0.02          # s, samples this close to current limiting are excluded (5 ms left
+                             # kappa errors of 0.025 in the bins after saturation: healthy
+                             # envelope draws 1015, 900004, docs/diagnosis.md §11)
 estimator:
   loss: huber
   loss_scale: 2.0
