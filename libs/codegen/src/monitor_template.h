@@ -193,13 +193,14 @@ static double em_normal_cdf(double x) { return 0.5 * erfc(-x / EM_SQRT2); }
 /* Detector::Step's confidence of indicator i. */
 static double em_confidence(const emaphm_monitor_output* o, int i) {
   const double v = o->indicator[i];
-  double d, sw, sd;
+  double d, sw, sd, z;
   if (!isfinite(v)) return NAN;
   d = EM_TWO_SIDED(i) ? fabs(v - em_mean(i)) : v - em_mean(i);
   sw = isfinite(o->indicator_sigma[i]) ? o->indicator_sigma[i] : 0.0;
   sd = sqrt(sw * sw + em_stddev(i) * em_stddev(i));
   if (!(sd > 0.0)) return d > em_h(i) ? 1.0 : 0.0;
-  return em_normal_cdf((d - em_h(i)) / sd);
+  z = (d - em_h(i)) / sd;
+  return z < -6.0 ? 0.0 : em_normal_cdf(z); /* kConfidenceFloorZ (detection.h) */
 }
 
 /* ComputeIndicators and Detector::Step (detection.h) on the recursive estimate. */

@@ -151,7 +151,8 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
     const double sw = std::isfinite(out.indicators.sigma[i]) ? out.indicators.sigma[i] : 0.0;
     const double s = std::sqrt(sw * sw + th_.stddev[i] * th_.stddev[i]);
     if (!(s > 0.0)) return d > th_.h[i] ? 1.0 : 0.0;
-    return NormalCdf((d - th_.h[i]) / s);
+    const double z = (d - th_.h[i]) / s;
+    return z < kConfidenceFloorZ ? 0.0 : NormalCdf(z);
   };
   out.confidence[kModeWindingShort] = conf(kIndWinding);
   out.confidence[kModeBearingWear] = conf(kIndFriction);

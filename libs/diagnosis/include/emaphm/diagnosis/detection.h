@@ -142,6 +142,12 @@ class Detector {
 
 /// Standard normal CDF and its inverse (Acklam's rational approximation, |error| < 1.2e-9).
 [[nodiscard]] double NormalCdf(double x);
+
+/// A confidence Phi(z) with z below this (Phi < 1e-9) is reported as 0. Its value would carry no
+/// decision, and the tail of erfc goes through libm's exp, whose last bit differs between glibc's
+/// x86-64 (FMA) and 32-bit ARM builds: without the floor the generated monitor's outputs would
+/// not be bit-identical across platforms (docs/codegen.md).
+inline constexpr double kConfidenceFloorZ = -6.0;
 [[nodiscard]] double NormalQuantile(double p);
 
 }  // namespace emaphm::diagnosis
