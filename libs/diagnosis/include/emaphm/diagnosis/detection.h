@@ -97,8 +97,9 @@ struct Thresholds {
   std::array<double, kNumIndicators> mean{};    ///< healthy mean, subtracted before testing
   std::array<double, kNumIndicators> stddev{};  ///< healthy spread
   double z = 0.0;                               ///< Gaussian quantile used
-  /// Per-window significance: indicator i decides only where z_window_i sigma_i,window <= h_i
-  /// (0 = always decides).
+  /// Per-window significance: where z_window_i sigma_i,window > h_i (the window cannot resolve
+  /// h) indicator i exceeds only if d > z_window_i sigma_i,window, and otherwise holds the state
+  /// and the persistence counts (0 = always decides against h).
   std::array<double, kNumIndicators> z_window{};
   double window_probability = 0.0;  ///< per-window exceedance probability per indicator
 };
@@ -141,6 +142,12 @@ class Detector {
 
 /// Standard normal CDF and its inverse (Acklam's rational approximation, |error| < 1.2e-9).
 [[nodiscard]] double NormalCdf(double x);
+
+/// A confidence Phi(z) with z below this (Phi < 1e-9) is reported as 0. Its value would carry no
+/// decision, and the tail of erfc goes through libm's exp, whose last bit differs between glibc's
+/// x86-64 (FMA) and 32-bit ARM builds: without the floor the generated monitor's outputs would
+/// not be bit-identical across platforms (docs/codegen.md).
+inline constexpr double kConfidenceFloorZ = -6.0;
 [[nodiscard]] double NormalQuantile(double p);
 
 }  // namespace emaphm::diagnosis
