@@ -8,6 +8,7 @@
 #include <map>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "emaphm/core/error.h"
 
@@ -76,7 +77,11 @@ TEST(CranfieldImport, EveryShippedFileHas105CyclesExceptBacklash1) {
 class BadFile : public ::testing::Test {
  protected:
   std::string Write(const std::string& name, const std::string& text) {
-    const auto dir = std::filesystem::temp_directory_path() / "emaphm_cranfield_import_test";
+    // One directory per test and process: ctest runs these tests in parallel, each writing its
+    // own "normal.csv".
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("emaphm_cranfield_import_test_" + std::to_string(::getpid()) + "_" +
+                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir);
     const std::string path = (dir / name).string();
     std::ofstream(path) << text;
