@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Campaign scaling side by side in one hyperfine run (BENCHMARKS.md, "Fault-insertion
 # campaigns"): one process with 1 and 2 threads, and mpirun with 1 and 2 ranks of one thread,
-# on the same 16-run spec (full fidelity, 5 s simulated, diagnosed).
-#   bash bench/campaign-mpi.sh [BUILD_DIR] [RUNS]
+# on the same spec (full fidelity, 5 s simulated, diagnosed).
+#   [LEVELS=4] bash bench/campaign-mpi.sh [BUILD_DIR] [RUNS]   (3 modes x LEVELS + 4 healthy runs)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$repo/build}
@@ -16,7 +16,7 @@ model: $repo/examples/models/ema-generic.yaml
 diagnosis: $repo/examples/diagnosis/landing-gear.yaml
 scenario: $repo/examples/diagnosis/scenarios/healthy.yaml
 failure_modes: [motor.winding_short, motor.bearing_wear, lvdt.bias]
-levels: 4
+levels: ${LEVELS:-4}
 onset: {time: 2.5}
 duration: 5
 seed: 1
