@@ -115,25 +115,40 @@ TEST(Detection, SignificanceThresholdFromTheCalibrationWindows) {
   EXPECT_DOUBLE_EQ(th.z_window[kIndResidual], 0.0);
 }
 
-TEST(Detection, AnExceedanceMustBeSignificantInItsOwnWindow) {
-  ReducedModelParams m;
+// The significance-gate tests: h per indicator, z_window 5 on all but the residual.
+Thresholds GatedThresholds() {
   Thresholds th;
   th.h = {0.05, 0.01, 2e-4, 0.005, 3.0};
   th.z_window = {5.0, 5.0, 5.0, 5.0, 0.0};
+  return th;
+}
+
+DetectionOptions PersistenceTwo() {
   DetectionOptions o;
   o.persistence = 2;
-  Detector det(th, o);
+  return o;
+}
+
+// A window whose kappa sigma 0.0065 (sigma_w 0.0195) gives a detection limit 5 sigma_w = 0.0975
+// above the winding threshold h = 0.05: it cannot resolve h.
+WindowEstimate WeakWindow(double kappa) {
+  WindowEstimate w = Window(kappa, 0.02, 0.0);
+  w.sigma[kKappa] = 0.0065;
+  return w;
+}
+
+TEST(Detection, AnExceedanceMustBeSignificantInItsOwnWindow) {
+  ReducedModelParams m;
+  Detector det(GatedThresholds(), PersistenceTwo());
   // kappa 0.97: d_w = 0.09 > h. With sigma_kappa 0.001 (sigma_w 0.003): 0.09 > 5 * 0.003,
   // exceeds. With sigma_kappa 0.0065 (sigma_w 0.0195, detection limit 0.0975 > h = 0.05): the
   // window cannot resolve the threshold and holds the state (neither exceeds nor clears).
-  WindowEstimate weak = Window(0.97, 0.02, 0.0);
-  weak.sigma[kKappa] = 0.0065;
+  const WindowEstimate weak = WeakWindow(0.97);
   EXPECT_FALSE(det.Step(m, weak).exceed[kIndWinding]);
   EXPECT_FALSE(det.Step(m, weak).alarm[kIndWinding]);
   EXPECT_TRUE(det.Step(m, Window(0.97, 0.02, 0.0)).exceed[kIndWinding]);
   EXPECT_TRUE(det.Step(m, Window(0.97, 0.02, 0.0)).alarm[kIndWinding]);
-  WindowEstimate healthy_weak = Window(1.0, 0.02, 0.0);
-  healthy_weak.sigma[kKappa] = 0.0065;
+  const WindowEstimate healthy_weak = WeakWindow(1.0);
   for (int k = 0; k < 4; ++k) EXPECT_TRUE(det.Step(m, healthy_weak).alarm[kIndWinding]);
   // A window that resolves h (sigma_w 0.009, limit 0.045 <= 0.05) decides: d_w = 0.06 > h
   // exceeds (and is then also > 5 sigma_w), d_w = 0.03 does not.
@@ -146,28 +161,20 @@ TEST(Detection, AnExceedanceMustBeSignificantInItsOwnWindow) {
 
 TEST(Detection, AWindowThatCannotResolveTheThresholdStillShowsALargeExceedance) {
   ReducedModelParams m;
-  Thresholds th;
-  th.h = {0.05, 0.01, 2e-4, 0.005, 3.0};
-  th.z_window = {5.0, 5.0, 5.0, 5.0, 0.0};
-  DetectionOptions o;
-  o.persistence = 2;
-  Detector det(th, o);
+  Detector det(GatedThresholds(), PersistenceTwo());
   // sigma_kappa 0.0065: sigma_w 0.0195, detection limit 5 sigma_w = 0.0975 > h = 0.05.
   // kappa 0.9: d_w = 0.3 > 0.0975, significant in the window itself: it exceeds (a light-load
   // window seeing a 30 % short), and two of them confirm.
-  WindowEstimate weak_short = Window(0.9, 0.02, 0.0);
-  weak_short.sigma[kKappa] = 0.0065;
+  const WindowEstimate weak_short = WeakWindow(0.9);
   EXPECT_TRUE(det.Step(m, weak_short).exceed[kIndWinding]);
   // A weak window with d_w = 0.09 < 0.0975 holds the count (neither exceeds nor resets it).
-  WindowEstimate weak_small = Window(0.97, 0.02, 0.0);
-  weak_small.sigma[kKappa] = 0.0065;
+  const WindowEstimate weak_small = WeakWindow(0.97);
   const WindowDiagnosis held = det.Step(m, weak_small);
   EXPECT_FALSE(held.exceed[kIndWinding]);
   EXPECT_FALSE(held.alarm[kIndWinding]);
   EXPECT_TRUE(det.Step(m, weak_short).alarm[kIndWinding]);  // second exceeding window
   // Healthy but weak (d_w = 0 < h but not resolved): holds the alarm, does not clear it.
-  WindowEstimate healthy_weak = Window(1.0, 0.02, 0.0);
-  healthy_weak.sigma[kKappa] = 0.0065;
+  const WindowEstimate healthy_weak = WeakWindow(1.0);
   for (int k = 0; k < 3; ++k) EXPECT_TRUE(det.Step(m, healthy_weak).alarm[kIndWinding]);
   // Resolving healthy windows clear it after the persistence.
   EXPECT_TRUE(det.Step(m, Window(1.0, 0.02, 0.0)).alarm[kIndWinding]);
