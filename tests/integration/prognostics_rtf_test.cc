@@ -83,6 +83,15 @@ class RtfCli : public ::testing::Test {
     return path;
   }
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  // `prognose evaluate` of a bad scenario: exit 2, `message` on stderr, no JSON written.
+  void ExpectBadScenario(const std::string& scenario, const std::string& json,
+                         const std::string& message) const {
+    const CliResult r = Cli({"prognose", "evaluate", config_, "--scenario", scenario, "--runs", "1",
+                             "--json", Path(json)});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_THAT(r.err, HasSubstr(message));
+    EXPECT_FALSE(fs::exists(Path(json)));
+  }
   fs::path dir_;
   std::string config_, scenario_;
 };
@@ -146,11 +155,7 @@ TEST_F(RtfCli, AdaptiveChecksAfterDetectionKeepThePhysics) {
 
   text.replace(text.find("interval: 300}"), 14, "interval: 700}");
   const std::string bad = Write("bad-adaptive.yaml", text);
-  const CliResult r = Cli({"prognose", "evaluate", config_, "--scenario", bad, "--runs", "1",
-                           "--json", Path("bad.json")});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("'health_check.after_detection.interval': must divide"));
-  EXPECT_FALSE(fs::exists(Path("bad.json")));
+  ExpectBadScenario(bad, "bad.json", "'health_check.after_detection.interval': must divide");
 }
 
 // Screw wear: the health check under a reversing load gives the lost-motion estimate of the
@@ -235,20 +240,12 @@ TEST_F(RtfCli, BadScenarioExitsTwoWithLocationAndNoOutput) {
   std::string bad = kScenario;
   bad.replace(bad.find("interval: 1800"), 14, "intervall: 1800");
   const std::string path = Write("bad.yaml", bad);
-  const CliResult r = Cli({"prognose", "evaluate", config_, "--scenario", path, "--runs", "1",
-                           "--json", Path("bad.json")});
-  EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr(path + ":8:3: 'health_check.intervall'"));
-  EXPECT_FALSE(fs::exists(Path("bad.json")));
+  ExpectBadScenario(path, "bad.json", path + ":8:3: 'health_check.intervall'");
 
   bad = kScenario;
   bad.replace(bad.find("profiles.load.final=3000"), 24, "profiles.load.finl=3000");
   const std::string path2 = Write("bad2.yaml", bad);
-  const CliResult r2 = Cli({"prognose", "evaluate", config_, "--scenario", path2, "--runs", "1",
-                            "--json", Path("bad2.json")});
-  EXPECT_EQ(r2.code, 2);
-  EXPECT_THAT(r2.err, HasSubstr("finl"));
-  EXPECT_FALSE(fs::exists(Path("bad2.json")));
+  ExpectBadScenario(path2, "bad2.json", "finl");
 
   const CliResult both = Cli({"prognose", "evaluate", config_, "--synthetic", "--scenario",
                               scenario_, "--json", Path("both.json")});
