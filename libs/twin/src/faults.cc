@@ -22,12 +22,12 @@ double PreloadDragForce(const ScrewParams& s, const FaultPhysics& f, double k) {
   return torque / (s.lead / (2.0 * kPi));  // as an axial force at the nut [N]
 }
 
+// Degreasing scales the contacts' friction by mu_s,dry / mu_s,lub (DryContactFriction): the
+// preload drag with it. The external loads (<= 392 N) stay below the preload's lift-off load
+// (849 N), so the sum of the ball loads stays 2 F_p and the load term mu |F_ext| is unchanged.
 void LackOfLubrication(int stage, const FaultPhysics& f, RigParams* p) {
-  const double eta_lub = ScrewEfficiency(p->screw, f.rolling_friction_lubricated);
-  const double eta_dry = ScrewEfficiency(p->screw, f.rolling_friction_dry);
-  p->friction.load_coefficient += (1.0 / eta_dry - 1.0) - (1.0 / eta_lub - 1.0);
-  const double k_dry = f.preload_drag_factor * f.rolling_friction_dry / f.rolling_friction_lubricated;
-  const double extra = PreloadDragForce(p->screw, f, k_dry) - PreloadDragForce(p->screw, f, f.preload_drag_factor);
+  const double ratio = DryContactFriction(f) / f.rolling_friction_lubricated;
+  const double extra = (ratio - 1.0) * PreloadDragForce(p->screw, f, f.preload_drag_factor);
   p->friction.coulomb_extend += extra;
   p->friction.coulomb_retract += extra;
   p->friction.viscous *= f.viscous_dry_fraction;
@@ -39,7 +39,7 @@ void LackOfLubrication(int stage, const FaultPhysics& f, RigParams* p) {
 
 void Backlash(int stage, const FaultPhysics& f, RigParams* p) {
   const double ball = stage == 1 ? 3.0e-3 : 2.5e-3;
-  p->screw.backlash = AxialPlay(kNominalBall, ball, f.contact_angle);
+  p->screw.backlash = BallInGothicArch(kNominalBall, ball, f.contact_angle, f.groove_conformity).axial_play;
   p->screw.ball_diameter = ball;
   p->screw.stiffness *= f.unloaded_stiffness_fraction;
   const double drag = PreloadDragForce(p->screw, f, f.preload_drag_factor);  // preload lost
@@ -68,13 +68,17 @@ void Spalling(int stage, const FaultPhysics& f, RigParams* p) {
   const double balls_per_turn = kPi * s.pitch_diameter / s.ball_diameter;
   // Each ball crossing a pit sinks by h and is lifted out against its load P_b, the work P_b h
   // lost per crossing; N_pt / 2 balls cross per screw revolution, so the mean drag is
-  // T = P_b h N_pt / (4 pi), P_b = (F_p + |F_ax|) / (z sin alpha).
+  // T = P_b h N_pt / (4 pi), P_b = (F_p + |F_ax|) / (z sin alpha). The a / d_b balls over a pit
+  // carry no preload (its depth is far beyond their Hertz deflection): the preload drag T_p
+  // falls by their share a / (d_b z) while the defect is under the nut.
   const double per_ball = 1.0 / (s.balls * std::sin(f.contact_angle));
+  const double preload_torque = PreloadDragForce(s, f, f.preload_drag_factor) * s.lead / (2.0 * kPi);
   for (const auto& d : defects) {
     const double depth = f.pit_depth * d.depth_factor * d.length / 4.0e-3;  // grows with the pit
     const double h = BallDrop(s.ball_diameter, d.length, depth);
     const double c = per_ball * h * balls_per_turn / (4.0 * kPi);
-    p->screw.spalls.push_back({f.spall_position + d.offset_leads * s.lead, c * f.preload, c, 1.0});
+    const double relief = preload_torque * d.length / (s.ball_diameter * s.balls);
+    p->screw.spalls.push_back({f.spall_position + d.offset_leads * s.lead, c * f.preload, c, 1.0, relief});
   }
 }
 
@@ -82,7 +86,8 @@ void Spalling(int stage, const FaultPhysics& f, RigParams* p) {
 
 bool FaultPhysics::IsValid(std::string* error) const {
   const bool ok = contact_angle > 0.0 && contact_angle < kPi / 2 && preload >= 0.0 &&
-                  rolling_friction_lubricated > 0.0 && rolling_friction_dry > 0.0 &&
+                  rolling_friction_lubricated > 0.0 && sliding_friction_lubricated > 0.0 &&
+                  sliding_friction_dry > 0.0 && groove_conformity > 0.5 &&
                   viscous_dry_fraction >= 0.0 && seal_pressure >= 0.0 && seal_width >= 0.0 &&
                   seals >= 0 && seal_friction >= 0.0 && unloaded_stiffness_fraction > 0.0 &&
                   pit_depth > 0.0;
@@ -95,8 +100,17 @@ double ScrewEfficiency(const ScrewParams& screw, double mu) {
   return std::tan(lambda) / std::tan(lambda + std::atan(mu));
 }
 
-double AxialPlay(double nominal_ball, double ball, double contact_angle) {
-  return std::max(0.0, nominal_ball - ball) / std::sin(contact_angle);
+double DryContactFriction(const FaultPhysics& f) {
+  return f.rolling_friction_lubricated * f.sliding_friction_dry / f.sliding_friction_lubricated;
+}
+
+double PreloadLiftOffLoad(double preload) { return std::pow(2.0, 1.5) * preload; }
+
+GrooveContact BallInGothicArch(double nominal_ball, double ball, double contact_angle, double conformity) {
+  const double c = (2.0 * conformity - 1.0) * nominal_ball;
+  const double span = std::max(2.0 * conformity * nominal_ball - ball, c);  // 2 R - d, >= c
+  const double axial = std::sqrt(span * span - std::pow(c * std::cos(contact_angle), 2));
+  return {2.0 * (axial - c * std::sin(contact_angle)), std::asin(axial / span)};
 }
 
 double BallDrop(double ball, double pit_length, double pit_depth) {

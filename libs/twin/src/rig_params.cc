@@ -50,7 +50,8 @@ void ReadSpalls(const yaml::Node& list, ScrewParams* s) {
     ReadNumbers(item, {{"position", &sp.position, 0.0, 1.0},
                        {"drag_torque", &sp.drag_torque, 0.0, 10.0},
                        {"drag_per_newton", &sp.drag_per_newton, 0.0, 1.0},
-                       {"ripple", &sp.ripple, 0.0, 10.0}});
+                       {"ripple", &sp.ripple, 0.0, 10.0},
+                       {"preload_relief", &sp.preload_relief, 0.0, 10.0}});
     s->spalls.push_back(sp);
   }
 }
@@ -208,8 +209,9 @@ std::string FormatRigParams(const RigParams& p, const std::string& header) {
   if (!s.spalls.empty()) {
     out += "  spalls:\n";
     for (const auto& sp : s.spalls) {
-      out += fmt::format("    - {{position: {}, drag_torque: {}, drag_per_newton: {}, ripple: {}}}\n",
-                         sp.position, sp.drag_torque, sp.drag_per_newton, sp.ripple);
+      out += fmt::format("    - {{position: {}, drag_torque: {}, drag_per_newton: {}, ripple: {}, "
+                         "preload_relief: {}}}\n",
+                         sp.position, sp.drag_torque, sp.drag_per_newton, sp.ripple, sp.preload_relief);
     }
   }
   const auto& f = p.friction;

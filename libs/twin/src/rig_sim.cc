@@ -39,8 +39,10 @@ double SpallTorque(const ScrewParams& s, double x, double theta, double omega,
   double torque = 0.0;
   for (const auto& sp : s.spalls) {
     if (std::fabs(x - sp.position) >= 0.5 * s.nut_length) continue;
+    const double sign = SmoothSign(omega / smoothing_omega);
     torque += (sp.drag_torque + sp.drag_per_newton * std::fabs(axial_force)) *
-              (SmoothSign(omega / smoothing_omega) + sp.ripple * std::sin(0.5 * balls_per_turn * theta));
+                  (sign + sp.ripple * std::sin(0.5 * balls_per_turn * theta)) -
+              sp.preload_relief * sign;
   }
   return torque;
 }

@@ -27,14 +27,16 @@ constexpr auto EnumNames(Electrical) {
 
 /// A localised raceway defect (spall) at screw position x_d: while it lies inside the nut's
 /// loaded ball track (|x - x_d| < nut_length / 2) each ball crossing it sinks into the pit and
-/// is lifted out against its contact load, so the screw sees the drag
-///   T = (T_0 + c |F_ax|) (s(omega) + rho sin(N_pt theta / 2)),
+/// is lifted out against its contact load, and the balls over the pit carry no preload, so the
+/// screw sees the drag
+///   T = (T_0 + c |F_ax|) (s(omega) + rho sin(N_pt theta / 2)) - T_r s(omega),
 /// N_pt = pi D_p / d_b balls per turn passing at half the screw speed (faults.h gives T_0, c).
 struct Spall {
   double position = 0.0;         ///< x_d [m] nut position with the defect under the nut centre
   double drag_torque = 0.0;      ///< T_0 [N*m] at zero axial force (preload alone)
   double drag_per_newton = 0.0;  ///< c [N*m/N] per newton of axial force
   double ripple = 1.0;           ///< rho [1] ball-pass ripple relative to the mean drag
+  double preload_relief = 0.0;   ///< T_r [N*m] preload drag the unloaded balls no longer give
 };
 
 struct ScrewParams {
