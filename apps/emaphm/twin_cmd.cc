@@ -12,6 +12,7 @@
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
 #include "emaphm/io/cranfield_import.h"
+#include "emaphm/twin/drift.h"
 #include "emaphm/twin/faults.h"
 #include "emaphm/twin/figures.h"
 #include "emaphm/twin/rig_params.h"
@@ -103,6 +104,17 @@ int RunTune(const TwinArgs& a, bool tune) {
               fmt::format("{}", fmt::join(a.check_runs, ",")).c_str(),
               fmt::format("{}", fmt::join(a.runs, ",")).c_str(), FormatCheck(checks).c_str());
   j["check"] = CheckJson(checks);
+  const auto drift = twin::EstimateRunDrift(cycles, a.runs, a.check_runs);
+  std::printf("\nRun-to-run drift of the healthy steady current (trend over runs %s; RMS of the test "
+              "runs' means about the training mean and about the trend):\n%s",
+              fmt::format("{}", fmt::join(a.runs, ",")).c_str(), twin::FormatRunDrift(drift).c_str());
+  for (const auto& d : drift) {
+    j["drift"].push_back({{"load_n", JsonNumber(d.load)}, {"feature", d.feature}, {"runs", d.runs},
+                          {"run_means", d.run_means}, {"slope_per_run", JsonNumber(d.trend.slope)},
+                          {"slope_se", JsonNumber(d.trend.slope_se)},
+                          {"test_rms_about_mean", JsonNumber(d.test_rms_about_mean)},
+                          {"test_rms_about_trend", JsonNumber(d.test_rms_about_trend)}});
+  }
   if (!a.json_path.empty()) WriteJsonAtomically(a.json_path, j);
   return 0;
 }
