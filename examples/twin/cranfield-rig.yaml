@@ -32,6 +32,8 @@ friction:                    # T (identified); nut, seals and motor losses as on
   coulomb_retract: 440.0
   load_coefficient: 0.5
   seal_drag: 0.0
+  stroke_slope: 0.0          # T: friction along the stroke, F_1 P1(xi) + F_2 P2(xi) (straightness,
+  stroke_curvature: 0.0      #    alignment with the guides; the README is silent)
   viscous: 500.0
   smoothing_speed: 1.0e-3
   rotor_damping: 0.005       # G: damps the 140 Hz rotor-on-field resonance (bearings, eddy currents)

@@ -100,6 +100,8 @@ void ReadSections(const yaml::Node& root, RigParams* p) {
                      {"coulomb_retract", &f.coulomb_retract, 0.0, 1e4},
                      {"load_coefficient", &f.load_coefficient, 0.0, 1.0},
                      {"seal_drag", &f.seal_drag, 0.0, 1e4},
+                     {"stroke_slope", &f.stroke_slope, -1e4, 1e4},
+                     {"stroke_curvature", &f.stroke_curvature, -1e4, 1e4},
                      {"viscous", &f.viscous, 0.0, 1e6},
                      {"smoothing_speed", &f.smoothing_speed, 1e-6, 1.0},
                      {"rotor_damping", &f.rotor_damping, 0.0, 10.0}});
@@ -217,6 +219,7 @@ std::string FormatRigParams(const RigParams& p, const std::string& header) {
   const auto& f = p.friction;
   section("friction", {{"coulomb_extend", f.coulomb_extend}, {"coulomb_retract", f.coulomb_retract},
                        {"load_coefficient", f.load_coefficient}, {"seal_drag", f.seal_drag},
+                       {"stroke_slope", f.stroke_slope}, {"stroke_curvature", f.stroke_curvature},
                        {"viscous", f.viscous}, {"smoothing_speed", f.smoothing_speed},
                        {"rotor_damping", f.rotor_damping}});
   const auto& c = p.controller;

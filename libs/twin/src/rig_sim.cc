@@ -24,10 +24,12 @@ struct MotionState {
   double torque_demand = 0.0;          // r F_ax + b_r omega, low-passed [N*m]
 };
 
-double FrictionForce(const FrictionParams& f, double load, double v) {
+double FrictionForce(const FrictionParams& f, const ProfileParams& pr, double load, double x, double v) {
   const double s = SmoothSign(v / f.smoothing_speed);
   const double w = 0.5 * (1.0 + s);
+  const double xi = std::clamp(2.0 * (x - pr.low) / (pr.high - pr.low) - 1.0, -1.0, 1.0);
   const double coulomb = f.coulomb_extend * w + f.coulomb_retract * (1.0 - w) +
+                         f.stroke_slope * xi + f.stroke_curvature * 0.5 * (3.0 * xi * xi - 1.0) +
                          f.load_coefficient * std::fabs(load) + f.seal_drag;
   return coulomb * s + f.viscous * v;
 }
@@ -146,7 +148,7 @@ SimulatedCycle SimulateRigCycle(const RigParams& p, const CycleRequest& req) {
       terminal_power = ema::StepperIdealTerminalPower(m, s.amplitude, amplitude_rate, em_power);
     }
     const double supply = ema::StepperSupplyCurrent(p.drive, terminal_power);
-    const double f_ax = FrictionForce(p.friction, req.load, r * s.omega) - req.load;
+    const double f_ax = FrictionForce(p.friction, p.profile, req.load, s.x, r * s.omega) - req.load;
     const double a_lim = h / kAmplitudeTimeConstant;
     s.electromagnetic_power += a_lim * (em_power - s.electromagnetic_power);
     s.torque_demand += a_lim * (r * f_ax + p.friction.rotor_damping * s.omega - s.torque_demand);

@@ -44,7 +44,8 @@ MeanStd Stats(const std::vector<validation::CycleRecord>& records, const std::st
 std::vector<std::string> SignatureFeatures() {
   return {"baseline.extension.current.steady", "baseline.retraction.current.steady",
           "baseline.extension.position_error.std", "baseline.retraction.position_error.std",
-          "baseline.retraction.position_error.overshoot"};
+          "baseline.retraction.position_error.overshoot", "model.friction_current",
+          "model.hold_current", "model.load_current", "model.track_a1"};
 }
 
 std::vector<SignatureRow> CompareSignatures(const std::vector<validation::CycleRecord>& real,

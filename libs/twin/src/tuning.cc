@@ -26,6 +26,8 @@ std::vector<ParameterSlot> TunedSlots() {
       {"friction.coulomb_extend", [](RigParams& p) -> double& { return p.friction.coulomb_extend; }, 0.0, 3000.0},
       {"friction.coulomb_retract", [](RigParams& p) -> double& { return p.friction.coulomb_retract; }, 0.0, 3000.0},
       {"friction.load_coefficient", [](RigParams& p) -> double& { return p.friction.load_coefficient; }, 0.0, 1.0},
+      {"friction.stroke_slope", [](RigParams& p) -> double& { return p.friction.stroke_slope; }, -300.0, 300.0},
+      {"friction.stroke_curvature", [](RigParams& p) -> double& { return p.friction.stroke_curvature; }, -300.0, 300.0},
       {"drive.quiescent_power", [](RigParams& p) -> double& { return p.drive.quiescent_power; }, 0.0, 40.0},
       {"drive.efficiency", [](RigParams& p) -> double& { return p.drive.efficiency; }, 0.3, 1.0},
       {"drive.supply_current_limit", [](RigParams& p) -> double& { return p.drive.supply_current_limit; }, 0.5, 3.0},
@@ -184,7 +186,7 @@ TuningSummary TuneRig(const RigParams& start, const std::vector<validation::RigC
   TuningSummary out;
   for (int j = 0; j < n; ++j) {
     const double v = slots[j].ref(base);
-    scale[j] = v != 0.0 ? std::fabs(v) : 0.5 * (slots[j].lower + slots[j].upper);
+    scale[j] = v != 0.0 ? std::fabs(v) : 0.5 * (std::fabs(slots[j].lower) + std::fabs(slots[j].upper));
     q[j] = v / scale[j];
     out.parameters.push_back({slots[j].name, v, v, slots[j].lower, slots[j].upper});
   }

@@ -53,13 +53,18 @@ struct ScrewParams {
 };
 
 /// Nut friction, a force opposing the nut's velocity v [N]:
-///   F_f = (F_c(dir) + mu |F_ext| + F_seal) s(v / v_s) + c v,
-/// F_c(dir) = F_c+ for extension (v > 0), F_c- for retraction (blended through s).
+///   F_f = (F_c(dir) + F_1 P1(xi) + F_2 P2(xi) + mu |F_ext| + F_seal) s(v / v_s) + c v,
+/// F_c(dir) = F_c+ for extension (v > 0), F_c- for retraction (blended through s); P1, P2
+/// Legendre polynomials of the stroke coordinate xi = 2 (x - low) / (high - low) - 1 (clamped to
+/// [-1, 1]): friction varying along the stroke (screw straightness and alignment with the
+/// guides, not in the README; tuned on healthy runs).
 struct FrictionParams {
   double coulomb_extend = 20.0;   ///< F_c+ [N]
   double coulomb_retract = 20.0;  ///< F_c- [N]
   double load_coefficient = 0.05;  ///< mu [1]: Coulomb friction per newton of external load
   double seal_drag = 0.0;          ///< F_seal [N]
+  double stroke_slope = 0.0;       ///< F_1 [N]
+  double stroke_curvature = 0.0;   ///< F_2 [N]
   double viscous = 500.0;          ///< c [N*s/m]
   double smoothing_speed = 1.0e-3;  ///< v_s [m/s]
   double rotor_damping = 0.02;     ///< b_r [N*m*s/rad] rotor (bearing, eddy) damping

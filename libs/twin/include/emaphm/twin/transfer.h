@@ -47,7 +47,9 @@ struct SignatureRow {
   double real_shift = 0.0, simulated_shift = 0.0;
   double healthy_std = 0.0;  ///< of the feature over the healthy training cycles at that load
 };
-/// The signature features compared (steady current and tracking-error spread per movement).
+/// The signature features compared: steady current, tracking-error spread and retraction
+/// overshoot per movement, and the rig model's friction, hold and load currents and its
+/// tracking pole coefficient a1 (the isolation classifier uses every feature).
 [[nodiscard]] std::vector<std::string> SignatureFeatures();
 [[nodiscard]] std::vector<SignatureRow> CompareSignatures(
     const std::vector<validation::CycleRecord>& real, const std::vector<validation::CycleRecord>& simulated,
