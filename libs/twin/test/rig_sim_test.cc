@@ -67,6 +67,23 @@ TEST(RigSim, SteadyCurrentIsThePowerBalance) {
   EXPECT_NEAR(Mean(s.cycle.current, 180, 199), hold, 5e-3);
 }
 
+// Friction along the stroke adds (F_1 P1(xi) + F_2 P2(xi)) v / (eta_d V) to the supply current
+// at the nut's stroke coordinate xi = 2 (x - low) / (high - low) - 1.
+TEST(RigSim, StrokeFrictionFollowsItsLegendreProfile) {
+  RigParams p = Example();
+  p.drive.supply_current_limit = 0.0;
+  const SimulatedCycle base = SimulateRigCycle(p, {.load = 196.1, .noise = false});
+  p.friction.stroke_slope = 100.0;
+  p.friction.stroke_curvature = 60.0;
+  const SimulatedCycle s = SimulateRigCycle(p, {.load = 196.1, .noise = false});
+  const double per_newton = 0.024 / (p.drive.efficiency * p.drive.bus_voltage);
+  for (std::size_t k = 40; k < 120; k += 10) {
+    const double xi = 2.0 * (s.cycle.position[k] - p.profile.low) / (p.profile.high - p.profile.low) - 1.0;
+    const double df = 100.0 * xi + 60.0 * 0.5 * (3.0 * xi * xi - 1.0);
+    EXPECT_NEAR(s.cycle.current[k] - base.cycle.current[k], df * per_newton, 2e-3) << k;
+  }
+}
+
 TEST(RigSim, SupplyCurrentLimitCapsTheDriveCurrent) {
   RigParams p = Example();
   p.drive.supply_current_limit = 0.0;
