@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct TwinArgs {
   std::vector<int> runs{1, 2, 3, 4};
   std::vector<int> check_runs{5, 6, 7};
   int iterations = 25;
+  std::vector<std::string> parameters;  // empty: every tunable parameter
 };
 
 std::vector<validation::RigCycle> LoadHealthy(const std::string& dir) {
@@ -76,14 +78,16 @@ int RunTune(const TwinArgs& a, bool tune) {
     twin::TuningOptions options;
     options.runs = a.runs;
     options.max_iterations = a.iterations;
+    options.parameters = a.parameters;
     std::string why;
     if (!options.IsValid(&why)) throw InputError("invalid option: " + why);
     const twin::TuningSummary s = twin::TuneRig(rig, cycles, options);
     rig = s.params;
     std::string header = fmt::format(
-        "Tuned by: emaphm twin tune {} --data {} (runs {}), {} iterations, cost {:.6g} -> {:.6g}\n"
-        "Tuned parameters (start -> value):", a.rig_path, a.data_dir, fmt::join(a.runs, ","),
-        s.iterations, s.initial_cost, s.final_cost);
+        "Tuned by: emaphm twin tune {} --data {}{} (runs {}), {} iterations, cost {:.6g} -> {:.6g}\n"
+        "Tuned parameters (start -> value):", a.rig_path, a.data_dir,
+        a.parameters.empty() ? std::string() : fmt::format(" --parameters {}", fmt::join(a.parameters, ",")),
+        fmt::join(a.runs, ","), s.iterations, s.initial_cost, s.final_cost);
     std::printf("%s\n", s.report.c_str());
     nlohmann::json params = nlohmann::json::object();
     for (const auto& p : s.parameters) {
@@ -128,6 +132,7 @@ struct FigureArgs {
 int RunFigures(const FigureArgs& a) {
   const twin::RigParams rig = twin::LoadRigParams(a.rig_path);
   const double load = a.load_kgf * 9.80665;
+  std::filesystem::create_directories(a.output_dir);
   for (const auto& condition : a.conditions) {
     const io::RecordedCyclesFile file = io::ReadCranfieldFile(a.data_dir + "/" + condition + ".csv");
     std::vector<validation::RigCycle> cycles;
@@ -171,6 +176,8 @@ void RegisterTwin(CLI::App& app, int& exit_code) {
   AddCommon(t, tune.get());
   t->add_option("-o,--output", tune->output, "write the tuned rig configuration YAML");
   t->add_option("--iterations", tune->iterations, "maximum solver iterations (default 25)");
+  t->add_option("--parameters", tune->parameters,
+                "tune only these dotted parameters (default: all tunable ones)")->delimiter(',');
   t->callback([tune, &exit_code] { exit_code = RunTune(*tune, true); });
   auto check = std::make_shared<TwinArgs>();
   CLI::App* c = group->add_subcommand(
