@@ -3,6 +3,7 @@
 // (docs/validation-cranfield.md).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -34,7 +35,8 @@ struct ValidateCranfieldArgs {
   bool quiet = false;
   std::string train_faults = "real";  ///< --train-faults real|simulated
   std::string twin_path;              ///< --twin: tuned rig configuration for simulated faults
-  std::vector<int> train_runs{1, 2, 3, 4};
+  std::string train_runs;  ///< --train-runs, e.g. "1-4" (simulated: default 1-4)
+  std::string test_runs;   ///< --test-runs, e.g. "5-7"
   bool absolute_faults = false;  ///< --absolute-simulated-faults
 };
 
@@ -45,12 +47,14 @@ int RunTransfer(const ValidateCranfieldArgs& args, const validation::ValidationO
   if (!args.test_dir.empty()) throw InputError("option --train-faults simulated: --test is not used (the runs outside --train-runs are tested)");
   const twin::RigParams rig = twin::LoadRigParams(args.twin_path);
   twin::TransferOptions transfer;
-  transfer.train_runs = args.train_runs;
+  if (!args.test_runs.empty()) throw InputError("option --train-faults simulated: --test-runs is not used (the runs outside --train-runs are tested)");
+  transfer.train_runs = validation::ParseRunList(
+      args.train_runs.empty() ? std::string("1-4") : args.train_runs, "--train-runs");
   transfer.relative_to_healthy = !args.absolute_faults;
   const twin::TransferReport report = twin::RunTransferTest(rig, records, transfer, options);
   nlohmann::json j{{"schema", "emaphm.validation.transfer/1"},
                    {"twin", args.twin_path},
-                   {"train_runs", args.train_runs},
+                   {"train_runs", transfer.train_runs},
                    {"relative_to_healthy", transfer.relative_to_healthy},
                    {"simulated_fault_cycles", report.simulated_cycles},
                    {"simulated", validation::ValidationReportToJson(report.simulated)},
@@ -74,6 +78,40 @@ int RunTransfer(const ValidateCranfieldArgs& args, const validation::ValidationO
                 twin::FormatSignatures(report.signatures).c_str());
   }
   return 0;
+}
+
+// --train-runs / --test-runs: keep those runs of the training (and test) records; without --test,
+// --test-runs moves its runs of the --train files to the test set (a forward-in-time split).
+void SelectRunSplit(const ValidateCranfieldArgs& args, std::vector<validation::CycleRecord>* train,
+                    std::vector<validation::CycleRecord>* test) {
+  std::vector<int> train_runs, test_runs;
+  if (!args.train_runs.empty()) train_runs = validation::ParseRunList(args.train_runs, "--train-runs");
+  if (!args.test_runs.empty()) test_runs = validation::ParseRunList(args.test_runs, "--test-runs");
+  if (args.test_dir.empty() && !test_runs.empty()) {
+    for (int r : test_runs) {
+      if (std::find(train_runs.begin(), train_runs.end(), r) != train_runs.end()) {
+        throw InputError(fmt::format(
+            "options --train-runs and --test-runs: run {} is in both (without --test both select "
+            "from the --train files)", r));
+      }
+    }
+    if (train_runs.empty()) {
+      for (const validation::CycleRecord& c : *train) {
+        if (std::find(test_runs.begin(), test_runs.end(), c.run) == test_runs.end() &&
+            std::find(train_runs.begin(), train_runs.end(), c.run) == train_runs.end()) {
+          train_runs.push_back(c.run);
+        }
+      }
+    }
+    *test = validation::SelectRuns(*train, test_runs);
+  } else if (!test_runs.empty()) {
+    *test = validation::SelectRuns(*test, test_runs);
+  }
+  if (!train_runs.empty()) *train = validation::SelectRuns(*train, train_runs);
+  if (train->empty()) throw InputError("option --train-runs: no training cycles in those runs");
+  if (!test_runs.empty() && test->empty()) {
+    throw InputError("option --test-runs: no test cycles in those runs");
+  }
 }
 
 int RunValidateCranfield(const ValidateCranfieldArgs& args) {
@@ -109,6 +147,7 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
                  train.skipped + test.skipped, (train.skip_log + test.skip_log).c_str());
   }
   if (args.train_faults == "simulated") return RunTransfer(args, options, train.records);
+  SelectRunSplit(args, &train.records, &test.records);
   if (!args.features_csv.empty()) {
     WriteFileAtomically(args.features_csv, validation::FormatFeatureTable(
                                                train.records, test.records, options.features));
@@ -162,8 +201,11 @@ void RegisterValidate(CLI::App& app, int& exit_code) {
                 "with --train-faults simulated: use the simulated faulty cycles' features as they "
                 "are, not as real healthy + (twin faulty - twin healthy)");
   cmd->add_option("--train-runs", args->train_runs,
-                  "with --train-faults simulated: training runs (default 1,2,3,4)")
-      ->delimiter(',');
+                  "train on these runs only, e.g. 1-4 or 1,2,3,4 (with --train-faults simulated: "
+                  "default 1-4)");
+  cmd->add_option("--test-runs", args->test_runs,
+                  "test on these runs, e.g. 5-7; without --test they are taken from the --train "
+                  "files and must not overlap --train-runs (default there: all other runs)");
   cmd->callback([args, &exit_code] { exit_code = RunValidateCranfield(*args); });
 }
 

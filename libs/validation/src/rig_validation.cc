@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include "emaphm/core/error.h"
 #include "protocol.h"
@@ -87,6 +88,46 @@ double MonitorResult::BalancedAccuracy(const int m[kRigFaultClasses][kRigFaultCl
     ++classes;
   }
   return classes > 0 ? sum / classes : std::nan("");
+}
+
+std::vector<int> ParseRunList(const std::string& text, const std::string& option) {
+  const auto bad = [&](const std::string& why) {
+    return InputError(fmt::format("option {}: {} in '{}' (expected runs such as 1-4 or 1,3,5-7)",
+                                  option, why, text));
+  };
+  const auto number = [&](const std::string& s) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (s.empty() || used != s.size() || v < 0) throw bad("'" + s + "' is not a run number");
+    return v;
+  };
+  std::set<int> runs;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    const std::string item = text.substr(begin, end - begin);
+    const std::size_t dash = item.find('-', 1);
+    const int lo = number(dash == std::string::npos ? item : item.substr(0, dash));
+    const int hi = dash == std::string::npos ? lo : number(item.substr(dash + 1));
+    if (hi < lo) throw bad("empty range '" + item + "'");
+    for (int r = lo; r <= hi; ++r) runs.insert(r);
+    begin = end + 1;
+  }
+  return {runs.begin(), runs.end()};
+}
+
+std::vector<CycleRecord> SelectRuns(const std::vector<CycleRecord>& records,
+                                    const std::vector<int>& runs) {
+  std::vector<CycleRecord> out;
+  for (const CycleRecord& r : records) {
+    if (std::find(runs.begin(), runs.end(), r.run) != runs.end()) out.push_back(r);
+  }
+  return out;
 }
 
 std::vector<MonitorInfo> RigMonitors(const ValidationOptions& options) {

@@ -92,6 +92,14 @@ struct ValidationReport {
   std::vector<MonitorResult> monitors;
 };
 
+/// Parses a list of run numbers such as "1-4" or "1,3,5-7" (ranges inclusive; sorted, without
+/// repeats). Throws InputError naming `option` for anything else or an empty list.
+[[nodiscard]] std::vector<int> ParseRunList(const std::string& text, const std::string& option);
+
+/// The records whose run is in `runs` (order kept).
+[[nodiscard]] std::vector<CycleRecord> SelectRuns(const std::vector<CycleRecord>& records,
+                                                  const std::vector<int>& runs);
+
 /// Runs the protocol. `test` empty -> leave-one-run-out over the runs of `train`. Throws
 /// InputError when the training data have fewer than 2 runs with healthy cycles.
 [[nodiscard]] ValidationReport RunRigValidation(const std::vector<CycleRecord>& train,
