@@ -76,9 +76,9 @@ TEST_F(ValidateCranfield, LeaveOneRunOutOnSubsetWritesSchemaAndIsDeterministic) 
   EXPECT_EQ(j["protocol"]["mode"], "leave-one-run-out");
   EXPECT_EQ(j["protocol"]["folds"], 3);
   EXPECT_EQ(j["protocol"]["test_cycles"], 4 * 45);
-  ASSERT_EQ(j["detectors"].size(), 6u);
-  for (const char* name :
-       {"baseline_T2", "baseline_Q", "baseline_T2_Q", "rig_model", "conditioned_pca", "fused"}) {
+  ASSERT_EQ(j["detectors"].size(), 7u);
+  for (const char* name : {"baseline_T2", "baseline_Q", "baseline_T2_Q", "rig_model",
+                           "conditioned_pca", "fused", "fused_adaptive"}) {
     const auto& d = j["detectors"][name];
     ASSERT_TRUE(d.is_object()) << name;
     EXPECT_EQ(d["healthy_cycles"], 45) << name;
@@ -115,6 +115,32 @@ TEST_F(ValidateCranfield, TrainTestModeUsesSeparateDirectories) {
   EXPECT_EQ(j["protocol"]["mode"], "train-test");
   EXPECT_EQ(j["protocol"]["false_alarm_target"], 0.05);
   EXPECT_EQ(j["detectors"]["fused"]["healthy_cycles"], 45);
+}
+
+// --train-runs / --test-runs: a forward-in-time split of the --train files (runs 1-2 -> 3).
+TEST_F(ValidateCranfield, ForwardSplitByRuns) {
+  const std::string json = (dir_ / "fwd.json").string();
+  ASSERT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(),
+                       "--train-runs", "1-2", "--test-runs", "3", "--json", json, "-q"}),
+            0);
+  const nlohmann::json j = nlohmann::json::parse(ReadText(json));
+  EXPECT_EQ(j["protocol"]["mode"], "train-test");
+  EXPECT_EQ(j["protocol"]["train_runs"], (std::vector<int>{1, 2}));
+  EXPECT_EQ(j["protocol"]["test_runs"], (std::vector<int>{3}));
+  EXPECT_EQ(j["detectors"]["fused"]["healthy_cycles"], 15);
+  EXPECT_EQ(j["protocol"]["test_cycles"], 4 * 15);
+  const std::string bad = (dir_ / "fwd-bad.json").string();
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(),
+                       "--train-runs", "1-2", "--test-runs", "2-3", "--json", bad}),
+            2);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("run 2 is in both"), std::string::npos);
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(),
+                       "--test-runs", "3-x", "--json", bad}),
+            2);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("option --test-runs"), std::string::npos);
+  EXPECT_FALSE(fs::exists(bad));
 }
 
 TEST_F(ValidateCranfield, BadInputExitsWithCode2AndNoOutput) {

@@ -34,8 +34,18 @@ Eigen::MatrixXd PcaDetector::Evaluate(const Eigen::MatrixXd& x,
   return out;
 }
 
+Eigen::MatrixXd MahalanobisDetector::Select(const Eigen::MatrixXd& x) const {
+  Eigen::MatrixXd xs = SelectColumns(x, columns_);
+  EMAPHM_CHECK(references_.empty() || references_.size() == columns_.size(),
+               "one reference column per column");
+  for (std::size_t j = 0; j < references_.size(); ++j) {
+    if (references_[j] >= 0) xs.col(Eigen::Index(j)) -= x.col(references_[j]);
+  }
+  return xs;
+}
+
 void MahalanobisDetector::Fit(const Eigen::MatrixXd& x, const std::vector<double>& load) {
-  const Eigen::MatrixXd xs = SelectColumns(x, columns_);
+  const Eigen::MatrixXd xs = Select(x);
   conditioning_.Fit(xs, load);
   const Eigen::MatrixXd r = conditioning_.Residuals(xs, load);
   const double dof = double(std::max<Eigen::Index>(1, r.rows() - conditioning_.basis_size()));
@@ -48,7 +58,7 @@ void MahalanobisDetector::Fit(const Eigen::MatrixXd& x, const std::vector<double
 
 Eigen::MatrixXd MahalanobisDetector::Evaluate(const Eigen::MatrixXd& x,
                                               const std::vector<double>& load) const {
-  const Eigen::MatrixXd r = conditioning_.Residuals(SelectColumns(x, columns_), load);
+  const Eigen::MatrixXd r = conditioning_.Residuals(Select(x), load);
   Eigen::MatrixXd out(x.rows(), 1);
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
     const Eigen::VectorXd v = r.row(i).transpose();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <set>
 #include <span>
+#include <tuple>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/units.h"
@@ -26,12 +27,24 @@ std::vector<MonitorSpec> MonitorSpecs(
     if (groups[j] == FeatureGroup::kBaseline) baseline.push_back(int(j));
     if (groups[j] == FeatureGroup::kModel) model.push_back(int(j));
   }
+  // Feature-level fusion: the rig model's estimates and residuals with the data-driven ripple
+  // RMS of current and position error in each movement (a raceway defect's impacts).
+  std::vector<int> fusion = model;
+  const std::vector<std::string> names = CycleFeatureNames(options.features);
+  for (const char* m : {"extension", "retraction"}) {
+    for (const char* signal : {"current", "position_error"}) {
+      const std::string n = std::string("profile.") + m + "." + signal + ".ripple";
+      fusion.push_back(int(std::find(names.begin(), names.end(), n) - names.begin()));
+    }
+  }
   if (detectors != nullptr) {
     detectors->clear();
     detectors->push_back(std::make_unique<monitor::PcaDetector>(baseline, false, options.pca));
     detectors->push_back(
         std::make_unique<monitor::MahalanobisDetector>(model, options.mahalanobis_shrinkage));
     detectors->push_back(std::make_unique<monitor::PcaDetector>(all, true, options.pca));
+    detectors->push_back(
+        std::make_unique<monitor::MahalanobisDetector>(fusion, options.fusion_shrinkage));
   }
   const std::size_t nb = baseline.size(), na = all.size();
   return {
@@ -55,9 +68,16 @@ std::vector<MonitorSpec> MonitorSpecs(
        {{2, 0}, {2, 1}},
        all,
        true},
-      {{"fused", "rig_model and conditioned_pca fused (max of normalized statistics)"},
-       {{1, 0}, {2, 0}, {2, 1}},
+      {{"fused", fmt::format("feature-level fusion: rig-model estimates and {} data-driven "
+                             "ripple features, load-conditioned Mahalanobis",
+                             fusion.size() - model.size())},
+       {{3, 0}},
        all,
+       true},
+      {{"fused_adaptive", "fused against a drift-following healthy reference"},
+       {{3, 0}},
+       all,
+       true,
        true},
   };
 }
@@ -133,6 +153,7 @@ void Protocol::Train(const std::vector<const CycleRecord*>& train) {
     }
     TrainClassifiers(m, faulty, r, detected);
   }
+  reference_.Fit(h.x, h.load, options_.adaptation);
 }
 
 void Protocol::TrainClassifiers(std::size_t m, const std::vector<const CycleRecord*>& faulty,
@@ -173,9 +194,10 @@ void Protocol::Evaluate(const std::vector<const CycleRecord*>& test,
     const Eigen::MatrixXd r = conditioning_[m].Residuals(
         monitor::SelectColumns(t.x, specs_[m].isolation_columns), t.load);
     const auto& classifiers = classifiers_[m];
+    const std::vector<double> f = MonitorValues(m, test, t, stats);
     for (std::size_t i = 0; i < test.size(); ++i) {
       const CycleRecord& rec = *test[i];
-      const bool alarm = Fused(m, stats, Eigen::Index(i)) > thresholds_[m].back();
+      const bool alarm = f[i] > 1.0;
       const long load_kgf = std::lround(rec.load / units::kStandardGravity);
       res.cycles[rec.condition]++;
       res.cycles_by_load[rec.condition][load_kgf]++;
@@ -200,6 +222,39 @@ void Protocol::Evaluate(const std::vector<const CycleRecord*>& test,
       }
     }
   }
+}
+
+std::vector<double> Protocol::MonitorValues(std::size_t m,
+                                            const std::vector<const CycleRecord*>& test,
+                                            const Matrices& t,
+                                            const std::vector<Eigen::MatrixXd>& stats) const {
+  const double tau = thresholds_[m].back();
+  std::vector<double> f(test.size());
+  if (!specs_[m].adaptive) {
+    for (std::size_t i = 0; i < test.size(); ++i) f[i] = Fused(m, stats, Eigen::Index(i)) / tau;
+    return f;
+  }
+  // One stream per source file, in time order; each starts from the trained reference.
+  std::vector<std::size_t> order(test.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const CycleRecord &x = *test[a], &y = *test[b];
+    return std::tie(x.source, x.run, x.cycle) < std::tie(y.source, y.run, y.cycle);
+  });
+  monitor::AdaptiveReference reference = reference_;
+  std::vector<Eigen::MatrixXd> row_stats(fitted_.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::size_t i = order[k];
+    if (k > 0 && test[order[k - 1]]->source != test[i]->source) reference.Reset();
+    const Eigen::RowVectorXd x = t.x.row(Eigen::Index(i));
+    const Eigen::MatrixXd corrected = reference.Corrected(x, t.load[i]);
+    for (const auto& [d, s] : specs_[m].components) {
+      row_stats[std::size_t(d)] = fitted_[std::size_t(d)]->Evaluate(corrected, {t.load[i]});
+    }
+    f[i] = Fused(m, row_stats, 0) / tau;
+    reference.Update(x, t.load[i], f[i]);
+  }
+  return f;
 }
 
 bool Protocol::IsLow(const CycleRecord& r) const {

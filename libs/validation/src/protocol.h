@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "emaphm/monitor/adaptive_reference.h"
 #include "emaphm/monitor/classifier.h"
 #include "emaphm/monitor/detectors.h"
 #include "emaphm/monitor/load_conditioning.h"
@@ -22,6 +23,9 @@ struct MonitorSpec {
   std::vector<std::pair<int, int>> components;
   std::vector<int> isolation_columns;
   bool isolation_conditioned = true;
+  /// Evaluated against an AdaptiveReference (ValidationOptions::adaptation), one stream per
+  /// source file in (run, cycle) order.
+  bool adaptive = false;
 };
 
 class Protocol {
@@ -50,6 +54,11 @@ class Protocol {
   /// sets before it appends the fused threshold last).
   [[nodiscard]] double Fused(std::size_t m, const std::vector<Eigen::MatrixXd>& stats,
                              Eigen::Index i) const;
+  /// f / tau_f of monitor m for every row of `test` (alarm when > 1).
+  [[nodiscard]] std::vector<double> MonitorValues(std::size_t m,
+                                                  const std::vector<const CycleRecord*>& test,
+                                                  const Matrices& t,
+                                                  const std::vector<Eigen::MatrixXd>& stats) const;
   void TrainClassifiers(std::size_t m, const std::vector<const CycleRecord*>& faulty,
                         const Eigen::MatrixXd& residuals, const std::vector<bool>& detected);
 
@@ -60,6 +69,7 @@ class Protocol {
   std::vector<MonitorSpec> specs_;
   std::vector<std::vector<double>> thresholds_;
   std::vector<monitor::LoadConditioning> conditioning_;
+  monitor::AdaptiveReference reference_;
   std::vector<std::array<monitor::DirectionClassifier, 3>> classifiers_;
 };
 

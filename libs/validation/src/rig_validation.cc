@@ -54,7 +54,11 @@ bool ValidationOptions::IsValid(std::string* error) const {
   if (!(mahalanobis_shrinkage > 0.0 && mahalanobis_shrinkage <= 1.0)) {
     return fail("mahalanobis_shrinkage must be in (0, 1]");
   }
-  return pca.IsValid(error) && classifier.IsValid(error) && features.IsValid(error);
+  if (!(fusion_shrinkage > 0.0 && fusion_shrinkage <= 1.0)) {
+    return fail("fusion_shrinkage must be in (0, 1]");
+  }
+  return pca.IsValid(error) && classifier.IsValid(error) && adaptation.IsValid(error) &&
+         features.IsValid(error);
 }
 
 double MonitorResult::false_alarm_fraction() const { return Ratio(false_alarms, healthy_cycles); }

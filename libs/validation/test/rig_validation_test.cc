@@ -48,7 +48,11 @@ TEST(ValidationOptions, IsValidAcceptsANullErrorPointer) {
 TEST(RigMonitors, DescriptionsCountTheConfiguredFeatures) {
   ValidationOptions o;
   std::vector<MonitorInfo> m = RigMonitors(o);
-  ASSERT_EQ(m.size(), 6u);
+  ASSERT_EQ(m.size(), 7u);
+  EXPECT_EQ(m[5].description,
+            "feature-level fusion: rig-model estimates and 4 data-driven ripple features, "
+            "load-conditioned Mahalanobis");
+  EXPECT_EQ(m[6].name, "fused_adaptive");
   EXPECT_EQ(m[0].name, "baseline_T2");
   EXPECT_EQ(m[0].description, "published baseline: PCA on 20 features, Hotelling T^2");
   EXPECT_EQ(m[4].name, "conditioned_pca");
@@ -132,6 +136,62 @@ TEST(RunRigValidation, DetectsAShiftedFeatureOnSyntheticRecords) {
   const std::string csv = FormatFeatureTable(records, {}, FeatureOptions{});
   EXPECT_EQ(csv.substr(0, csv.find(',', 4)), "set,source");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 240);
+}
+
+// The feature-level fusion sees the data-driven ripple features that the rig model does not:
+// a 6-sigma rise of the extension current ripple is found by fused (and fused_adaptive, whose
+// reference never learns a cycle that alarms) and hardly by rig_model. Same synthetic layout
+// as above, with 8 fault cycles per run.
+TEST(RunRigValidation, FusedSeesTheRippleFeature) {
+  const std::vector<std::string> names = CycleFeatureNames();
+  const std::size_t ripple = std::size_t(
+      std::find(names.begin(), names.end(), "profile.extension.current.ripple") - names.begin());
+  ASSERT_LT(ripple, names.size());
+  RandomStream rs(5, "fusion_records");
+  std::vector<CycleRecord> records;
+  for (int run = 1; run <= 4; ++run) {
+    for (int k = 0; k < 48; ++k) {
+      CycleRecord r;
+      const bool healthy = k < 40;
+      r.condition = healthy ? "normal" : "spalling8";
+      r.fault = healthy ? RigFault::kNone : RigFault::kSpalling;
+      r.stage = healthy ? 0 : 8;
+      r.run = run;
+      r.cycle = k;
+      r.source = r.condition + ".csv";
+      r.load = 9.80665 * (k % 2 == 0 ? 20.0 : -20.0);
+      for (std::size_t j = 0; j < names.size(); ++j) r.features.push_back(rs.Normal());
+      if (!healthy) r.features[ripple] += 6.0;
+      records.push_back(r);
+    }
+  }
+  const ValidationReport rep = RunRigValidation(records, {});
+  ASSERT_EQ(rep.monitors[5].name, "fused");
+  EXPECT_GE(rep.monitors[5].detection_rate("spalling8"), 0.9);
+  EXPECT_GE(rep.monitors[6].detection_rate("spalling8"), 0.9);
+  EXPECT_LE(rep.monitors[3].detection_rate("spalling8"), 0.3);
+}
+
+TEST(ParseRunList, RangesAndListsAndErrors) {
+  EXPECT_EQ(ParseRunList("1-4", "--train-runs"), (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(ParseRunList("7,1,3-4,3", "--x"), (std::vector<int>{1, 3, 4, 7}));
+  EXPECT_EQ(ParseRunList("5", "--x"), (std::vector<int>{5}));
+  for (const char* bad : {"", "1-", "a", "4-2", "1,,2", "1-3-5", "-2"}) {
+    try {
+      (void)ParseRunList(bad, "--test-runs");
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("option --test-runs"), std::string::npos) << e.what();
+    }
+  }
+  std::vector<CycleRecord> r(3);
+  r[0].run = 1;
+  r[1].run = 5;
+  r[2].run = 2;
+  const std::vector<CycleRecord> s = SelectRuns(r, {2, 5});
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[0].run, 5);
+  EXPECT_EQ(s[1].run, 2);
 }
 
 }  // namespace

@@ -53,20 +53,26 @@ class PcaDetector final : public FeatureDetector {
 /// Squared Mahalanobis distance of load-conditioned residuals of the selected columns, with a
 /// shrinkage covariance S = (1 - a) C + a I (C = residual correlation matrix):
 ///   D^2 = r^T S^{-1} r.
+///
+/// `references` (empty, or one per column): feature j is x[columns[j]] - x[references[j]] when
+/// references[j] >= 0 (e.g. a current level referred to the same observation's standstill
+/// current, which cancels a common offset drift of the sensor).
 class MahalanobisDetector final : public FeatureDetector {
  public:
-  MahalanobisDetector(std::vector<int> columns, double shrinkage)
-      : columns_(std::move(columns)), shrinkage_(shrinkage) {}
+  MahalanobisDetector(std::vector<int> columns, double shrinkage, std::vector<int> references = {})
+      : columns_(std::move(columns)), references_(std::move(references)), shrinkage_(shrinkage) {}
   [[nodiscard]] std::vector<std::string> statistic_names() const override { return {"D2"}; }
   void Fit(const Eigen::MatrixXd& x, const std::vector<double>& load) override;
   [[nodiscard]] Eigen::MatrixXd Evaluate(const Eigen::MatrixXd& x,
                                          const std::vector<double>& load) const override;
   [[nodiscard]] std::unique_ptr<FeatureDetector> Clone() const override {
-    return std::make_unique<MahalanobisDetector>(columns_, shrinkage_);
+    return std::make_unique<MahalanobisDetector>(columns_, shrinkage_, references_);
   }
 
  private:
+  [[nodiscard]] Eigen::MatrixXd Select(const Eigen::MatrixXd& x) const;
   std::vector<int> columns_;
+  std::vector<int> references_;
   double shrinkage_;
   LoadConditioning conditioning_;
   Eigen::LLT<Eigen::MatrixXd> llt_;

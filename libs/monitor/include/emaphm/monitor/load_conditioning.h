@@ -23,13 +23,19 @@ class LoadConditioning {
   /// Standardized residuals r of each row (same shape as `x`).
   [[nodiscard]] Eigen::MatrixXd Residuals(const Eigen::MatrixXd& x,
                                           const std::vector<double>& load) const;
+  /// Index of the discrete load level that `load` belongs to, -1 when none (no levels fitted, or
+  /// a load not seen in training).
+  [[nodiscard]] int LevelOf(double load) const;
+  /// Healthy mean of the features at level `level` (0 <= level < number of levels).
+  [[nodiscard]] Eigen::RowVectorXd LevelMean(int level) const { return level_mean_.row(level); }
+  /// Healthy standard deviation of the features at level `level`.
+  [[nodiscard]] Eigen::RowVectorXd LevelScale(int level) const { return level_scale_.row(level); }
   /// p, the number of regression terms fitted (1, 2 or 3).
   [[nodiscard]] int basis_size() const { return basis_size_; }
 
  private:
   [[nodiscard]] Eigen::RowVectorXd Basis(double load) const;
   static constexpr int kMinLevelCycles = 5;
-  [[nodiscard]] int LevelOf(double load) const;
   bool conditioned_ = true;
   std::vector<double> levels_;
   Eigen::MatrixXd level_mean_, level_scale_;  // levels x features

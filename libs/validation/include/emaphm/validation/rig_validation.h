@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "emaphm/monitor/adaptive_reference.h"
 #include "emaphm/monitor/classifier.h"
 #include "emaphm/monitor/pca_monitor.h"
 #include "emaphm/validation/cranfield_labels.h"
@@ -49,8 +50,11 @@ struct ValidationOptions {
   /// hour), in (0, 0.5).
   double false_alarm_fraction = 0.10;
   monitor::PcaOptions pca;  ///< explained variance >= 80 % by default
-  double mahalanobis_shrinkage = 0.1;
+  double mahalanobis_shrinkage = 0.1;  ///< rig_model's
+  double fusion_shrinkage = 0.3;       ///< fused's (more features, fewer cycles per feature)
   monitor::DirectionClassifierOptions classifier;
+  /// Drift-following reference of the `fused_adaptive` monitor (adaptive_reference.h).
+  monitor::AdaptiveReferenceOptions adaptation;
   FeatureOptions features;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
