@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -13,8 +14,10 @@
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
 #include "emaphm/core/yaml.h"
+#include "emaphm/design/compiled_model.h"
 #include "emaphm/twin/rig_params.h"
 #include "emaphm/twin/transfer.h"
+#include "emaphm/validation/rig_fusion.h"
 #include "emaphm/validation/rig_report.h"
 #include "emaphm/validation/rig_validation.h"
 #include "emaphm/validation/validation_json.h"
@@ -38,7 +41,28 @@ struct ValidateCranfieldArgs {
   std::string train_runs;  ///< --train-runs, e.g. "1-4" (simulated: default 1-4)
   std::string test_runs;   ///< --test-runs, e.g. "5-7"
   bool absolute_faults = false;  ///< --absolute-simulated-faults
+  std::string fmeca_path;        ///< --fmeca: design model whose mode rates are the priors
 };
+
+// --fmeca MODEL: the FMECA mode rates of the rig's fault types (validation::RigFaultFmecaMode).
+std::array<double, validation::kRigFaultClasses> RigModeRates(const std::string& path) {
+  const design::CompiledModel model = design::LoadAndCompile(path);
+  std::array<double, validation::kRigFaultClasses> rates{};
+  for (int a = 0; a < validation::kRigFaultClasses; ++a) {
+    const std::string id = validation::RigFaultFmecaMode(validation::RigFault(a));
+    int found = -1;
+    for (int32_t m = 0; m < model.num_modes; ++m) {
+      if (model.node_id(m) == id) found = m;
+    }
+    if (found < 0) {
+      throw InputError(fmt::format("option --fmeca {}: the model has no failure mode '{}' (the "
+                                   "rig's {} faults)",
+                                   path, id, EnumName(validation::RigFault(a))));
+    }
+    rates[std::size_t(a)] = model.mode_rate[std::size_t(found)];
+  }
+  return rates;
+}
 
 // --train-faults simulated: the transfer test of the rig twin (docs/validation-cranfield.md).
 int RunTransfer(const ValidateCranfieldArgs& args, const validation::ValidationOptions& options,
@@ -155,12 +179,23 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
   const validation::ValidationReport report =
       validation::RunRigValidation(train.records, test.records, options);
   nlohmann::json j = validation::ValidationReportToJson(report);
+  std::string knowledge;
+  if (!args.fmeca_path.empty()) {
+    const auto rates = RigModeRates(args.fmeca_path);
+    const bool held_out = !test.records.empty();
+    const validation::RigKnowledgeReport k = validation::FuseRigKnowledge(
+        held_out ? validation::RunRigValidation(train.records, {}, options) : report, report, rates,
+        held_out ? "leave-one-run-out over the training runs"
+                 : "the same leave-one-run-out outcomes (in-sample MAP rule)");
+    j["knowledge_fusion"] = validation::RigKnowledgeToJson(k);
+    knowledge = "\n" + validation::FormatRigKnowledge(k);
+  }
   j["protocol"]["skipped_cycles"] = train.skipped + test.skipped;
   j["protocol"]["train_dir"] = args.train_dir;
   j["protocol"]["test_dir"] = args.test_dir;
   if (!args.json_path.empty()) WriteJsonAtomically(args.json_path, j);
   if (!args.quiet && args.json_path != "-") {
-    std::fputs(validation::FormatValidationReport(report).c_str(), stdout);
+    std::fputs((validation::FormatValidationReport(report) + knowledge).c_str(), stdout);
   }
   return 0;
 }
@@ -206,6 +241,9 @@ void RegisterValidate(CLI::App& app, int& exit_code) {
   cmd->add_option("--test-runs", args->test_runs,
                   "test on these runs, e.g. 5-7; without --test they are taken from the --train "
                   "files and must not overlap --train-runs (default there: all other runs)");
+  cmd->add_option("--fmeca", args->fmeca_path,
+                  "knowledge-level fusion: isolation as a posterior over the fault types, with "
+                  "this design model's mode rates as priors (e.g. examples/models/ema-generic.yaml)");
   cmd->callback([args, &exit_code] { exit_code = RunValidateCranfield(*args); });
 }
 

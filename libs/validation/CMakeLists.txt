@@ -1,1 +1,1 @@
-emaphm_add_library(NAME validation DEPS emaphm::monitor emaphm::core)
+emaphm_add_library(NAME validation DEPS emaphm::monitor emaphm::fusion emaphm::core)
