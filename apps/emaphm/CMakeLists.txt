@@ -8,7 +8,7 @@ add_library(emaphm_cli STATIC ${cmd_srcs})
 pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc)
 target_include_directories(emaphm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(emaphm_cli PUBLIC emaphm::ema emaphm::design emaphm::diagnosis
-                      emaphm::validation emaphm::workflow emaphm::io emaphm::report
+                      emaphm::validation emaphm::fusion emaphm::workflow emaphm::io emaphm::report
                       emaphm::prognostics emaphm::codegen emaphm::cluster emaphm::twin CLI11::CLI11
                       fmt::fmt PRIVATE PkgConfig::GVC)
 target_compile_definitions(emaphm_cli PRIVATE EMAPHM_VERSION="${PROJECT_VERSION}")

@@ -28,6 +28,7 @@ int RunCli(int argc, const char* const* argv) {
   RegisterInspect(app, exit_code);
   RegisterCodegen(app, exit_code);
   RegisterTwin(app, exit_code);
+  RegisterFusion(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

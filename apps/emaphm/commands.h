@@ -20,5 +20,6 @@ void RegisterCampaign(CLI::App& app, int& exit_code);  // campaign run|summary (
 void RegisterInspect(CLI::App& app, int& exit_code);   // inspect, convert    (inspect_cmd.cc)
 void RegisterCodegen(CLI::App& app, int& exit_code);   // codegen monitor     (codegen_cmd.cc)
 void RegisterTwin(CLI::App& app, int& exit_code);      // twin tune|check     (twin_cmd.cc)
+void RegisterFusion(CLI::App& app, int& exit_code);    // fusion posterior    (fusion_cmd.cc)
 
 }  // namespace emaphm::cli

@@ -1,0 +1,47 @@
+#pragma once
+// The likelihoods of knowledge-level fusion from a fault-insertion campaign: the confusion matrix
+// of `emaphm campaign summary --json` (kind "emaphm.campaign_summary", docs/campaigns.md),
+// rows = inserted failure modes (FMECA ids; the "healthy" row is dropped: the posterior is over
+// failure modes, one of which is present), columns = diagnosis outputs with "none" (no
+// detection) first, and each mode's linked output (`diagnosis_outputs` of the campaign).
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "emaphm/fusion/mode_posterior.h"
+
+namespace emaphm::fusion {
+
+struct CampaignConfusion {
+  ConfusionTable table;
+  std::vector<std::string> linked_output;  ///< per mode, "" when the campaign links none
+};
+
+/// Reads `path`. Throws InputError naming the file and key for another kind of file or a
+/// missing or malformed entry.
+[[nodiscard]] CampaignConfusion ReadCampaignConfusion(const std::string& path);
+
+/// The diagnosis' own decision: output y isolates the one mode linked to it, -1 when no mode or
+/// several modes are linked to y (and for "none").
+[[nodiscard]] std::vector<int> LinkedOutputRule(const CampaignConfusion& c);
+
+/// Knowledge-level fusion of a campaign's isolation.
+struct CampaignFusion {
+  std::vector<std::string> modes, outputs;
+  std::vector<double> rates, prior;                 ///< per mode
+  std::vector<std::vector<double>> posterior;       ///< [output][mode]
+  std::vector<int> linked_rule, map_rule;           ///< per output
+  /// Prior-weighted isolation accuracy over the detected runs ("none" dropped), of the linked
+  /// outputs and of the MAP rule, on the campaign's own counts (the MAP rule is chosen on them).
+  double linked_accuracy = 0.0, map_accuracy = 0.0;
+};
+
+/// `rates`: the FMECA rate of every mode of `c` (same order).
+[[nodiscard]] CampaignFusion FuseCampaign(const CampaignConfusion& c,
+                                          const std::vector<double>& rates,
+                                          const PosteriorOptions& options = {});
+[[nodiscard]] std::string FormatCampaignFusion(const CampaignFusion& f);
+[[nodiscard]] nlohmann::json CampaignFusionToJson(const CampaignFusion& f);
+
+}  // namespace emaphm::fusion
