@@ -63,29 +63,6 @@ std::vector<int> LinkedOutputRule(const CampaignConfusion& c) {
 }  // namespace emaphm::fusion
 
 namespace emaphm::fusion {
-namespace {
-
-// The counts and rule without the "none" column (detected runs only).
-std::pair<ConfusionTable, std::vector<int>> Detected(const ConfusionTable& t,
-                                                     const std::vector<int>& rule) {
-  ConfusionTable d{t.modes, {}, {}};
-  std::vector<int> r;
-  for (std::size_t y = 0; y < t.outputs.size(); ++y) {
-    if (t.outputs[y] == "none") continue;
-    d.outputs.push_back(t.outputs[y]);
-    r.push_back(rule[y]);
-  }
-  for (const auto& row : t.counts) {
-    std::vector<double> kept;
-    for (std::size_t y = 0; y < t.outputs.size(); ++y) {
-      if (t.outputs[y] != "none") kept.push_back(row[y]);
-    }
-    d.counts.push_back(kept);
-  }
-  return {d, r};
-}
-
-}  // namespace
 
 CampaignFusion FuseCampaign(const CampaignConfusion& c, const std::vector<double>& rates,
                             const PosteriorOptions& options) {
@@ -98,10 +75,12 @@ CampaignFusion FuseCampaign(const CampaignConfusion& c, const std::vector<double
   for (int y = 0; y < p.outputs(); ++y) f.posterior.push_back(p.Posterior(y));
   f.linked_rule = LinkedOutputRule(c);
   f.map_rule = p.MapRule();
-  const auto [linked_t, linked_r] = Detected(c.table, f.linked_rule);
-  const auto [map_t, map_r] = Detected(c.table, f.map_rule);
-  f.linked_accuracy = PriorWeightedAccuracy(linked_t, f.prior, linked_r);
-  f.map_accuracy = PriorWeightedAccuracy(map_t, f.prior, map_r);
+  std::vector<int> map_detected = f.map_rule;
+  for (std::size_t y = 0; y < f.outputs.size(); ++y) {
+    if (f.outputs[y] == "none") map_detected[y] = -1;  // an undetected run is not isolated
+  }
+  f.linked_accuracy = PriorWeightedAccuracy(c.table, f.prior, f.linked_rule);
+  f.map_accuracy = PriorWeightedAccuracy(c.table, f.prior, map_detected);
   return f;
 }
 
@@ -125,8 +104,8 @@ std::string FormatCampaignFusion(const CampaignFusion& f) {
     out += "\n";
   }
   out += fmt::format(
-      "Prior-weighted isolation accuracy on detected runs: linked outputs {:.1f} %, MAP "
-      "posterior {:.1f} %\n",
+      "Prior-weighted probability of detection and correct isolation: linked outputs {:.1f} %, "
+      "MAP posterior {:.1f} %\n",
       100.0 * f.linked_accuracy, 100.0 * f.map_accuracy);
   return out;
 }

@@ -29,8 +29,9 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 //   x:       A 0.2 * 6.5/8 = 0.1625, B 0.6 * 3.5/8 = 0.2625, C 0.2 * 0.5/8 = 0.0125 -> B
 //   y:       A 0.0125, B 0.0375, C 0.2 * 5.5/8 = 0.1375                            -> C
 //   unknown: A 0.0125, B 0.6 * 2.5/8 = 0.1875, C 0.2 * 1.5/8 = 0.0375              -> B
-// Detected runs: linked rule (x -> none, y -> C, unknown -> none): 0.2 * 5/6 = 0.1667;
-// MAP rule: B (3 + 2)/5 = 1 and C 5/6: 0.6 + 0.2 * 5/6 = 0.7667.
+// Detection and correct isolation over all 6 runs of each mode: linked rule (x -> no mode,
+// y -> C, unknown -> no mode): 0.2 * 5/6 = 0.1667; MAP rule (none never counts): B (3 + 2)/6 and
+// C 5/6: 0.6 * 5/6 + 0.2 * 5/6 = 0.6667.
 TEST(CampaignConfusion, ReadsLinksAndFusesByHand) {
   const std::string path = WriteTemp("summary.json", R"({
     "kind": "emaphm.campaign_summary",
@@ -45,8 +46,8 @@ TEST(CampaignConfusion, ReadsLinksAndFusesByHand) {
   EXPECT_EQ(f.map_rule, (std::vector<int>{1, 1, 2, 1}));
   EXPECT_NEAR(f.posterior[1][1], 0.2625 / (0.1625 + 0.2625 + 0.0125), 1e-15);
   EXPECT_NEAR(f.linked_accuracy, 0.2 * 5.0 / 6.0, 1e-15);
-  EXPECT_NEAR(f.map_accuracy, 0.6 + 0.2 * 5.0 / 6.0, 1e-15);
-  EXPECT_NE(FormatCampaignFusion(f).find("MAP posterior 76.7 %"), std::string::npos);
+  EXPECT_NEAR(f.map_accuracy, 0.8 * 5.0 / 6.0, 1e-15);
+  EXPECT_NE(FormatCampaignFusion(f).find("MAP posterior 66.7 %"), std::string::npos);
   EXPECT_EQ(CampaignFusionToJson(f)["outputs"]["x"]["map_mode"], "B");
   fs::remove(path);
 }

@@ -11,14 +11,6 @@ namespace {
 constexpr std::array<const char*, kRigFaultClasses + 1> kOutputs = {"none", "lubrication",
                                                                     "backlash", "spalling"};
 
-// The confusion of detected cycles only (columns lubrication, backlash, spalling).
-fusion::ConfusionTable DetectedTable(const MonitorResult& m) {
-  fusion::ConfusionTable t = RigOutcomeTable(m);
-  t.outputs.erase(t.outputs.begin());
-  for (auto& row : t.counts) row.erase(row.begin());
-  return t;
-}
-
 }  // namespace
 
 const char* RigFaultFmecaMode(RigFault fault) {
@@ -62,7 +54,7 @@ RigKnowledgeReport FuseRigKnowledge(const ValidationReport& likelihood,
   RigKnowledgeReport out;
   out.rates = rates;
   out.likelihood = likelihood_source;
-  const std::vector<int> classifier_rule = {0, 1, 2};
+  const std::vector<int> classifier_rule = {-1, 0, 1, 2};
   for (std::size_t k = 0; k < scored.monitors.size(); ++k) {
     const fusion::ModePosterior p(RigOutcomeTable(likelihood.monitors[k]),
                                   std::vector<double>(rates.begin(), rates.end()), options);
@@ -71,10 +63,11 @@ RigKnowledgeReport FuseRigKnowledge(const ValidationReport& likelihood,
     r.name = scored.monitors[k].name;
     for (int y = 0; y < p.outputs(); ++y) r.posterior.push_back(p.Posterior(y));
     r.map_rule = p.MapRule();
-    const fusion::ConfusionTable detected = DetectedTable(scored.monitors[k]);
-    r.classifier_accuracy = fusion::PriorWeightedAccuracy(detected, p.prior(), classifier_rule);
-    r.map_accuracy = fusion::PriorWeightedAccuracy(
-        detected, p.prior(), std::vector<int>(r.map_rule.begin() + 1, r.map_rule.end()));
+    const fusion::ConfusionTable outcomes = RigOutcomeTable(scored.monitors[k]);
+    std::vector<int> map_detected = r.map_rule;
+    map_detected[0] = -1;  // an undetected cycle is not isolated
+    r.classifier_accuracy = fusion::PriorWeightedAccuracy(outcomes, p.prior(), classifier_rule);
+    r.map_accuracy = fusion::PriorWeightedAccuracy(outcomes, p.prior(), map_detected);
     out.monitors.push_back(r);
   }
   return out;
@@ -87,7 +80,7 @@ std::string FormatRigKnowledge(const RigKnowledgeReport& report) {
       report.rates[0], report.rates[1], report.rates[2], report.prior[0], report.prior[1],
       report.prior[2], report.likelihood);
   out += fmt::format("{:<22} {:>15} {:>15}   MAP mode for none / lub / backlash / spalling\n",
-                     "prior-weighted isol. %", "classifier", "MAP posterior");
+                     "P(detect+isolate) %", "classifier", "MAP posterior");
   for (const RigKnowledgeMonitor& m : report.monitors) {
     std::string rule;
     for (int v : m.map_rule) rule += fmt::format(" {}", EnumName(RigFault(v)));

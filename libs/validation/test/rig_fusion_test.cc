@@ -14,8 +14,9 @@ namespace {
 //                      spalling 0.1 * 2.5/12 = 0.02083 -> MAP backlash (the classifier: spalling).
 //   "none": lub 0.6 * 2.5/12 = 0.125, backlash 0.3 * 0.5/12 = 0.0125, spalling 0.1 * 6.5/12 =
 //           0.05417 -> lubrication.
-// Prior-weighted accuracy on the detected cycles: classifier 0.6 * 1 + 0.3 * 0.6 + 0.1 * 0.5
-// = 0.83; MAP (spalling -> backlash) 0.6 + 0.3 * 1.0 + 0 = 0.9.
+// Prior-weighted probability of detection and correct isolation (all 10 cycles of each type):
+// classifier 0.6 * 0.8 + 0.3 * 0.6 + 0.1 * 0.2 = 0.68; MAP (spalling -> backlash)
+// 0.6 * 0.8 + 0.3 * 1.0 + 0 = 0.78.
 TEST(RigFusion, OutcomeTableAndMapRuleByHand) {
   MonitorResult m;
   m.name = "rig_model";
@@ -35,8 +36,8 @@ TEST(RigFusion, OutcomeTableAndMapRuleByHand) {
   EXPECT_EQ(k.monitors[0].map_rule, (std::vector<int>{0, 0, 1, 1}));
   const double z = 0.025 + 0.1125 + 0.3 * 0.0 + 0.1 * 2.5 / 12.0;
   EXPECT_NEAR(k.monitors[0].posterior[3][1], 0.1125 / z, 1e-12);
-  EXPECT_NEAR(k.monitors[0].classifier_accuracy, 0.83, 1e-12);
-  EXPECT_NEAR(k.monitors[0].map_accuracy, 0.9, 1e-12);
+  EXPECT_NEAR(k.monitors[0].classifier_accuracy, 0.68, 1e-12);
+  EXPECT_NEAR(k.monitors[0].map_accuracy, 0.78, 1e-12);
   EXPECT_STREQ(RigFaultFmecaMode(RigFault::kBacklash), "ballscrew.track_wear");
   EXPECT_NE(FormatRigKnowledge(k).find("likelihoods: test"), std::string::npos);
 }

@@ -32,8 +32,9 @@ struct CampaignFusion {
   std::vector<double> rates, prior;                 ///< per mode
   std::vector<std::vector<double>> posterior;       ///< [output][mode]
   std::vector<int> linked_rule, map_rule;           ///< per output
-  /// Prior-weighted isolation accuracy over the detected runs ("none" dropped), of the linked
-  /// outputs and of the MAP rule, on the campaign's own counts (the MAP rule is chosen on them).
+  /// Prior-weighted probability that a run of a mode is detected and isolated to it (output
+  /// "none" never counts), with the linked outputs and with the MAP rule, on the campaign's own
+  /// counts (the MAP rule is chosen on them, so its figure is in-sample).
   double linked_accuracy = 0.0, map_accuracy = 0.0;
 };
 

@@ -31,8 +31,9 @@ struct RigKnowledgeMonitor {
   std::string name;
   std::vector<std::vector<double>> posterior;  ///< [output][mode] P(mode | output)
   std::vector<int> map_rule;                   ///< MAP mode per output (none included)
-  /// [1] prior-weighted isolation accuracy on the scored monitor's detected cycles: the
-  /// classifier's own decision, and the MAP decision.
+  /// [1] prior-weighted probability that a fault cycle is detected and isolated correctly
+  /// (fusion::PriorWeightedAccuracy over all its fault cycles, "none" never correct), with the
+  /// classifier's own decision and with the MAP decision.
   double classifier_accuracy = 0.0, map_accuracy = 0.0;
 };
 
