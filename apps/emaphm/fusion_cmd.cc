@@ -12,6 +12,7 @@
 #include "emaphm/core/json.h"
 #include "emaphm/design/compiled_model.h"
 #include "emaphm/fusion/campaign_confusion.h"
+#include "fmeca_modes.h"
 
 namespace emaphm::cli {
 namespace {
@@ -26,10 +27,7 @@ int RunFusionPosterior(const FusionArgs& a) {
   const fusion::CampaignConfusion c = fusion::ReadCampaignConfusion(a.summary_path);
   std::vector<double> rates;
   for (const std::string& id : c.table.modes) {
-    int32_t found = -1;
-    for (int32_t m = 0; m < model.num_modes; ++m) {
-      if (model.node_id(m) == id) found = m;
-    }
+    const int32_t found = FindFailureMode(model, id);
     if (found < 0) {
       throw InputError(fmt::format("{}: confusion.rows: failure mode '{}' is not in the model {}",
                                    a.summary_path, id, a.model_path));

@@ -21,6 +21,7 @@
 #include "emaphm/validation/rig_report.h"
 #include "emaphm/validation/rig_validation.h"
 #include "emaphm/validation/validation_json.h"
+#include "fmeca_modes.h"
 #include "validate_load.h"
 
 namespace emaphm::cli {
@@ -50,10 +51,7 @@ std::array<double, validation::kRigFaultClasses> RigModeRates(const std::string&
   std::array<double, validation::kRigFaultClasses> rates{};
   for (int a = 0; a < validation::kRigFaultClasses; ++a) {
     const std::string id = validation::RigFaultFmecaMode(validation::RigFault(a));
-    int found = -1;
-    for (int32_t m = 0; m < model.num_modes; ++m) {
-      if (model.node_id(m) == id) found = m;
-    }
+    const int32_t found = FindFailureMode(model, id);
     if (found < 0) {
       throw InputError(fmt::format("option --fmeca {}: the model has no failure mode '{}' (the "
                                    "rig's {} faults)",
@@ -181,12 +179,8 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
   nlohmann::json j = validation::ValidationReportToJson(report);
   std::string knowledge;
   if (!args.fmeca_path.empty()) {
-    const auto rates = RigModeRates(args.fmeca_path);
-    const bool held_out = !test.records.empty();
     const validation::RigKnowledgeReport k = validation::FuseRigKnowledge(
-        held_out ? validation::RunRigValidation(train.records, {}, options) : report, report, rates,
-        held_out ? "leave-one-run-out over the training runs"
-                 : "the same leave-one-run-out outcomes (in-sample MAP rule)");
+        train.records, !test.records.empty(), report, options, RigModeRates(args.fmeca_path));
     j["knowledge_fusion"] = validation::RigKnowledgeToJson(k);
     knowledge = "\n" + validation::FormatRigKnowledge(k);
   }

@@ -16,6 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 const std::string kData = EMAPHM_SHARED_DIR "/data/cranfield-linear-actuator";
+const std::string kModel = EMAPHM_SOURCE_DIR "/examples/models/ema-generic.yaml";
 
 std::string ReadText(const fs::path& p) {
   std::ifstream in(p);
@@ -121,9 +122,17 @@ TEST_F(ValidateCranfield, TrainTestModeUsesSeparateDirectories) {
 TEST_F(ValidateCranfield, ForwardSplitByRuns) {
   const std::string json = (dir_ / "fwd.json").string();
   ASSERT_EQ(RunEmaphm({"validate", "cranfield", "--train", (dir_ / "subset").string(),
-                       "--train-runs", "1-2", "--test-runs", "3", "--json", json, "-q"}),
+                       "--train-runs", "1-2", "--test-runs", "3", "--json", json, "-q", "--fmeca",
+                       kModel}),
             0);
   const nlohmann::json j = nlohmann::json::parse(ReadText(json));
+  // Knowledge fusion: priors from the bundled FMECA (rates 11.1, 5, 2 per 10^6 h).
+  const auto& modes = j["knowledge_fusion"]["modes"];
+  ASSERT_EQ(modes.size(), 3u);
+  EXPECT_EQ(modes[2]["fmeca_mode"], "ballscrew.spalling");
+  EXPECT_NEAR(modes[2]["prior"].get<double>(), 2.0 / (5.0 + 2.0 + 100.0 / 9.0), 1e-3);
+  const auto& post = j["knowledge_fusion"]["monitors"]["fused"]["posterior"]["lubrication"];
+  EXPECT_NEAR(post[0].get<double>() + post[1].get<double>() + post[2].get<double>(), 1.0, 1e-12);
   EXPECT_EQ(j["protocol"]["mode"], "train-test");
   EXPECT_EQ(j["protocol"]["train_runs"], (std::vector<int>{1, 2}));
   EXPECT_EQ(j["protocol"]["test_runs"], (std::vector<int>{3}));
@@ -141,6 +150,38 @@ TEST_F(ValidateCranfield, ForwardSplitByRuns) {
             2);
   EXPECT_NE(testing::internal::GetCapturedStderr().find("option --test-runs"), std::string::npos);
   EXPECT_FALSE(fs::exists(bad));
+}
+
+// emaphm fusion posterior on a hand-made campaign summary over two of the bundled model's modes
+// (ballscrew.track_wear 5, ballscrew.spalling 2 per 10^6 h): the output linked to both isolates
+// neither, the MAP rule picks track_wear; a mode the model lacks is exit code 2.
+TEST_F(ValidateCranfield, FusionPosteriorOnACampaignSummary) {
+  const fs::path summary = dir_ / "summary.json", out = dir_ / "posterior.json";
+  std::ofstream(summary) << R"({"kind": "emaphm.campaign_summary",
+    "failure_modes": {"ballscrew.track_wear": {"output": "screw"},
+                      "ballscrew.spalling": {"output": "screw"}},
+    "confusion": {"rows": ["ballscrew.track_wear", "ballscrew.spalling"],
+                  "columns": ["none", "screw"], "counts": [[1, 3], [1, 3]]}})";
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(RunEmaphm({"fusion", "posterior", "--model", kModel, "--summary", summary.string(),
+                       "--json", out.string()}),
+            0);
+  const std::string text = testing::internal::GetCapturedStdout();
+  EXPECT_NE(text.find("MAP ballscrew.track_wear"), std::string::npos) << text;
+  const nlohmann::json j = nlohmann::json::parse(ReadText(out));
+  EXPECT_EQ(j["outputs"]["screw"]["map_mode"], "ballscrew.track_wear");
+  EXPECT_TRUE(j["outputs"]["screw"]["linked_mode"].is_null());
+  EXPECT_NEAR(j["outputs"]["screw"]["posterior"]["ballscrew.track_wear"].get<double>(), 5.0 / 7.0,
+              1e-12);
+  std::ofstream(summary) << R"({"kind": "emaphm.campaign_summary",
+    "confusion": {"rows": ["no.such_mode"], "columns": ["none"], "counts": [[1]]}})";
+  fs::remove(out);
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(RunEmaphm({"fusion", "posterior", "--model", kModel, "--summary", summary.string(),
+                       "--json", out.string()}),
+            2);
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("no.such_mode"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(ValidateCranfield, BadInputExitsWithCode2AndNoOutput) {

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <set>
+
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
 
@@ -71,6 +73,22 @@ RigKnowledgeReport FuseRigKnowledge(const ValidationReport& likelihood,
     out.monitors.push_back(r);
   }
   return out;
+}
+
+RigKnowledgeReport FuseRigKnowledge(const std::vector<CycleRecord>& train, bool had_test,
+                                    const ValidationReport& scored,
+                                    const ValidationOptions& options,
+                                    const std::array<double, kRigFaultClasses>& rates) {
+  std::set<int> runs;
+  for (const CycleRecord& r : train) runs.insert(r.run);
+  if (had_test && runs.size() >= 3) {
+    return FuseRigKnowledge(RunRigValidation(train, {}, options), scored, rates,
+                            "leave-one-run-out over the training runs");
+  }
+  return FuseRigKnowledge(scored, scored, rates,
+                          had_test ? "the scored outcomes (in-sample MAP rule: fewer than 3 "
+                                     "training runs for held-out likelihoods)"
+                                   : "the same leave-one-run-out outcomes (in-sample MAP rule)");
 }
 
 std::string FormatRigKnowledge(const RigKnowledgeReport& report) {

@@ -51,6 +51,14 @@ struct RigKnowledgeReport {
                                                   const std::string& likelihood_source,
                                                   const fusion::PosteriorOptions& options = {});
 
+/// Fuses `scored` (RunRigValidation(train, test, options)) choosing the likelihoods as in the
+/// header comment: leave-one-run-out over `train` when there was a test set and `train` has at
+/// least 3 runs, otherwise the scored outcomes themselves (the MAP rule is then in-sample).
+[[nodiscard]] RigKnowledgeReport FuseRigKnowledge(const std::vector<CycleRecord>& train,
+                                                  bool had_test, const ValidationReport& scored,
+                                                  const ValidationOptions& options,
+                                                  const std::array<double, kRigFaultClasses>& rates);
+
 /// The text table (priors, accuracies side by side, posteriors of rig_model and fused).
 [[nodiscard]] std::string FormatRigKnowledge(const RigKnowledgeReport& report);
 [[nodiscard]] nlohmann::json RigKnowledgeToJson(const RigKnowledgeReport& report);
