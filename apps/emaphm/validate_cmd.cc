@@ -3,6 +3,8 @@
 // (docs/validation-cranfield.md).
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -12,11 +14,14 @@
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
 #include "emaphm/core/yaml.h"
+#include "emaphm/design/compiled_model.h"
 #include "emaphm/twin/rig_params.h"
 #include "emaphm/twin/transfer.h"
+#include "emaphm/validation/rig_fusion.h"
 #include "emaphm/validation/rig_report.h"
 #include "emaphm/validation/rig_validation.h"
 #include "emaphm/validation/validation_json.h"
+#include "fmeca_modes.h"
 #include "validate_load.h"
 
 namespace emaphm::cli {
@@ -34,9 +39,28 @@ struct ValidateCranfieldArgs {
   bool quiet = false;
   std::string train_faults = "real";  ///< --train-faults real|simulated
   std::string twin_path;              ///< --twin: tuned rig configuration for simulated faults
-  std::vector<int> train_runs{1, 2, 3, 4};
+  std::string train_runs;  ///< --train-runs, e.g. "1-4" (simulated: default 1-4)
+  std::string test_runs;   ///< --test-runs, e.g. "5-7"
   bool absolute_faults = false;  ///< --absolute-simulated-faults
+  std::string fmeca_path;        ///< --fmeca: design model whose mode rates are the priors
 };
+
+// --fmeca MODEL: the FMECA mode rates of the rig's fault types (validation::RigFaultFmecaMode).
+std::array<double, validation::kRigFaultClasses> RigModeRates(const std::string& path) {
+  const design::CompiledModel model = design::LoadAndCompile(path);
+  std::array<double, validation::kRigFaultClasses> rates{};
+  for (int a = 0; a < validation::kRigFaultClasses; ++a) {
+    const std::string id = validation::RigFaultFmecaMode(validation::RigFault(a));
+    const int32_t found = FindFailureMode(model, id);
+    if (found < 0) {
+      throw InputError(fmt::format("option --fmeca {}: the model has no failure mode '{}' (the "
+                                   "rig's {} faults)",
+                                   path, id, EnumName(validation::RigFault(a))));
+    }
+    rates[std::size_t(a)] = model.mode_rate[std::size_t(found)];
+  }
+  return rates;
+}
 
 // --train-faults simulated: the transfer test of the rig twin (docs/validation-cranfield.md).
 int RunTransfer(const ValidateCranfieldArgs& args, const validation::ValidationOptions& options,
@@ -45,12 +69,14 @@ int RunTransfer(const ValidateCranfieldArgs& args, const validation::ValidationO
   if (!args.test_dir.empty()) throw InputError("option --train-faults simulated: --test is not used (the runs outside --train-runs are tested)");
   const twin::RigParams rig = twin::LoadRigParams(args.twin_path);
   twin::TransferOptions transfer;
-  transfer.train_runs = args.train_runs;
+  if (!args.test_runs.empty()) throw InputError("option --train-faults simulated: --test-runs is not used (the runs outside --train-runs are tested)");
+  transfer.train_runs = validation::ParseRunList(
+      args.train_runs.empty() ? std::string("1-4") : args.train_runs, "--train-runs");
   transfer.relative_to_healthy = !args.absolute_faults;
   const twin::TransferReport report = twin::RunTransferTest(rig, records, transfer, options);
   nlohmann::json j{{"schema", "emaphm.validation.transfer/1"},
                    {"twin", args.twin_path},
-                   {"train_runs", args.train_runs},
+                   {"train_runs", transfer.train_runs},
                    {"relative_to_healthy", transfer.relative_to_healthy},
                    {"simulated_fault_cycles", report.simulated_cycles},
                    {"simulated", validation::ValidationReportToJson(report.simulated)},
@@ -74,6 +100,40 @@ int RunTransfer(const ValidateCranfieldArgs& args, const validation::ValidationO
                 twin::FormatSignatures(report.signatures).c_str());
   }
   return 0;
+}
+
+// --train-runs / --test-runs: keep those runs of the training (and test) records; without --test,
+// --test-runs moves its runs of the --train files to the test set (a forward-in-time split).
+void SelectRunSplit(const ValidateCranfieldArgs& args, std::vector<validation::CycleRecord>* train,
+                    std::vector<validation::CycleRecord>* test) {
+  std::vector<int> train_runs, test_runs;
+  if (!args.train_runs.empty()) train_runs = validation::ParseRunList(args.train_runs, "--train-runs");
+  if (!args.test_runs.empty()) test_runs = validation::ParseRunList(args.test_runs, "--test-runs");
+  if (args.test_dir.empty() && !test_runs.empty()) {
+    for (int r : test_runs) {
+      if (std::find(train_runs.begin(), train_runs.end(), r) != train_runs.end()) {
+        throw InputError(fmt::format(
+            "options --train-runs and --test-runs: run {} is in both (without --test both select "
+            "from the --train files)", r));
+      }
+    }
+    if (train_runs.empty()) {
+      for (const validation::CycleRecord& c : *train) {
+        if (std::find(test_runs.begin(), test_runs.end(), c.run) == test_runs.end() &&
+            std::find(train_runs.begin(), train_runs.end(), c.run) == train_runs.end()) {
+          train_runs.push_back(c.run);
+        }
+      }
+    }
+    *test = validation::SelectRuns(*train, test_runs);
+  } else if (!test_runs.empty()) {
+    *test = validation::SelectRuns(*test, test_runs);
+  }
+  if (!train_runs.empty()) *train = validation::SelectRuns(*train, train_runs);
+  if (train->empty()) throw InputError("option --train-runs: no training cycles in those runs");
+  if (!test_runs.empty() && test->empty()) {
+    throw InputError("option --test-runs: no test cycles in those runs");
+  }
 }
 
 int RunValidateCranfield(const ValidateCranfieldArgs& args) {
@@ -109,6 +169,7 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
                  train.skipped + test.skipped, (train.skip_log + test.skip_log).c_str());
   }
   if (args.train_faults == "simulated") return RunTransfer(args, options, train.records);
+  SelectRunSplit(args, &train.records, &test.records);
   if (!args.features_csv.empty()) {
     WriteFileAtomically(args.features_csv, validation::FormatFeatureTable(
                                                train.records, test.records, options.features));
@@ -116,12 +177,19 @@ int RunValidateCranfield(const ValidateCranfieldArgs& args) {
   const validation::ValidationReport report =
       validation::RunRigValidation(train.records, test.records, options);
   nlohmann::json j = validation::ValidationReportToJson(report);
+  std::string knowledge;
+  if (!args.fmeca_path.empty()) {
+    const validation::RigKnowledgeReport k = validation::FuseRigKnowledge(
+        train.records, !test.records.empty(), report, options, RigModeRates(args.fmeca_path));
+    j["knowledge_fusion"] = validation::RigKnowledgeToJson(k);
+    knowledge = "\n" + validation::FormatRigKnowledge(k);
+  }
   j["protocol"]["skipped_cycles"] = train.skipped + test.skipped;
   j["protocol"]["train_dir"] = args.train_dir;
   j["protocol"]["test_dir"] = args.test_dir;
   if (!args.json_path.empty()) WriteJsonAtomically(args.json_path, j);
   if (!args.quiet && args.json_path != "-") {
-    std::fputs(validation::FormatValidationReport(report).c_str(), stdout);
+    std::fputs((validation::FormatValidationReport(report) + knowledge).c_str(), stdout);
   }
   return 0;
 }
@@ -162,8 +230,14 @@ void RegisterValidate(CLI::App& app, int& exit_code) {
                 "with --train-faults simulated: use the simulated faulty cycles' features as they "
                 "are, not as real healthy + (twin faulty - twin healthy)");
   cmd->add_option("--train-runs", args->train_runs,
-                  "with --train-faults simulated: training runs (default 1,2,3,4)")
-      ->delimiter(',');
+                  "train on these runs only, e.g. 1-4 or 1,2,3,4 (with --train-faults simulated: "
+                  "default 1-4)");
+  cmd->add_option("--test-runs", args->test_runs,
+                  "test on these runs, e.g. 5-7; without --test they are taken from the --train "
+                  "files and must not overlap --train-runs (default there: all other runs)");
+  cmd->add_option("--fmeca", args->fmeca_path,
+                  "knowledge-level fusion: isolation as a posterior over the fault types, with "
+                  "this design model's mode rates as priors (e.g. examples/models/ema-generic.yaml)");
   cmd->callback([args, &exit_code] { exit_code = RunValidateCranfield(*args); });
 }
 

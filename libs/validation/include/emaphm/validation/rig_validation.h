@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "emaphm/monitor/adaptive_reference.h"
 #include "emaphm/monitor/classifier.h"
 #include "emaphm/monitor/pca_monitor.h"
 #include "emaphm/validation/cranfield_labels.h"
@@ -49,8 +50,11 @@ struct ValidationOptions {
   /// hour), in (0, 0.5).
   double false_alarm_fraction = 0.10;
   monitor::PcaOptions pca;  ///< explained variance >= 80 % by default
-  double mahalanobis_shrinkage = 0.1;
+  double mahalanobis_shrinkage = 0.1;  ///< rig_model's
+  double fusion_shrinkage = 0.3;       ///< fused's (more features, fewer cycles per feature)
   monitor::DirectionClassifierOptions classifier;
+  /// Drift-following reference of the `fused_adaptive` monitor (adaptive_reference.h).
+  monitor::AdaptiveReferenceOptions adaptation;
   FeatureOptions features;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
@@ -91,6 +95,14 @@ struct ValidationReport {
   double false_alarm_target = 0.0;  ///< [1] ValidationOptions::false_alarm_fraction
   std::vector<MonitorResult> monitors;
 };
+
+/// Parses a list of run numbers such as "1-4" or "1,3,5-7" (ranges inclusive; sorted, without
+/// repeats). Throws InputError naming `option` for anything else or an empty list.
+[[nodiscard]] std::vector<int> ParseRunList(const std::string& text, const std::string& option);
+
+/// The records whose run is in `runs` (order kept).
+[[nodiscard]] std::vector<CycleRecord> SelectRuns(const std::vector<CycleRecord>& records,
+                                                  const std::vector<int>& runs);
 
 /// Runs the protocol. `test` empty -> leave-one-run-out over the runs of `train`. Throws
 /// InputError when the training data have fewer than 2 runs with healthy cycles.
