@@ -16,6 +16,7 @@
 #include "emaphm/twin/drift.h"
 #include "emaphm/twin/faults.h"
 #include "emaphm/twin/figures.h"
+#include "emaphm/twin/figures_json.h"
 #include "emaphm/twin/rig_params.h"
 #include "emaphm/twin/rig_sim.h"
 #include "emaphm/twin/tuning.h"
@@ -124,15 +125,20 @@ int RunTune(const TwinArgs& a, bool tune) {
 }
 
 struct FigureArgs {
-  std::string rig_path, data_dir, output_dir;
+  std::string rig_path, data_dir, output_dir, json_path;
   double load_kgf = 20.0;
   std::vector<std::string> conditions{"normal", "lackLubrication2", "backlash2", "spalling8"};
 };
 
 int RunFigures(const FigureArgs& a) {
+  if (a.output_dir.empty() && a.json_path.empty()) {
+    throw InputError("twin figures: give -o DIR (SVG files), --json FILE (overlay data) or both");
+  }
   const twin::RigParams rig = twin::LoadRigParams(a.rig_path);
   const double load = a.load_kgf * 9.80665;
-  std::filesystem::create_directories(a.output_dir);
+  // Every condition is read and simulated before anything is written (no partial output).
+  std::vector<std::vector<validation::RigCycle>> recorded;
+  std::vector<validation::RigCycle> simulated;
   for (const auto& condition : a.conditions) {
     const io::RecordedCyclesFile file = io::ReadCranfieldFile(a.data_dir + "/" + condition + ".csv");
     std::vector<validation::RigCycle> cycles;
@@ -144,14 +150,31 @@ int RunFigures(const FigureArgs& a) {
       throw InputError(fmt::format("{}: no cycle at {:g} kgf", file.path, a.load_kgf));
     }
     twin::CheckCyclesFitRig(rig, cycles);
-    const auto sim = twin::SimulateRigCycle(twin::ApplyRigFault(rig, condition),
-                                            {.load = load, .noise = false, .condition = condition});
-    twin::OverlayTraces traces{fmt::format("{} at {:g} kgf: {} recorded cycles and the twin",
-                                           condition, a.load_kgf, cycles.size()), {}, &sim.cycle};
-    for (const auto& c : cycles) traces.recorded.push_back(&c);
-    const std::string path = fmt::format("{}/twin-{}-{:g}kgf.svg", a.output_dir, condition, a.load_kgf);
-    WriteFileAtomically(path, twin::OverlaySvg(traces));
-    std::printf("wrote %s\n", path.c_str());
+    simulated.push_back(twin::SimulateRigCycle(twin::ApplyRigFault(rig, condition),
+                                               {.load = load, .noise = false, .condition = condition})
+                            .cycle);
+    recorded.push_back(std::move(cycles));
+  }
+  std::vector<twin::OverlayTraces> traces;
+  for (std::size_t k = 0; k < a.conditions.size(); ++k) {
+    twin::OverlayTraces t{fmt::format("{} at {:g} kgf: {} recorded cycles and the twin",
+                                      a.conditions[k], a.load_kgf, recorded[k].size()),
+                          a.conditions[k], {}, &simulated[k]};
+    for (const auto& c : recorded[k]) t.recorded.push_back(&c);
+    traces.push_back(std::move(t));
+  }
+  if (!a.output_dir.empty()) {
+    std::filesystem::create_directories(a.output_dir);
+    for (const auto& t : traces) {
+      const std::string path =
+          fmt::format("{}/twin-{}-{:g}kgf.svg", a.output_dir, t.condition, a.load_kgf);
+      WriteFileAtomically(path, twin::OverlaySvg(t));
+      std::printf("wrote %s\n", path.c_str());
+    }
+  }
+  if (!a.json_path.empty()) {
+    WriteJsonAtomically(a.json_path, twin::OverlayJson(traces, {a.rig_path, a.data_dir, load}), -1);
+    std::printf("wrote %s\n", a.json_path.c_str());
   }
   return 0;
 }
@@ -186,10 +209,14 @@ void RegisterTwin(CLI::App& app, int& exit_code) {
   c->callback([check, &exit_code] { exit_code = RunTune(*check, false); });
   auto fig = std::make_shared<FigureArgs>();
   CLI::App* f = group->add_subcommand(
-      "figures", "SVG overlays of recorded cycles and the twin (healthy and one stage of each fault)");
+      "figures",
+      "Overlays of recorded cycles and the twin (healthy and one stage of each fault): SVG files "
+      "and/or their data as JSON for emaphm report");
   f->add_option("rig", fig->rig_path, "tuned rig configuration YAML")->required();
   f->add_option("--data", fig->data_dir, "directory of the Cranfield CSV files")->required();
-  f->add_option("-o,--output-dir", fig->output_dir, "directory for the SVG files")->required();
+  f->add_option("-o,--output-dir", fig->output_dir, "directory for the SVG files");
+  f->add_option("--json", fig->json_path,
+                "write the traces as JSON (emaphm.twin.overlay/1, for emaphm report)");
   f->add_option("--load", fig->load_kgf, "load level [kgf] (default 20)");
   f->add_option("--conditions", fig->conditions, "conditions to draw")->delimiter(',');
   f->callback([fig, &exit_code] { exit_code = RunFigures(*fig); });

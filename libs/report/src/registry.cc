@@ -7,7 +7,7 @@ const std::vector<const SectionType*>& SectionTypes() {
   static const std::vector<const SectionType*> kTypes = {
       &kDesignSection,    &kSimulationSection, &kSimulationSummarySection,
       &kDiagnosisSection, &kEvaluationSection, &kCampaignSection,
-      &kPrognosticsSection, &kPrognosticsEvaluationSection, &kRigValidationSection};
+      &kPrognosticsSection, &kPrognosticsEvaluationSection, &kRigValidationSection, &kTwinSection};
   return kTypes;
 }
 

@@ -93,6 +93,7 @@ extern const SectionType kPrognosticsSection;
 extern const SectionType kPrognosticsEvaluationSection;
 extern const SectionType kRigValidationSection;
 extern const SectionType kCampaignSection;
+extern const SectionType kTwinSection;
 
 /// True for a per-window output of `emaphm diagnose run` (metadata content).
 [[nodiscard]] bool IsDiagnosisSeries(const TimeSeries& ts);

@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 
 #include "emaphm/core/error.h"
+#include "emaphm/core/json.h"
+#include "emaphm/twin/figures_json.h"
 
 namespace emaphm::twin {
 namespace {
@@ -86,6 +90,61 @@ std::string OverlaySvg(const OverlayTraces& traces) {
   }
   out += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\">time [s]; grey: recorded cycles; red: twin (noise-free)</text>\n</svg>\n",
                      kLeft, height - 8);
+  return out;
+}
+
+namespace {
+
+// v to 6 significant digits (the text "%.6g" prints): the sensors resolve far less, and the
+// file stays a third of the size of the shortest round-trip text.
+nlohmann::json Rounded(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return JsonNumber(std::strtod(buf, nullptr));
+}
+
+nlohmann::json Traces(const validation::RigCycle& c) {
+  nlohmann::json e = nlohmann::json::array(), i = nlohmann::json::array();
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    e.push_back(Rounded(c.set_point[k] - c.position[k]));
+    i.push_back(Rounded(c.current[k]));
+  }
+  return {{"position_error_m", std::move(e)}, {"current_A", std::move(i)}};
+}
+
+}  // namespace
+
+nlohmann::json OverlayJson(const std::vector<OverlayTraces>& conditions,
+                           const OverlaySource& source) {
+  nlohmann::json out = {{"schema", "emaphm.twin.overlay/1"},
+                        {"rig", source.rig},
+                        {"data", source.data},
+                        {"load_N", Rounded(source.load)},
+                        {"load_kgf", Rounded(source.load / 9.80665)},
+                        {"units", {{"time", "s"}, {"position_error", "m"}, {"current", "A"}}},
+                        {"position_error", "set point - measured position"},
+                        {"twin", "noise-free simulation with the condition's fault model"}};
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& t : conditions) {
+    EMAPHM_CHECK(t.simulated != nullptr && !t.recorded.empty(), "overlay needs both traces");
+    const std::size_t n = t.simulated->size();
+    nlohmann::json time = nlohmann::json::array(), recorded = nlohmann::json::array();
+    for (double v : t.simulated->time) time.push_back(Rounded(v));
+    for (const auto* c : t.recorded) {
+      EMAPHM_CHECK(c->size() == n, "overlay: cycles differ in length");
+      nlohmann::json r = {{"run", c->run}, {"cycle", c->cycle}, {"source", c->source},
+                          {"first_line", c->first_line}};
+      r.update(Traces(*c));
+      recorded.push_back(std::move(r));
+    }
+    list.push_back({{"condition", t.condition},
+                    {"title", t.title},
+                    {"time_s", std::move(time)},
+                    {"twin", Traces(*t.simulated)},
+                    {"recorded", std::move(recorded)}});
+  }
+  out["conditions"] = std::move(list);
   return out;
 }
 

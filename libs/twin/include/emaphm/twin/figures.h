@@ -11,6 +11,7 @@ namespace emaphm::twin {
 
 struct OverlayTraces {
   std::string title;
+  std::string condition;  ///< health condition label ("normal", "backlash2", ...)
   std::vector<const validation::RigCycle*> recorded;  ///< thin grey lines
   const validation::RigCycle* simulated = nullptr;    ///< the twin (drawn on top)
 };
