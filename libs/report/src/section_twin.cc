@@ -267,8 +267,9 @@ void AddDrift(const nlohmann::json& j, Section* s) {
          {"color", colour},
          {"shape", {{"field", "set"}, {"type", "nominal"}, {"title", nullptr},
                     {"scale", {{"domain", {"training", "test"}}, {"range", {"circle", "square"}}}}}},
-         {"fill", {{"field", "set"}, {"type", "nominal"}, {"legend", nullptr},
-                   {"scale", {{"domain", {"training", "test"}}, {"range", {"white", "#555"}}}}}},
+         {"fill", {{"condition", {{"test", "datum.set === 'training'"}, {"value", "white"}}},
+                   {"field", "series"}, {"type", "nominal"}, {"sort", order},
+                   {"legend", nullptr}}},
          {"tooltip",
           {{{"field", "series"}}, {{"field", "run"}}, {{"field", "current"}, {"title", "A"}},
            {{"field", "set"}}}}}}});
@@ -277,8 +278,8 @@ void AddDrift(const nlohmann::json& j, Section* s) {
   f.title = "Run-to-run drift of the healthy steady current";
   f.caption =
       "Mean steady drive current of each run's healthy cycles (last 3.2 s of each movement) "
-      "minus the training runs' mean, per load and movement; open: training runs, filled: "
-      "held-out test runs; dashed: the least-squares trend over the training runs, extended.";
+      "minus the training runs' mean, per load and movement; open circles: training runs, "
+      "filled squares: held-out test runs; dashed: the least-squares trend over the training runs, extended.";
   f.spec = TopLevel({{"width", 560}, {"height", 260}, {"layer", layers}});
   s->figures.push_back(std::move(f));
 }
