@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -132,6 +133,49 @@ TEST_F(ReportCli, FiguresAreWrittenAsSvgWhenNodeIsAvailable) {
   }
   EXPECT_EQ(n, 5);
   EXPECT_TRUE(fs::exists(P("svg") + "/01-design-criticality-matrix.svg"));
+}
+
+// The twin's check and overlays on the Cranfield data (about 1 s): one "Rig twin" section with
+// the check's ratio figure, the drift figure and one overlay per condition; the overlay file
+// holds the recorded cycles as recorded (first sample of normal.csv: error 0.82304 mm).
+TEST_F(ReportCli, TwinCheckAndOverlaysMakeOneRigTwinSection) {
+  const std::string rig = std::string(EMAPHM_SOURCE_DIR) + "/examples/twin/cranfield-rig-tuned.yaml";
+  const std::string data = EMAPHM_SHARED_DIR "/data/cranfield-linear-actuator";
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(RunArgs({"twin", "check", rig, "--data", data, "--json", P("twin-check.json")}), 0);
+  ASSERT_EQ(RunArgs({"twin", "figures", rig, "--data", data, "--conditions", "normal,spalling8",
+                     "--json", P("twin-overlay.json")}),
+            0);
+  testing::internal::GetCapturedStdout();
+  std::ifstream in(P("twin-overlay.json"));
+  const auto overlay = nlohmann::json::parse(in);
+  EXPECT_EQ(overlay["schema"], "emaphm.twin.overlay/1");
+  ASSERT_EQ(overlay["conditions"].size(), 2u);
+  const auto& normal = overlay["conditions"][0];
+  EXPECT_EQ(normal["time_s"].size(), 324u);
+  ASSERT_FALSE(normal["recorded"].empty());
+  EXPECT_EQ(normal["recorded"][0]["position_error_m"][0].get<double>(), 0.00082304);
+  ASSERT_EQ(Report({P("twin-check.json"), P("twin-overlay.json")}, P("twin.html")), 0);
+  const std::string html = Slurp(P("twin.html"));
+  EXPECT_EQ(Count(html, "data-kind=\"twin\""), 1);
+  EXPECT_NE(html.find("<meta name=\"emaphm-figures\" content=\"4\">"), std::string::npos);
+  // Neither -o nor --json: bad input.
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(RunArgs({"twin", "figures", rig, "--data", data}), 2);
+  testing::internal::GetCapturedStderr();
+}
+
+TEST_F(ReportCli, MalformedTwinOverlayExitsTwoNamingTheKey) {
+  std::ofstream(P("overlay-bad.json"))
+      << R"({"schema": "emaphm.twin.overlay/1", "rig": "r.yaml", "conditions": [)"
+      << R"({"condition": "normal", "time_s": [0, 0.04], "recorded": [],)"
+      << R"( "twin": {"position_error_m": [0, 0], "current_A": [0.4, 0.4]}}]})";
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Report({P("overlay-bad.json")}, P("overlay-bad.html")), 2);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find(P("overlay-bad.json")), std::string::npos) << err;
+  EXPECT_NE(err.find("conditions[0].recorded"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(P("overlay-bad.html")));
 }
 
 }  // namespace
