@@ -12,8 +12,8 @@ set_tests_properties(report_browser_bundle PROPERTIES FIXTURES_SETUP report_bund
 if(EMAPHM_NODE)
   add_test(NAME report_browser_render
            COMMAND ${EMAPHM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.mjs
-                   --report ${bundle}/report.html --expect-figures 18
-                   --expect-kinds design,simulation,simulation-summary,diagnosis,evaluation,prognostics-evaluation,rig-validation
+                   --report ${bundle}/report.html --expect-figures 24
+                   --expect-kinds design,simulation,simulation-summary,diagnosis,evaluation,prognostics-evaluation,rig-validation,twin
                    --screenshot ${bundle}/screenshot.png --dom ${bundle}/rendered-dom.html)
 else()
   add_test(NAME report_browser_render

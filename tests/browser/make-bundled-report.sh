@@ -4,7 +4,7 @@
 # OUT_DIR/report.html covers: the design analysis of examples/models/ema-generic.yaml; the
 # diagnosis winding-short scenario simulated (HDF5 + summary), diagnosed (output + summary) and
 # evaluated; a prognostics evaluation on synthetic-law trajectories; the Cranfield rig
-# validation. Used by the browser test (ctest fixture) and by
+# validation; the rig twin's check and overlays (examples/twin/cranfield-rig-tuned.yaml). Used by the browser test (ctest fixture) and by
 # scripts/report-screenshots.sh for docs/report-*.png.
 set -euo pipefail
 e=$(realpath "$1")
@@ -24,6 +24,10 @@ ex=$repo/examples
   --json prognostics-evaluation.json > /dev/null
 "$e" validate cranfield --train "$repo/../shared/data/cranfield-linear-actuator" --far 0.05 \
   --json cranfield.json > /dev/null
+"$e" twin check "$ex/twin/cranfield-rig-tuned.yaml" --data "$repo/../shared/data/cranfield-linear-actuator" \
+  --json twin-check.json > /dev/null
+"$e" twin figures "$ex/twin/cranfield-rig-tuned.yaml" --data "$repo/../shared/data/cranfield-linear-actuator" \
+  --json twin-overlay.json > /dev/null
 "$e" report design.json winding-short.h5 winding-short.summary.json winding-short.diag.h5 \
-  winding-short.diag.json evaluation.json prognostics-evaluation.json cranfield.json -o report.html \
+  winding-short.diag.json evaluation.json prognostics-evaluation.json cranfield.json twin-check.json twin-overlay.json -o report.html \
   --title "ema-phm bundled examples" -q
