@@ -9,5 +9,5 @@ build=${1:-build}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 bash tests/browser/make-bundled-report.sh "$build/apps/emaphm/emaphm" "$work"
-node tests/browser/report_browser.mjs --report "$work/report.html" --expect-figures 18 \
+node tests/browser/report_browser.mjs --report "$work/report.html" --expect-figures 24 \
   --section-shots docs

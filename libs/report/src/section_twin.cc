@@ -266,7 +266,8 @@ void AddDrift(const nlohmann::json& j, Section* s) {
            {"title", "steady current - training mean [mA]"}}},
          {"color", colour},
          {"shape", {{"field", "set"}, {"type", "nominal"}, {"title", nullptr},
-                    {"scale", {{"domain", {"training", "test"}}, {"range", {"circle", "square"}}}}}},
+                    {"scale", {{"domain", {"training", "test"}}, {"range", {"circle", "square"}}}},
+                    {"legend", nullptr}}},  // said in the caption: the legend symbols take no colour
          {"fill", {{"condition", {{"test", "datum.set === 'training'"}, {"value", "white"}}},
                    {"field", "series"}, {"type", "nominal"}, {"sort", order},
                    {"legend", nullptr}}},
