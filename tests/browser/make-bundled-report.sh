@@ -12,6 +12,7 @@ out=$2
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 mkdir -p "$out"
 cd "$out"
+out=$PWD
 ex=$repo/examples
 "$e" design analyze "$ex/models/ema-generic.yaml" -f json -o design.json
 "$e" simulate "$ex/diagnosis/scenarios/winding-short.yaml" -q -o winding-short.h5 \
@@ -24,10 +25,12 @@ ex=$repo/examples
   --json prognostics-evaluation.json > /dev/null
 "$e" validate cranfield --train "$repo/../shared/data/cranfield-linear-actuator" --far 0.05 \
   --json cranfield.json > /dev/null
-"$e" twin check "$ex/twin/cranfield-rig-tuned.yaml" --data "$repo/../shared/data/cranfield-linear-actuator" \
-  --json twin-check.json > /dev/null
-"$e" twin figures "$ex/twin/cranfield-rig-tuned.yaml" --data "$repo/../shared/data/cranfield-linear-actuator" \
-  --json twin-overlay.json > /dev/null
+# The twin from the checkout root, so that the paths in its outputs do not name the checkout.
+(cd "$repo" && "$e" twin check examples/twin/cranfield-rig-tuned.yaml \
+  --data ../shared/data/cranfield-linear-actuator --json "$out/twin-check.json" > /dev/null)
+(cd "$repo" && "$e" twin figures examples/twin/cranfield-rig-tuned.yaml \
+  --data ../shared/data/cranfield-linear-actuator --json "$out/twin-overlay.json" > /dev/null)
 "$e" report design.json winding-short.h5 winding-short.summary.json winding-short.diag.h5 \
-  winding-short.diag.json evaluation.json prognostics-evaluation.json cranfield.json twin-check.json twin-overlay.json -o report.html \
+  winding-short.diag.json evaluation.json prognostics-evaluation.json cranfield.json \
+  twin-check.json twin-overlay.json -o report.html \
   --title "ema-phm bundled examples" -q
