@@ -70,9 +70,8 @@ std::vector<CheckRow> ReadCheck(const Input& in) {
                        "needs 'movement', 'position_error_m' and 'current_A'");
     }
     rows.push_back({std::round(NumberAt(c, "load_N") / kKgf), NumberAt(e, "twin_rms"),
-                    NumberAt(e, "scatter_rms"), NumberAt(i, "twin_rms"),
-                    NumberAt(i, "scatter_rms"), movement,
-                    static_cast<int>(std::lround(std::max(0.0, NumberAt(c, "cycles"))))});
+                    NumberAt(e, "scatter_rms"), NumberAt(i, "twin_rms"), NumberAt(i, "scatter_rms"),
+                    movement, static_cast<int>(std::lround(std::max(0.0, NumberAt(c, "cycles"))))});
   }
   return rows;
 }
@@ -90,11 +89,11 @@ KeyFigure LargestRatio(const std::vector<CheckRow>& rows, const char* what, bool
       where = r.Label();
     }
   }
-  return {fmt::format("{}: largest RMS ratio twin / scatter", what),
-          fmt::format("{} ({}; {} of {} cells within)", Num(worst, 3), where, within, rows.size()),
-          std::isfinite(worst) ? (worst > kRatioTarget ? Status::kFail : Status::kOk)
-                               : Status::kInfo,
-          fmt::format("<= {:g}", kRatioTarget)};
+  return {
+      fmt::format("{}: largest RMS ratio twin / scatter", what),
+      fmt::format("{} ({}; {} of {} cells within)", Num(worst, 3), where, within, rows.size()),
+      std::isfinite(worst) ? (worst > kRatioTarget ? Status::kFail : Status::kOk) : Status::kInfo,
+      fmt::format("<= {:g}", kRatioTarget)};
 }
 
 Figure RatioFigure(const std::vector<CheckRow>& rows) {
@@ -102,13 +101,18 @@ Figure RatioFigure(const std::vector<CheckRow>& rows) {
   std::vector<std::string> order;
   for (const auto& r : rows) {
     order.push_back(r.Label());
-    values.push_back({{"cell", r.Label()}, {"quantity", "position error"},
+    values.push_back({{"cell", r.Label()},
+                      {"quantity", "position error"},
                       {"ratio", Number(r.e_twin / r.e_scatter)},
-                      {"twin", Number(1e3 * r.e_twin)}, {"scatter", Number(1e3 * r.e_scatter)},
+                      {"twin", Number(1e3 * r.e_twin)},
+                      {"scatter", Number(1e3 * r.e_scatter)},
                       {"unit", "mm"}});
-    values.push_back({{"cell", r.Label()}, {"quantity", "current"},
-                      {"ratio", Number(r.i_twin / r.i_scatter)}, {"twin", Number(r.i_twin)},
-                      {"scatter", Number(r.i_scatter)}, {"unit", "A"}});
+    values.push_back({{"cell", r.Label()},
+                      {"quantity", "current"},
+                      {"ratio", Number(r.i_twin / r.i_scatter)},
+                      {"twin", Number(r.i_twin)},
+                      {"scatter", Number(r.i_scatter)},
+                      {"unit", "A"}});
   }
   nlohmann::json layers = nlohmann::json::array();
   layers.push_back(
@@ -117,13 +121,13 @@ Figure RatioFigure(const std::vector<CheckRow>& rows) {
        {"encoding",
         {{"y", {{"field", "cell"}, {"type", "nominal"}, {"sort", order}, {"title", nullptr}}},
          {"yOffset", {{"field", "quantity"}, {"sort", {"position error", "current"}}}},
-         {"x",
-          {{"field", "ratio"}, {"type", "quantitative"}, {"title", "RMS twin / RMS scatter"}}},
+         {"x", {{"field", "ratio"}, {"type", "quantitative"}, {"title", "RMS twin / RMS scatter"}}},
          {"color",
           {{"field", "quantity"},
            {"type", "nominal"},
            {"title", nullptr},
-           {"scale", {{"domain", {"position error", "current"}}, {"range", {"#1f77b4", "#ff7f0e"}}}},
+           {"scale",
+            {{"domain", {"position error", "current"}}, {"range", {"#1f77b4", "#ff7f0e"}}}},
            {"legend", {{"orient", "top"}}}}},
          {"tooltip",
           {{{"field", "cell"}},
@@ -132,10 +136,11 @@ Figure RatioFigure(const std::vector<CheckRow>& rows) {
            {{"field", "twin"}, {"title", "RMS twin - recorded"}},
            {{"field", "scatter"}, {"title", "RMS run-to-run scatter"}},
            {{"field", "unit"}}}}}}});
-  layers.push_back({{"data", {{"values", {{{"target", kRatioTarget}}}}}},
-                    {"mark", {{"type", "rule"}, {"color", "#d62728"}, {"strokeDash", {6, 3}},
-                              {"strokeWidth", 2}}},
-                    {"encoding", {{"x", {{"field", "target"}, {"type", "quantitative"}}}}}});
+  layers.push_back(
+      {{"data", {{"values", {{{"target", kRatioTarget}}}}}},
+       {"mark",
+        {{"type", "rule"}, {"color", "#d62728"}, {"strokeDash", {6, 3}}, {"strokeWidth", 2}}},
+       {"encoding", {{"x", {{"field", "target"}, {"type", "quantitative"}}}}}});
   Figure f;
   f.slug = "check-ratio";
   f.title = "Twin against the run-to-run scatter (healthy check runs)";
@@ -144,8 +149,8 @@ Figure RatioFigure(const std::vector<CheckRow>& rows) {
       "cycles, divided by the RMS of the same cycles about the mean of the training runs' "
       "cycles; dashed: the target {:g}x.",
       kRatioTarget);
-  f.spec = TopLevel(
-      {{"width", 560}, {"height", 34 * static_cast<int>(rows.size())}, {"layer", layers}});
+  f.spec =
+      TopLevel({{"width", 560}, {"height", 34 * static_cast<int>(rows.size())}, {"layer", layers}});
   return f;
 }
 
@@ -171,10 +176,10 @@ void AddParameters(const nlohmann::json& j, Section* s) {
     t.rows.push_back({it.key(), Num(NumberAt(*it, "initial"), 6), Num(NumberAt(*it, "value"), 6)});
   }
   s->tables.push_back(std::move(t));
-  s->key.push_back({"tuning", fmt::format("{} iterations, cost {} -> {}",
-                                          Num(NumberAt(j, "iterations"), 8),
-                                          Num(NumberAt(j, "initial_cost"), 6),
-                                          Num(NumberAt(j, "final_cost"), 6))});
+  s->key.push_back(
+      {"tuning",
+       fmt::format("{} iterations, cost {} -> {}", Num(NumberAt(j, "iterations"), 8),
+                   Num(NumberAt(j, "initial_cost"), 6), Num(NumberAt(j, "final_cost"), 6))});
 }
 
 std::vector<int> Runs(const nlohmann::json& j) {
@@ -188,7 +193,8 @@ std::vector<int> Runs(const nlohmann::json& j) {
 // "baseline.extension.current.steady" -> "extension".
 std::string Movement(const std::string& feature) {
   const std::size_t a = feature.find('.'), b = feature.find('.', a + 1);
-  return a == std::string::npos || b == std::string::npos ? feature : feature.substr(a + 1, b - a - 1);
+  return a == std::string::npos || b == std::string::npos ? feature
+                                                          : feature.substr(a + 1, b - a - 1);
 }
 
 // The drift table and figure: each run's steady current about the training runs' mean, the
@@ -236,9 +242,13 @@ void AddDrift(const nlohmann::json& j, Section* s) {
     for (std::size_t k = 0; k < runs.size() && k < means.size(); ++k) {
       const bool training = std::find(train.begin(), train.end(), runs[k]) != train.end();
       const double y = means[k].is_number() ? means[k].get<double>() : NAN;
-      points.push_back({{"series", series}, {"run", runs[k]}, {"dev", Number(1e3 * (y - mean))},
-                        {"current", Number(y)}, {"set", training ? "training" : "test"}});
-      trend.push_back({{"series", series}, {"run", runs[k]},
+      points.push_back({{"series", series},
+                        {"run", runs[k]},
+                        {"dev", Number(1e3 * (y - mean))},
+                        {"current", Number(y)},
+                        {"set", training ? "training" : "test"}});
+      trend.push_back({{"series", series},
+                       {"run", runs[k]},
                        {"dev", Number(1e3 * slope * (runs[k] - x_mean))}});
     }
   }
@@ -249,30 +259,42 @@ void AddDrift(const nlohmann::json& j, Section* s) {
   }
   const nlohmann::json colour = {
       {"field", "series"}, {"type", "nominal"}, {"sort", order}, {"title", nullptr}};
-  const nlohmann::json x = {{"field", "run"}, {"type", "quantitative"}, {"title", "run"},
+  const nlohmann::json x = {{"field", "run"},
+                            {"type", "quantitative"},
+                            {"title", "run"},
                             {"axis", {{"tickMinStep", 1}, {"format", "d"}}}};
   nlohmann::json layers = nlohmann::json::array();
-  layers.push_back({{"data", {{"values", trend}}},
-                    {"mark", {{"type", "line"}, {"strokeDash", {5, 3}}, {"strokeWidth", 1.2}}},
-                    {"encoding", {{"x", x}, {"y", {{"field", "dev"}, {"type", "quantitative"}}},
-                                  {"color", colour}}}});
+  layers.push_back(
+      {{"data", {{"values", trend}}},
+       {"mark", {{"type", "line"}, {"strokeDash", {5, 3}}, {"strokeWidth", 1.2}}},
+       {"encoding",
+        {{"x", x}, {"y", {{"field", "dev"}, {"type", "quantitative"}}}, {"color", colour}}}});
   layers.push_back(
       {{"data", {{"values", points}}},
        {"mark", {{"type", "point"}, {"size", 60}, {"strokeWidth", 2}}},
        {"encoding",
         {{"x", x},
          {"y",
-          {{"field", "dev"}, {"type", "quantitative"},
+          {{"field", "dev"},
+           {"type", "quantitative"},
            {"title", "steady current - training mean [mA]"}}},
          {"color", colour},
-         {"shape", {{"field", "set"}, {"type", "nominal"}, {"title", nullptr},
-                    {"scale", {{"domain", {"training", "test"}}, {"range", {"circle", "square"}}}},
-                    {"legend", nullptr}}},  // said in the caption: the legend symbols take no colour
-         {"fill", {{"condition", {{"test", "datum.set === 'training'"}, {"value", "white"}}},
-                   {"field", "series"}, {"type", "nominal"}, {"sort", order},
-                   {"legend", nullptr}}},
+         {"shape",
+          {{"field", "set"},
+           {"type", "nominal"},
+           {"title", nullptr},
+           {"scale", {{"domain", {"training", "test"}}, {"range", {"circle", "square"}}}},
+           {"legend", nullptr}}},  // said in the caption: the legend symbols take no colour
+         {"fill",
+          {{"condition", {{"test", "datum.set === 'training'"}, {"value", "white"}}},
+           {"field", "series"},
+           {"type", "nominal"},
+           {"sort", order},
+           {"legend", nullptr}}},
          {"tooltip",
-          {{{"field", "series"}}, {{"field", "run"}}, {{"field", "current"}, {"title", "A"}},
+          {{{"field", "series"}},
+           {{"field", "run"}},
+           {{"field", "current"}, {"title", "A"}},
            {{"field", "set"}}}}}}});
   Figure f;
   f.slug = "drift";
@@ -280,7 +302,8 @@ void AddDrift(const nlohmann::json& j, Section* s) {
   f.caption =
       "Mean steady drive current of each run's healthy cycles (last 3.2 s of each movement) "
       "minus the training runs' mean, per load and movement; open circles: training runs, "
-      "filled squares: held-out test runs; dashed: the least-squares trend over the training runs, extended.";
+      "filled squares: held-out test runs; dashed: the least-squares trend over the training runs, "
+      "extended.";
   f.spec = TopLevel({{"width", 560}, {"height", 260}, {"layer", layers}});
   s->figures.push_back(std::move(f));
 }
@@ -288,7 +311,8 @@ void AddDrift(const nlohmann::json& j, Section* s) {
 // The rig file names of two twin outputs match (same file name; the paths are as typed).
 bool SameRig(const nlohmann::json& a, const nlohmann::json& b) {
   const std::string ra = StringAt(a, "rig"), rb = StringAt(b, "rig");
-  return !ra.empty() && std::filesystem::path(ra).filename() == std::filesystem::path(rb).filename();
+  return !ra.empty() &&
+         std::filesystem::path(ra).filename() == std::filesystem::path(rb).filename();
 }
 
 Section BuildTuning(const BuildContext& ctx, std::size_t index) {
@@ -300,9 +324,9 @@ Section BuildTuning(const BuildContext& ctx, std::size_t index) {
   s.files = {in.path};
   const std::vector<CheckRow> rows = ReadCheck(in);
   s.key.push_back({"rig configuration", StringAt(j, "rig")});
-  s.key.push_back({"check", fmt::format("healthy runs {} against the scatter about runs {}",
-                                        Child(j, "check_runs").dump(),
-                                        Child(j, "train_runs").dump())});
+  s.key.push_back(
+      {"check", fmt::format("healthy runs {} against the scatter about runs {}",
+                            Child(j, "check_runs").dump(), Child(j, "train_runs").dump())});
   s.key.push_back(LargestRatio(rows, "position error", false));
   s.key.push_back(LargestRatio(rows, "current", true));
   s.tables.push_back(CheckTable(rows));
@@ -347,8 +371,7 @@ Section Build(const BuildContext& ctx, std::size_t index) {
 }  // namespace
 
 const SectionType kTwinSection = {
-    "twin",
-    "twin check JSON (emaphm.twin.tuning/1) or twin overlay JSON (emaphm.twin.overlay/1)",
+    "twin", "twin check JSON (emaphm.twin.tuning/1) or twin overlay JSON (emaphm.twin.overlay/1)",
     Recognise, Build};
 
 }  // namespace emaphm::report

@@ -118,19 +118,23 @@ nlohmann::json Panel(const std::string& p, const std::string& y_title, double t_
                             {"type", "quantitative"},
                             {"title", "time in the cycle [s]"},
                             {"scale", {{"domain", {0, Number(t_max)}}, {"nice", false}}}};
-  const nlohmann::json colour_scale = {
-      {"domain", {"recorded min-max", "recorded mean", "twin"}},
-      {"range", {"#c7c7c7", "#555555", "#d62728"}}};
+  const nlohmann::json colour_scale = {{"domain", {"recorded min-max", "recorded mean", "twin"}},
+                                       {"range", {"#c7c7c7", "#555555", "#d62728"}}};
   nlohmann::json layers = nlohmann::json::array();
   layers.push_back({{"mark", {{"type", "area"}, {"opacity", 0.8}}},
                     {"encoding",
                      {{"x", x},
-                      {"y", {{"field", p + "_lo"}, {"type", "quantitative"}, {"title", y_title},
-                             {"scale", {{"zero", false}}}}},
+                      {"y",
+                       {{"field", p + "_lo"},
+                        {"type", "quantitative"},
+                        {"title", y_title},
+                        {"scale", {{"zero", false}}}}},
                       {"y2", {{"field", p + "_hi"}}},
-                      {"color", {{"datum", "recorded min-max"}, {"scale", colour_scale},
-                                 {"title", nullptr},
-                                 {"legend", {{"orient", "top"}, {"direction", "horizontal"}}}}}}}});
+                      {"color",
+                       {{"datum", "recorded min-max"},
+                        {"scale", colour_scale},
+                        {"title", nullptr},
+                        {"legend", {{"orient", "top"}, {"direction", "horizontal"}}}}}}}});
   for (const auto& [field, label, width] :
        {std::tuple{"_mean", "recorded mean", 1.2}, std::tuple{"_twin", "twin", 1.6}}) {
     layers.push_back({{"mark", {{"type", "line"}, {"strokeWidth", width}}},
@@ -160,8 +164,7 @@ Figure OverlayFigure(const Traces& t, const Band& e, const Band& i, std::size_t 
   }
   Figure f;
   f.slug = "overlay-" + t.condition;
-  f.title = fmt::format("{}{}: {} recorded cycles and the twin", t.condition, load,
-                        t.rec_e.size());
+  f.title = fmt::format("{}{}: {} recorded cycles and the twin", t.condition, load, t.rec_e.size());
   f.caption = fmt::format(
       "Position error (set point - measured) and drive current over the cycle: grey band, the "
       "minimum to maximum of the {} recorded cycles at each sample; dark grey, their mean; red, "
@@ -181,9 +184,9 @@ Figure OverlayFigure(const Traces& t, const Band& e, const Band& i, std::size_t 
 void AddOverlays(const Input& in, const ReportOptions& options, Section* s) {
   const std::string schema = StringAt(in.json, "schema");
   if (schema != std::string(kOverlaySchema) + "1") {
-    throw InputError(SourceMark{in.path, 0, 0}, "schema",
-                     fmt::format("'{}' is not supported (this report reads {}1)", schema,
-                                 kOverlaySchema));
+    throw InputError(
+        SourceMark{in.path, 0, 0}, "schema",
+        fmt::format("'{}' is not supported (this report reads {}1)", schema, kOverlaySchema));
   }
   const Reader reader(in);
   const auto& conditions = Child(in.json, "conditions");
@@ -196,11 +199,11 @@ void AddOverlays(const Input& in, const ReportOptions& options, Section* s) {
   }
   const double kgf = NumberAt(in.json, "load_kgf");
   const std::string load = std::isfinite(kgf) ? fmt::format(" at {:g} kgf", kgf) : "";
-  Table t{fmt::format("Overlays{} ({}): twin against the mean of the recorded cycles", load,
-                      in.path),
-          {"condition", "recorded cycles", "RMS e twin - mean [mm]", "RMS i twin - mean [A]",
-           "mean i twin - mean [A]"},
-          {}};
+  Table t{
+      fmt::format("Overlays{} ({}): twin against the mean of the recorded cycles", load, in.path),
+      {"condition", "recorded cycles", "RMS e twin - mean [mm]", "RMS i twin - mean [A]",
+       "mean i twin - mean [A]"},
+      {}};
   for (const Traces& c : traces) {
     const Band e = BandOf(c.rec_e), i = BandOf(c.rec_i);
     double offset = 0;

@@ -76,24 +76,24 @@ nlohmann::json Check(const std::string& rig = "rig-tuned.yaml") {
 // currents (0.5, 0.6, 0.7) and (0.7, 0.6, 0.5) A; the twin 2 mm and 0.7 A throughout.
 // Band: e in [1, 3], [2, 2], [1, 3] mm, mean 2 mm; i mean 0.6 A. Twin - mean: e 0, i 0.1 A.
 nlohmann::json Overlay(const std::string& rig = "rig-tuned.yaml") {
-  return {{"schema", "emaphm.twin.overlay/1"},
-          {"rig", rig},
-          {"load_kgf", 20},
-          {"conditions",
-           {{{"condition", "backlash2"},
-             {"time_s", {0.0, 0.04, 0.08}},
-             {"twin", {{"position_error_m", {2e-3, 2e-3, 2e-3}}, {"current_A", {0.7, 0.7, 0.7}}}},
-             {"recorded",
-              {{{"run", 1},
-                {"position_error_m", {1e-3, 2e-3, 3e-3}},
-                {"current_A", {0.5, 0.6, 0.7}}},
-               {{"run", 2},
-                {"position_error_m", {3e-3, 2e-3, 1e-3}},
-                {"current_A", {0.7, 0.6, 0.5}}}}}}}}};
+  return {
+      {"schema", "emaphm.twin.overlay/1"},
+      {"rig", rig},
+      {"load_kgf", 20},
+      {"conditions",
+       {{{"condition", "backlash2"},
+         {"time_s", {0.0, 0.04, 0.08}},
+         {"twin", {{"position_error_m", {2e-3, 2e-3, 2e-3}}, {"current_A", {0.7, 0.7, 0.7}}}},
+         {"recorded",
+          {{{"run", 1}, {"position_error_m", {1e-3, 2e-3, 3e-3}}, {"current_A", {0.5, 0.6, 0.7}}},
+           {{"run", 2},
+            {"position_error_m", {3e-3, 2e-3, 1e-3}},
+            {"current_A", {0.7, 0.6, 0.5}}}}}}}}};
 }
 
 TEST_F(TwinSection, CheckRatiosDriftAndOverlayFromTheInputNumbers) {
-  const Report r = BuildReport({Write("check.json", Check()), Write("overlay.json", Overlay())}, {});
+  const Report r =
+      BuildReport({Write("check.json", Check()), Write("overlay.json", Overlay())}, {});
   ASSERT_EQ(r.figures.size(), 3u);  // ratios, drift, one overlay: one section
   EXPECT_EQ(r.html.find("No overlay"), std::string::npos);
   // The current's 2.5 fails the 2x target; the position error's 1.5 meets it.
@@ -146,8 +146,8 @@ TEST_F(TwinSection, OverlayAloneIsASectionThatSaysTheCheckIsMissing) {
   ASSERT_EQ(r.notes.size(), 1u);
   EXPECT_NE(r.notes[0].find("no twin check"), std::string::npos) << r.notes[0];
   // A check of another rig does not take it: two sections, each saying what it lacks.
-  const Report two = BuildReport(
-      {Write("c.json", Check("other.yaml")), Write("o2.json", Overlay())}, {});
+  const Report two =
+      BuildReport({Write("c.json", Check("other.yaml")), Write("o2.json", Overlay())}, {});
   EXPECT_EQ(two.figures.size(), 3u);
   EXPECT_EQ(two.notes.size(), 2u);
 }

@@ -12,9 +12,9 @@ namespace emaphm::twin {
 
 /// Where the overlays came from, recorded in the file.
 struct OverlaySource {
-  std::string rig;   ///< rig configuration YAML, as given
-  std::string data;  ///< directory of the recorded CSV files, as given
-  double load = 0.0; ///< external load of every cycle [N]
+  std::string rig;    ///< rig configuration YAML, as given
+  std::string data;   ///< directory of the recorded CSV files, as given
+  double load = 0.0;  ///< external load of every cycle [N]
 };
 
 /// One object per condition: the shared sample times [s] and, for the twin and every recorded
