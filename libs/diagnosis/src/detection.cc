@@ -76,6 +76,7 @@ bool DetectionOptions::IsValid(std::string* error) const {
   if (persistence < 1) return fail("persistence must be >= 1");
   if (!(clear_ratio > 0.0 && clear_ratio <= 1.0)) return fail("clear_ratio must be in (0, 1]");
   if (!(max_margin >= 1.0)) return fail("max_margin must be >= 1");
+  if (!(common_onset >= 0.0)) return fail("common_onset must be >= 0");
   for (double h : min_threshold) {
     if (!(h >= 0.0)) return fail("min_threshold must be >= 0");
   }
@@ -108,14 +109,29 @@ Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,
 Detector::Detector(Thresholds thresholds, DetectionOptions options)
     : th_(thresholds), opt_(options) {}
 
+bool Detector::CommonOnset(const WindowEstimate& e, const IndicatorValues& v) {
+  if (!(opt_.common_onset > 0.0)) return false;
+  std::array<bool, 2> exceeds{};
+  for (int i : {kIndWinding, kIndFriction}) {
+    if (!std::isfinite(v.value[i])) continue;  // not identified: the onset is kept
+    exceeds[i] = v.value[i] - th_.mean[i] > th_.h[i];
+    if (!exceeds[i]) onset_[i] = kNaN;
+    if (exceeds[i] && !std::isfinite(onset_[i])) onset_[i] = e.t_end;
+  }
+  return exceeds[kIndWinding] && exceeds[kIndFriction] &&
+         std::abs(onset_[kIndWinding] - onset_[kIndFriction]) <= opt_.common_onset &&
+         e.t_start < std::max(onset_[kIndWinding], onset_[kIndFriction]);
+}
+
 WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEstimate& e) {
   WindowDiagnosis out;
   out.indicators = ComputeIndicators(model, e);
+  const bool common = CommonOnset(e, out.indicators);
   for (int i = 0; i < kNumIndicators; ++i) {
     const double v = out.indicators.value[i];
     const double sw = out.indicators.sigma[i];
     const bool tested = th_.z_window[i] > 0.0 && std::isfinite(sw) && sw > 0.0;
-    if (!std::isfinite(v)) {
+    if (!std::isfinite(v) || (common && (i == kIndWinding || i == kIndFriction))) {
       out.alarm[i] = alarm_[i];
       continue;
     }

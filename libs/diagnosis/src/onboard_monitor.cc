@@ -59,6 +59,9 @@ OnboardModel MakeOnboardModel(const DiagnosisConfig& config, const Calibration& 
   // decides in every identifiable check (docs/codegen.md).
   m.thresholds.z_window.fill(0.0);
   m.detection = o.detection;
+  // The common-onset rule reasons about the window estimator's direction contrast; the
+  // recursive estimate forgets over seconds and has no windows to hold (docs/codegen.md).
+  m.detection.common_onset = 0.0;
   m.current_method = o.extract.current_method;
   m.back_emf = o.extract.back_emf;
   m.pole_pairs = o.extract.pole_pairs;

@@ -22,6 +22,7 @@
 //   c = Phi((|d| - h) / sqrt(sigma_window^2 + sigma_healthy^2)).
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,14 @@ struct DetectionOptions {
   /// Floors of h per indicator (engineering resolution): winding, friction, bias [m], gain,
   /// residual.
   std::array<double, kNumIndicators> min_threshold = {0.02, 0.005, 2e-4, 0.005, 3.0};
+  /// [s] Common onset of the winding and friction indicators (0 = off; the window length in the
+  /// bundled config). At constant load a window's kappa rests on the contrast between its two
+  /// directions of motion, so an abrupt friction step between them reads as a kappa change as
+  /// well (and a severe short leaks into the friction estimate). When both indicators exceed and
+  /// their exceedances began (first exceeding window ends) within `common_onset` of each other,
+  /// both hold in every window that starts before the later of the two onsets, i.e. that may
+  /// still contain the change; windows wholly after it decide which parameter moved.
+  double common_onset = 0.0;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -134,9 +143,13 @@ class Detector {
   [[nodiscard]] const Thresholds& thresholds() const { return th_; }
 
  private:
+  [[nodiscard]] bool CommonOnset(const WindowEstimate& e, const IndicatorValues& v);
   Thresholds th_;
   DetectionOptions opt_;
   std::array<int, kNumIndicators> above_{}, below_{};
+  /// [s] end of the first window of the current exceedance of winding and friction (NaN: none).
+  std::array<double, 2> onset_{std::numeric_limits<double>::quiet_NaN(),
+                               std::numeric_limits<double>::quiet_NaN()};
   std::array<bool, kNumIndicators> alarm_{};
 };
 
