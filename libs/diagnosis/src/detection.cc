@@ -111,14 +111,17 @@ Detector::Detector(Thresholds thresholds, DetectionOptions options)
 
 bool Detector::CommonOnset(const WindowEstimate& e, const IndicatorValues& v) {
   if (!(opt_.common_onset > 0.0)) return false;
-  std::array<bool, 2> exceeds{};
+  std::array<bool, 2> exceeds{}, raised{};
   for (int i : {kIndWinding, kIndFriction}) {
     if (!std::isfinite(v.value[i])) continue;  // not identified: the onset is kept
-    exceeds[i] = v.value[i] - th_.mean[i] > th_.h[i];
-    if (!exceeds[i]) onset_[i] = kNaN;
-    if (exceeds[i] && !std::isfinite(onset_[i])) onset_[i] = e.t_end;
+    const double d = v.value[i] - th_.mean[i];
+    exceeds[i] = d > th_.h[i];
+    raised[i] = d > opt_.clear_ratio * th_.h[i];  // above the level at which an alarm clears
+    if (!raised[i]) onset_[i] = kNaN;
+    if (raised[i] && !std::isfinite(onset_[i])) onset_[i] = e.t_end;
   }
-  return exceeds[kIndWinding] && exceeds[kIndFriction] &&
+  return (exceeds[kIndWinding] || exceeds[kIndFriction]) && raised[kIndWinding] &&
+         raised[kIndFriction] &&
          std::abs(onset_[kIndWinding] - onset_[kIndFriction]) <= opt_.common_onset &&
          e.t_start < std::max(onset_[kIndWinding], onset_[kIndFriction]);
 }

@@ -195,3 +195,69 @@ TEST(Detection, PowerResidualEntersWithItsFitWeight) {
 
 }  // namespace
 }  // namespace emaphm::diagnosis
+
+namespace emaphm::diagnosis {
+namespace {
+
+// A 1 s window ending at t_end.
+WindowEstimate WindowAt(double t_end, double kappa, double coulomb) {
+  WindowEstimate e = Window(kappa, coulomb, 0.0);
+  e.t_start = t_end - 1.0;
+  e.t_end = t_end;
+  return e;
+}
+
+TEST(Detection, AFrictionStepInsideTheWindowsDoesNotConfirmAWindingShort) {
+  ReducedModelParams m;  // capacity 3.5 N m, tau_c0 0.02
+  Thresholds th;
+  th.h = {0.05, 0.01, 2e-4, 0.005, 3.0};
+  DetectionOptions o = PersistenceTwo();
+  o.common_onset = 1.0;
+  Detector det(th, o);
+  Detector plain(th, PersistenceTwo());
+  // Friction step of 2 % of capacity at t = 20: the two windows that straddle it (ending 20.5 and
+  // 20.75, both starting before the common onset 20.5) read kappa 0.97 (d_w 0.09 > h 0.05) with
+  // d_f 0.008 (raised: > 0.7 h = 0.007, below h); the plain detector confirms a winding short.
+  const double tau1 = 0.02 + 0.02 * 3.5;
+  const WindowEstimate straddle[] = {WindowAt(20.5, 0.97, 0.02 + 0.008 * 3.5),
+                                     WindowAt(20.75, 0.97, 0.02 + 0.008 * 3.5)};
+  for (const WindowEstimate& w : straddle) {
+    const WindowDiagnosis d = det.Step(m, w);
+    EXPECT_FALSE(d.alarm[kIndWinding]);
+    EXPECT_FALSE(d.exceed[kIndWinding]);
+    (void)plain.Step(m, w);
+  }
+  EXPECT_TRUE(plain.Step(m, WindowAt(21.0, 0.97, 0.02 + 0.008 * 3.5)).alarm[kIndWinding]);
+  // Once kappa reads 1 again (d_w 0, no longer raised) friction decides: d_f 0.02 > h twice.
+  EXPECT_TRUE(det.Step(m, WindowAt(21.25, 1.0, tau1)).exceed[kIndFriction]);
+  const WindowDiagnosis d = det.Step(m, WindowAt(21.5, 1.0, tau1));
+  EXPECT_TRUE(d.alarm[kIndFriction]);
+  EXPECT_FALSE(d.alarm[kIndWinding]);
+  EXPECT_EQ(d.mode_mask, 1 << kModeBearingWear);
+}
+
+TEST(Detection, AWindingShortWithoutFrictionChangeIsNotHeldByTheCommonOnsetRule) {
+  ReducedModelParams m;
+  Thresholds th;
+  th.h = {0.05, 0.01, 2e-4, 0.005, 3.0};
+  DetectionOptions o = PersistenceTwo();
+  o.common_onset = 1.0;
+  Detector det(th, o);
+  // kappa 0.95 (d_w 0.15) with the friction estimate at 0.5 % of capacity (below 0.7 h = 0.7 %):
+  // confirmed at the second window, as without the rule.
+  EXPECT_FALSE(det.Step(m, WindowAt(20.5, 0.95, 0.02 + 0.005 * 3.5)).alarm[kIndWinding]);
+  EXPECT_TRUE(det.Step(m, WindowAt(20.75, 0.95, 0.02 + 0.005 * 3.5)).alarm[kIndWinding]);
+  // A friction rise that begins more than common_onset after the winding's (a second fault) is
+  // not a common onset: both decide.
+  Detector two(th, o);
+  (void)two.Step(m, WindowAt(20.5, 0.95, 0.02));
+  (void)two.Step(m, WindowAt(20.75, 0.95, 0.02));
+  for (double t = 21.0; t < 22.0; t += 0.25) (void)two.Step(m, WindowAt(t, 0.95, 0.02));
+  (void)two.Step(m, WindowAt(22.0, 0.95, 0.02 + 0.02 * 3.5));
+  const WindowDiagnosis d = two.Step(m, WindowAt(22.25, 0.95, 0.02 + 0.02 * 3.5));
+  EXPECT_TRUE(d.alarm[kIndWinding]);
+  EXPECT_TRUE(d.alarm[kIndFriction]);
+}
+
+}  // namespace
+}  // namespace emaphm::diagnosis

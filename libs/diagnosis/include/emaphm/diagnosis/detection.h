@@ -93,10 +93,11 @@ struct DetectionOptions {
   /// [s] Common onset of the winding and friction indicators (0 = off; the window length in the
   /// bundled config). At constant load a window's kappa rests on the contrast between its two
   /// directions of motion, so an abrupt friction step between them reads as a kappa change as
-  /// well (and a severe short leaks into the friction estimate). When both indicators exceed and
-  /// their exceedances began (first exceeding window ends) within `common_onset` of each other,
-  /// both hold in every window that starts before the later of the two onsets, i.e. that may
-  /// still contain the change; windows wholly after it decide which parameter moved.
+  /// well (and a severe short leaks into the friction estimate). When one indicator exceeds, both
+  /// are raised (above clear_ratio * h) and their raised runs began (first raised window ends)
+  /// within `common_onset` of each other, both hold in every window that starts before the later
+  /// of the two onsets, i.e. that may still contain the change; windows wholly after it decide
+  /// which parameter moved.
   double common_onset = 0.0;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
