@@ -7,7 +7,10 @@
 #    development draws (seeds 1000 + 100 c) and held-out draws (seeds 900000 + 100 c), each
 #    HEALTHY_CHUNKS chunks of 100 runs (1.67 h per chunk; default 3 + 3 = 10 h);
 # 3. FAULT_RUNS held-out units per fault (default 50): winding short 15-40 %, bearing wear
-#    2-6 % of capacity, LVDT bias 0.5-2 mm, each from 20 s (one third of the run).
+#    2-6 % of capacity, LVDT bias 0.5-2 mm, each from 20 s (one third of the run);
+# 4. the failure modes without an indicator of their own (docs/diagnosis.md §11, third round),
+#    FAULT_RUNS held-out units each: demagnetisation 5-20 % flux, phase-a current-sensor bias
+#    0.5-2 A, backlash 0.2-1 mm, partial jam 2-8 kN.
 # Development draws were looked at while the diagnosis was changed; held-out draws were not.
 set -eu
 build=${1:-build}
@@ -41,3 +44,7 @@ done
 run winding-short "$here/envelope/winding-short.yaml" "$fault_runs" 910000 --draw faults.0.severity=0.15:0.4
 run bearing-wear "$here/envelope/bearing-wear.yaml" "$fault_runs" 920000 --draw faults.0.severity=0.02:0.06
 run position-bias "$here/envelope/position-bias.yaml" "$fault_runs" 930000 --draw faults.0.value=0.0005:0.002
+run demagnetization "$here/envelope/demagnetization.yaml" "$fault_runs" 950000 --draw faults.0.severity=0.05:0.2
+run current-sensor-bias "$here/envelope/current-sensor-bias.yaml" "$fault_runs" 951000 --draw faults.0.value=0.5:2.0
+run backlash "$here/envelope/backlash.yaml" "$fault_runs" 952000 --draw faults.0.value=0.0002:0.001
+run jam "$here/envelope/jam.yaml" "$fault_runs" 953000 --draw faults.0.force=2000:8000

@@ -1,6 +1,7 @@
 #include "emaphm/diagnosis/detection.h"
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <limits>
 
@@ -134,7 +135,7 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
     const double v = out.indicators.value[i];
     const double sw = out.indicators.sigma[i];
     const bool tested = th_.z_window[i] > 0.0 && std::isfinite(sw) && sw > 0.0;
-    if (!std::isfinite(v) || (common && (i == kIndWinding || i == kIndFriction))) {
+    if (!std::isfinite(v)) {
       out.alarm[i] = alarm_[i];
       continue;
     }
@@ -151,8 +152,17 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
     } else {
       out.exceed[i] = d > th_.h[i];  // with z sigma <= h, d > h is also significant at z sigma
     }
+    if (common && (i == kIndWinding || i == kIndFriction)) {
+      // Deferred: the exceedance counts only if the next deciding window shows it too.
+      pending_[i] += out.exceed[i] ? 1 : 0;
+      out.exceed[i] = false;
+      out.alarm[i] = alarm_[i];
+      continue;
+    }
+    int credit = 0;
+    if (i == kIndWinding || i == kIndFriction) std::swap(credit, pending_[i]);
     const bool low = d < opt_.clear_ratio * th_.h[i];
-    above_[i] = out.exceed[i] ? above_[i] + 1 : 0;
+    above_[i] = out.exceed[i] ? above_[i] + 1 + credit : 0;
     below_[i] = low ? below_[i] + 1 : 0;
     if (!alarm_[i] && above_[i] >= opt_.persistence) alarm_[i] = true;
     if (alarm_[i] && below_[i] >= opt_.persistence) alarm_[i] = false;

@@ -247,6 +247,19 @@ TEST(Detection, AWindingShortWithoutFrictionChangeIsNotHeldByTheCommonOnsetRule)
   // confirmed at the second window, as without the rule.
   EXPECT_FALSE(det.Step(m, WindowAt(20.5, 0.95, 0.02 + 0.005 * 3.5)).alarm[kIndWinding]);
   EXPECT_TRUE(det.Step(m, WindowAt(20.75, 0.95, 0.02 + 0.005 * 3.5)).alarm[kIndWinding]);
+  // A severe short whose onset window also raises the friction estimate (d_w 0.25, d_f 0.033): the
+  // exceedance is deferred, through a window that identifies nothing, and credited when the next
+  // deciding window (friction back to normal) shows the short: confirmed there, as without the
+  // rule, and no bearing-wear alarm.
+  Detector severe(th, o);
+  EXPECT_FALSE(severe.Step(m, WindowAt(20.5, 1.0 - 0.25 / 3.0, 0.02 + 0.033 * 3.5)).exceed[kIndWinding]);
+  WindowEstimate none = WindowAt(20.75, 1.0, 0.02);
+  none.electrical_identifiable = false;
+  none.value[kKappa] = none.value[kCoulomb] = NAN;
+  EXPECT_FALSE(severe.Step(m, none).alarm[kIndWinding]);
+  const WindowDiagnosis ds = severe.Step(m, WindowAt(24.0, 1.0 - 0.37 / 3.0, 0.02 + 0.004 * 3.5));
+  EXPECT_TRUE(ds.alarm[kIndWinding]);
+  EXPECT_EQ(ds.mode_mask, 1 << kModeWindingShort);
   // A friction rise that begins more than common_onset after the winding's (a second fault) is
   // not a common onset: both decide.
   Detector two(th, o);

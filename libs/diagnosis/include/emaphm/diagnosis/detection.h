@@ -95,9 +95,10 @@ struct DetectionOptions {
   /// directions of motion, so an abrupt friction step between them reads as a kappa change as
   /// well (and a severe short leaks into the friction estimate). When one indicator exceeds, both
   /// are raised (above clear_ratio * h) and their raised runs began (first raised window ends)
-  /// within `common_onset` of each other, both hold in every window that starts before the later
-  /// of the two onsets, i.e. that may still contain the change; windows wholly after it decide
-  /// which parameter moved.
+  /// within `common_onset` of each other, the window may still contain the change (it starts
+  /// before the later onset): its winding and friction exceedances are deferred, counted toward
+  /// persistence only for the indicator that also exceeds in the next window that decides (not
+  /// common), and dropped for the other.
   double common_onset = 0.0;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
@@ -149,6 +150,7 @@ class Detector {
   DetectionOptions opt_;
   std::array<int, kNumIndicators> above_{}, below_{};
   /// [s] end of the first window of the current exceedance of winding and friction (NaN: none).
+  std::array<int, 2> pending_{};  ///< deferred exceedances of winding and friction
   std::array<double, 2> onset_{std::numeric_limits<double>::quiet_NaN(),
                                std::numeric_limits<double>::quiet_NaN()};
   std::array<bool, kNumIndicators> alarm_{};
