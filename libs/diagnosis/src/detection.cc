@@ -1,6 +1,7 @@
 #include "emaphm/diagnosis/detection.h"
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <limits>
 
@@ -76,6 +77,7 @@ bool DetectionOptions::IsValid(std::string* error) const {
   if (persistence < 1) return fail("persistence must be >= 1");
   if (!(clear_ratio > 0.0 && clear_ratio <= 1.0)) return fail("clear_ratio must be in (0, 1]");
   if (!(max_margin >= 1.0)) return fail("max_margin must be >= 1");
+  if (!(common_onset >= 0.0)) return fail("common_onset must be >= 0");
   for (double h : min_threshold) {
     if (!(h >= 0.0)) return fail("min_threshold must be >= 0");
   }
@@ -108,9 +110,27 @@ Thresholds SetThresholds(const std::array<HealthyStats, kNumIndicators>& stats,
 Detector::Detector(Thresholds thresholds, DetectionOptions options)
     : th_(thresholds), opt_(options) {}
 
+bool Detector::CommonOnset(const WindowEstimate& e, const IndicatorValues& v) {
+  if (!(opt_.common_onset > 0.0)) return false;
+  std::array<bool, 2> exceeds{}, raised{};
+  for (int i : {kIndWinding, kIndFriction}) {
+    if (!std::isfinite(v.value[i])) continue;  // not identified: the onset is kept
+    const double d = v.value[i] - th_.mean[i];
+    exceeds[i] = d > th_.h[i];
+    raised[i] = d > opt_.clear_ratio * th_.h[i];  // above the level at which an alarm clears
+    if (!raised[i]) onset_[i] = kNaN;
+    if (raised[i] && !std::isfinite(onset_[i])) onset_[i] = e.t_end;
+  }
+  return (exceeds[kIndWinding] || exceeds[kIndFriction]) && raised[kIndWinding] &&
+         raised[kIndFriction] &&
+         std::abs(onset_[kIndWinding] - onset_[kIndFriction]) <= opt_.common_onset &&
+         e.t_start < std::max(onset_[kIndWinding], onset_[kIndFriction]);
+}
+
 WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEstimate& e) {
   WindowDiagnosis out;
   out.indicators = ComputeIndicators(model, e);
+  const bool common = CommonOnset(e, out.indicators);
   for (int i = 0; i < kNumIndicators; ++i) {
     const double v = out.indicators.value[i];
     const double sw = out.indicators.sigma[i];
@@ -132,8 +152,17 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
     } else {
       out.exceed[i] = d > th_.h[i];  // with z sigma <= h, d > h is also significant at z sigma
     }
+    if (common && (i == kIndWinding || i == kIndFriction)) {
+      // Deferred: the exceedance counts only if the next deciding window shows it too.
+      pending_[i] += out.exceed[i] ? 1 : 0;
+      out.exceed[i] = false;
+      out.alarm[i] = alarm_[i];
+      continue;
+    }
+    int credit = 0;
+    if (i == kIndWinding || i == kIndFriction) std::swap(credit, pending_[i]);
     const bool low = d < opt_.clear_ratio * th_.h[i];
-    above_[i] = out.exceed[i] ? above_[i] + 1 : 0;
+    above_[i] = out.exceed[i] ? above_[i] + 1 + credit : 0;
     below_[i] = low ? below_[i] + 1 : 0;
     if (!alarm_[i] && above_[i] >= opt_.persistence) alarm_[i] = true;
     if (alarm_[i] && below_[i] >= opt_.persistence) alarm_[i] = false;

@@ -22,6 +22,7 @@
 //   c = Phi((|d| - h) / sqrt(sigma_window^2 + sigma_healthy^2)).
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,16 @@ struct DetectionOptions {
   /// Floors of h per indicator (engineering resolution): winding, friction, bias [m], gain,
   /// residual.
   std::array<double, kNumIndicators> min_threshold = {0.02, 0.005, 2e-4, 0.005, 3.0};
+  /// [s] Common onset of the winding and friction indicators (0 = off; the window length in the
+  /// bundled config). At constant load a window's kappa rests on the contrast between its two
+  /// directions of motion, so an abrupt friction step between them reads as a kappa change as
+  /// well (and a severe short leaks into the friction estimate). When one indicator exceeds, both
+  /// are raised (above clear_ratio * h) and their raised runs began (first raised window ends)
+  /// within `common_onset` of each other, the window may still contain the change (it starts
+  /// before the later onset): its winding and friction exceedances are deferred, counted toward
+  /// persistence only for the indicator that also exceeds in the next window that decides (not
+  /// common), and dropped for the other.
+  double common_onset = 0.0;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -134,9 +145,14 @@ class Detector {
   [[nodiscard]] const Thresholds& thresholds() const { return th_; }
 
  private:
+  [[nodiscard]] bool CommonOnset(const WindowEstimate& e, const IndicatorValues& v);
   Thresholds th_;
   DetectionOptions opt_;
   std::array<int, kNumIndicators> above_{}, below_{};
+  /// [s] end of the first window of the current exceedance of winding and friction (NaN: none).
+  std::array<int, 2> pending_{};  ///< deferred exceedances of winding and friction
+  std::array<double, 2> onset_{std::numeric_limits<double>::quiet_NaN(),
+                               std::numeric_limits<double>::quiet_NaN()};
   std::array<bool, kNumIndicators> alarm_{};
 };
 
