@@ -87,6 +87,43 @@ TEST(CranfieldLabels, ParseAndOrder) {
   EXPECT_EQ(RigConditionChoices(), "normal, lackLubrication<N>, backlash<N> or spalling<N>");
 }
 
+// Synthetic cycles for runs 1-4: `per_run` cycles each at alternating +-20 kgf, the first
+// `healthy` of them normal, the rest `condition` (spalling at `stage`) with feature `shifted`
+// raised by 6 standard normal units; every feature otherwise standard normal.
+struct SyntheticLayout {
+  const char* stream;
+  std::uint64_t seed;
+  int per_run;
+  int healthy;
+  const char* condition;
+  int stage;
+  std::size_t shifted;
+  bool with_source;
+};
+
+std::vector<CycleRecord> SyntheticRecords(const SyntheticLayout& l) {
+  const std::size_t d = CycleFeatureNames().size();
+  RandomStream rs(l.seed, l.stream);
+  std::vector<CycleRecord> records;
+  for (int run = 1; run <= 4; ++run) {
+    for (int k = 0; k < l.per_run; ++k) {
+      CycleRecord r;
+      const bool healthy = k < l.healthy;
+      r.condition = healthy ? "normal" : l.condition;
+      r.fault = healthy ? RigFault::kNone : RigFault::kSpalling;
+      r.stage = healthy ? 0 : l.stage;
+      r.run = run;
+      r.cycle = k;
+      if (l.with_source) r.source = r.condition + ".csv";
+      r.load = 9.80665 * (k % 2 == 0 ? 20.0 : -20.0);
+      for (std::size_t j = 0; j < d; ++j) r.features.push_back(rs.Normal());
+      if (!healthy) r.features[l.shifted] += 6.0;
+      records.push_back(r);
+    }
+  }
+  return records;
+}
+
 // Synthetic records: 4 runs x 50 healthy cycles with independent standard-normal features, and
 // 4 runs x 10 cycles of "spalling4" whose first baseline feature is shifted by 6 sigma. At a
 // 10 % target the baseline monitors (PCA on the 20 baseline features) must flag nearly all fault
@@ -97,24 +134,8 @@ TEST(CranfieldLabels, ParseAndOrder) {
 // eigenvalues spread, so the retained components over- and the residual ones under-state the
 // variance on new cycles.)
 TEST(RunRigValidation, DetectsAShiftedFeatureOnSyntheticRecords) {
-  const std::size_t d = CycleFeatureNames().size();
-  RandomStream rs(3, "records");
-  std::vector<CycleRecord> records;
-  for (int run = 1; run <= 4; ++run) {
-    for (int k = 0; k < 60; ++k) {
-      CycleRecord r;
-      const bool healthy = k < 50;
-      r.condition = healthy ? "normal" : "spalling4";
-      r.fault = healthy ? RigFault::kNone : RigFault::kSpalling;
-      r.stage = healthy ? 0 : 4;
-      r.run = run;
-      r.cycle = k;
-      r.load = 9.80665 * (k % 2 == 0 ? 20.0 : -20.0);
-      for (std::size_t j = 0; j < d; ++j) r.features.push_back(rs.Normal());
-      if (!healthy) r.features[0] += 6.0;
-      records.push_back(r);
-    }
-  }
+  const std::vector<CycleRecord> records =
+      SyntheticRecords({"records", 3, 60, 50, "spalling4", 4, 0, false});
   const ValidationReport rep = RunRigValidation(records, {});
   EXPECT_EQ(rep.mode, "leave-one-run-out");
   EXPECT_EQ(rep.folds, 4);
@@ -147,24 +168,8 @@ TEST(RunRigValidation, FusedSeesTheRippleFeature) {
   const std::size_t ripple = std::size_t(
       std::find(names.begin(), names.end(), "profile.extension.current.ripple") - names.begin());
   ASSERT_LT(ripple, names.size());
-  RandomStream rs(5, "fusion_records");
-  std::vector<CycleRecord> records;
-  for (int run = 1; run <= 4; ++run) {
-    for (int k = 0; k < 48; ++k) {
-      CycleRecord r;
-      const bool healthy = k < 40;
-      r.condition = healthy ? "normal" : "spalling8";
-      r.fault = healthy ? RigFault::kNone : RigFault::kSpalling;
-      r.stage = healthy ? 0 : 8;
-      r.run = run;
-      r.cycle = k;
-      r.source = r.condition + ".csv";
-      r.load = 9.80665 * (k % 2 == 0 ? 20.0 : -20.0);
-      for (std::size_t j = 0; j < names.size(); ++j) r.features.push_back(rs.Normal());
-      if (!healthy) r.features[ripple] += 6.0;
-      records.push_back(r);
-    }
-  }
+  const std::vector<CycleRecord> records =
+      SyntheticRecords({"fusion_records", 5, 48, 40, "spalling8", 8, ripple, true});
   const ValidationReport rep = RunRigValidation(records, {});
   ASSERT_EQ(rep.monitors[5].name, "fused");
   EXPECT_GE(rep.monitors[5].detection_rate("spalling8"), 0.9);
