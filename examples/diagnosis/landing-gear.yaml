@@ -73,6 +73,14 @@ detection:
   # floors of the thresholds; friction 1.5% of capacity keeps the cross-talk of a severe winding
   # short (>50% of a phase's turns, friction estimate up to ~1.9%) from isolating as bearing wear
   min_threshold: {winding: 0.02, friction: 0.015, bias: 0.0002, gain: 0.005, residual: 3.0}
+isolation:                   # winding alarms only: short (and its phase) or demagnetisation
+  phase_asymmetry: true      # from the measured phase currents (docs/diagnosis.md §4); never alarms
+  min_current: 0.5           # A: samples whose local mean |i| is below this are skipped
+  max_period: 0.1            # s: longest electrical period used for the local mean of |i|
+  covariance_lag: 10         # bins, autocorrelation-consistent sigma
+  min_samples: 100           # usable samples per window
+  min_threshold: 0.02        # smallest asymmetry that names a short (healthy units 0.002-0.005)
+  z: 3.09                    # quantile of the short / demagnetisation decisions (1e-3 each)
 evaluation:
   full_scale: {winding_short: 1.0, bearing_wear: 0.2, position_sensor: 0.005}
   detect_level: {winding_short: 0.05, bearing_wear: 0.01, position_sensor: 0.0005}

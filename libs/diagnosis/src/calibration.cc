@@ -228,7 +228,7 @@ double TrackedEfficiencyReference(const std::vector<SampleData>& runs, const Red
 
 // Healthy indicator statistics over the same windows the run uses.
 void HealthyStatistics(const std::vector<SampleData>& runs, const DiagnosisOptions& options,
-                       Calibration* cal) {
+                       Calibration* cal, AsymmetryAccumulator* asym) {
   std::array<std::vector<double>, kNumIndicators> vals, sig;
   for (const SampleData& d : runs) {
     cal->healthy_seconds += d.t.back() - d.t.front();
@@ -242,6 +242,7 @@ void HealthyStatistics(const std::vector<SampleData>& runs, const DiagnosisOptio
         sig[i].push_back(iv.sigma[i]);
       }
     }
+    for (const PhaseAsymmetry& a : EstimateWindowAsymmetries(d, options)) asym->Add(a);
   }
   for (int i = 0; i < kNumIndicators; ++i) {
     HealthyStats& h = cal->healthy[i];
@@ -321,8 +322,12 @@ CalibrationSummary Calibrate(const std::vector<SampleData>& runs, const ReducedM
   cal.scales.torque = std::max(cal.fit.rms_torque, 1e-9);
   cal.scales.power = std::max(cal.fit.rms_power, 1e-9);
   cal.scales.position = std::max(cal.fit.rms_position, 1e-12);
-  HealthyStatistics(runs, options, &cal);
+  AsymmetryAccumulator asym(options.window.length / options.window.step);
+  HealthyStatistics(runs, options, &cal, &asym);
   cal.thresholds = SetThresholds(cal.healthy, options.detection, options.window.step);
+  cal.asymmetry =
+      SetAsymmetryThreshold(asym.Mean(), asym.windows(), options.isolation.z,
+                            options.detection.max_margin, options.isolation.min_threshold);
   *calibration = cal;
   return summary;
 }

@@ -155,6 +155,18 @@ void ParseDetection(const yaml::Node& n, DetectionOptions* d) {
   }
 }
 
+void ParseIsolation(const yaml::Node& n, PhaseAsymmetryOptions* o) {
+  n.CheckKeys({"phase_asymmetry", "min_current", "max_period", "covariance_lag", "min_samples",
+               "min_threshold", "z"});
+  o->enabled = n.Get<bool>("phase_asymmetry", o->enabled);
+  Positive(n, "min_current", &o->min_current);
+  Positive(n, "max_period", &o->max_period);
+  AtLeast(n, "covariance_lag", 0, &o->covariance_lag);
+  AtLeast(n, "min_samples", 10, &o->min_samples);
+  Positive(n, "min_threshold", &o->min_threshold);
+  Positive(n, "z", &o->z);
+}
+
 void ParseEvaluation(const yaml::Node& n, EvaluationOptions* e) {
   n.CheckKeys(
       {"full_scale", "detect_level", "mild_fraction", "steady_tolerance", "detection_horizon"});
@@ -185,7 +197,7 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
   DiagnosisConfig c;
   c.source = root.file();
   root.CheckKeys({"calibration", "model", "channel_map", "input", "window", "estimator",
-                  "efficiency_tracking", "recursive", "detection", "evaluation",
+                  "efficiency_tracking", "recursive", "detection", "isolation", "evaluation",
                   "calibration_solver", "description"});
   if (auto n = root.Optional("calibration")) {
     const std::string p = n->As<std::string>();
@@ -202,6 +214,7 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
   if (auto n = root.Optional("efficiency_tracking")) ParseTracking(*n, &o.efficiency_tracking);
   if (auto n = root.Optional("recursive")) ParseRecursive(*n, &o);
   if (auto n = root.Optional("detection")) ParseDetection(*n, &o.detection);
+  if (auto n = root.Optional("isolation")) ParseIsolation(*n, &o.isolation);
   if (auto n = root.Optional("evaluation")) ParseEvaluation(*n, &c.evaluation);
   if (auto n = root.Optional("calibration_solver")) ParseCalibrationSolver(*n, &o.calibration);
   std::string err;

@@ -197,6 +197,9 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
   out.severity_sigma[kModePositionSensor] = out.indicators.sigma[kIndBias];
   out.severity[kModeUnknown] = out.indicators.value[kIndResidual];
   out.severity_sigma[kModeUnknown] = 0.0;
+  out.confidence[kModeDemagnetization] = out.confidence[kModeWindingShort];
+  out.severity[kModeDemagnetization] = out.severity[kModeWindingShort] / 3.0;  // 1 - kappa
+  out.severity_sigma[kModeDemagnetization] = out.severity_sigma[kModeWindingShort] / 3.0;
   for (int m = 0; m < kNumModes; ++m) {
     if (out.mode_active[m]) out.mode_mask |= 1 << m;
   }

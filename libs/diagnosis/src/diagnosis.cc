@@ -29,7 +29,8 @@ bool WindowOptions::IsValid(std::string* error) const {
 
 bool DiagnosisOptions::IsValid(std::string* error) const {
   return window.IsValid(error) && estimator.IsValid(error) && efficiency_tracking.IsValid(error) &&
-         recursive.IsValid(error) && detection.IsValid(error) && calibration.IsValid(error);
+         recursive.IsValid(error) && detection.IsValid(error) && isolation.IsValid(error) &&
+         calibration.IsValid(error);
 }
 
 std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const ReducedModelParams& model,
@@ -73,6 +74,18 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const Reduce
   return out;
 }
 
+std::vector<PhaseAsymmetry> EstimateWindowAsymmetries(const SampleData& data,
+                                                      const DiagnosisOptions& options) {
+  const Layout l = MakeLayout(data, options.window);
+  const std::vector<PhaseBinStats> bins =
+      PhaseAsymmetryBins(data, l.bin_samples, options.extract.pole_pairs, options.isolation);
+  std::vector<PhaseAsymmetry> out;
+  for (std::size_t j0 = 0; j0 + l.window_bins <= bins.size(); j0 += l.step_bins) {
+    out.push_back(EstimatePhaseAsymmetry(bins.data() + j0, l.window_bins, options.isolation));
+  }
+  return out;
+}
+
 DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
                          const DiagnosisOptions& options) {
   Calibration cal = calibration;
@@ -84,6 +97,12 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
   res.sample_rate = 1.0 / l.dt;
   const std::vector<WindowEstimate> est = EstimateWindows(data, cal.model, cal.scales, options);
   Detector det(cal.thresholds, options.detection);
+  // Isolation of winding alarms by the phase asymmetry: only when enabled and calibrated.
+  const bool isolate = options.isolation.enabled && cal.asymmetry.h > 0.0;
+  const std::vector<PhaseAsymmetry> asym =
+      isolate ? EstimateWindowAsymmetries(data, options) : std::vector<PhaseAsymmetry>();
+  WindingIsolator isolator(cal.asymmetry, options.detection.persistence,
+                           options.window.length / options.window.step);
   RecursiveEstimator rls(cal.model, cal.scales, options.recursive);
   std::size_t k_rls = 0;
   std::array<int, kNumModes> open_event;
@@ -94,6 +113,11 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
     WindowRecord rec;
     rec.estimate = e;
     rec.diagnosis = det.Step(cal.model, e);
+    const std::size_t w = res.windows.size();
+    if (w < asym.size()) {
+      rec.asymmetry = asym[w];
+      isolator.Apply(asym[w], &rec.diagnosis);
+    }
     if (options.run_recursive) {
       while (k_rls < data.size() && data.t[k_rls] <= e.t_end) rls.Update(data, k_rls++);
       rec.recursive = rls.theta();
@@ -106,7 +130,7 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
     // Episode bookkeeping per mode.
     const std::array<bool, kNumModes> exceed = {wd.exceed[kIndWinding], wd.exceed[kIndFriction],
                                                 wd.exceed[kIndBias] || wd.exceed[kIndGain],
-                                                wd.exceed[kIndResidual]};
+                                                wd.exceed[kIndResidual], wd.exceed[kIndWinding]};
     for (int m = 0; m < kNumModes; ++m) {
       if (open_event[m] < 0) {
         if (exceed[m] && !std::isfinite(first_exceed[m])) first_exceed[m] = e.t_end;
@@ -130,6 +154,7 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
         if (std::isfinite(wd.confidence[m])) {
           ev.max_confidence = std::max(ev.max_confidence, wd.confidence[m]);
         }
+        if (m == kModeWindingShort && wd.mode_active[m]) ev.shorted_phase = wd.shorted_phase;
         if (!wd.mode_active[m]) {
           ev.cleared_time = e.t_end;
           open_event[m] = -1;

@@ -40,6 +40,10 @@ nlohmann::json SummaryToJson(const DiagnosisResult& r, const Calibration& cal) {
          {"last_severity", JsonNumber(e.last_severity)},
          {"last_severity_sigma", JsonNumber(e.last_severity_sigma)},
          {"max_confidence", JsonNumber(e.max_confidence)}});
+    if (e.mode == kModeWindingShort) {  // the shorted phase (null: not identifiable)
+      events.back()["phase"] =
+          e.shorted_phase >= 0 ? nlohmann::json(PhaseName(e.shorted_phase)) : nlohmann::json();
+    }
   }
   j["detections"] = events;
   nlohmann::json fin;
@@ -54,6 +58,11 @@ nlohmann::json SummaryToJson(const DiagnosisResult& r, const Calibration& cal) {
     }
     fin["time_s"] = w.estimate.t_end;
     fin["isolated_modes"] = modes;
+    if (w.diagnosis.mode_active[kModeWindingShort]) {
+      fin["shorted_phase"] = w.diagnosis.shorted_phase >= 0
+                                 ? nlohmann::json(PhaseName(w.diagnosis.shorted_phase))
+                                 : nlohmann::json();
+    }
   }
   j["final"] = fin;
   nlohmann::json th;
@@ -66,7 +75,8 @@ nlohmann::json SummaryToJson(const DiagnosisResult& r, const Calibration& cal) {
   j["thresholds"] = th;
   j["severity_units"] = {{"winding_short", "1 - turns fraction of the shorted phase"},
                          {"bearing_wear", "extra friction torque / torque capacity"},
-                         {"position_sensor", "bias [m]"}};
+                         {"position_sensor", "bias [m]"},
+                         {"demagnetization", "fraction of the magnet flux lost (1 - kappa)"}};
   return j;
 }
 
@@ -119,6 +129,14 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
   }
   j["threshold_z"] = c.thresholds.z;
   j["threshold_window_probability"] = c.thresholds.window_probability;
+  if (c.asymmetry.h > 0.0) {  // phase-current asymmetry (phase_asymmetry.h), isolation only
+    j["phase_asymmetry"] = {{"windows", c.asymmetry.windows},
+                            {"healthy_statistic", c.asymmetry.healthy_statistic},
+                            {"healthy_sigma", c.asymmetry.healthy_sigma},
+                            {"threshold", c.asymmetry.h},
+                            {"z", c.asymmetry.z},
+                            {"unit", "1"}};
+  }
   return j;
 }
 
@@ -201,6 +219,14 @@ Calibration CalibrationFromJson(const nlohmann::json& j, const std::string& sour
       c.thresholds.z_window[i] = get(e, path, "z_threshold");
     }
   }
+  if (j.contains("phase_asymmetry")) {  // absent before issue 13's phase isolation: unused
+    const auto& a = j.at("phase_asymmetry");
+    c.asymmetry.windows = static_cast<int>(get(a, "phase_asymmetry.", "windows"));
+    c.asymmetry.healthy_statistic = get(a, "phase_asymmetry.", "healthy_statistic");
+    c.asymmetry.healthy_sigma = get(a, "phase_asymmetry.", "healthy_sigma");
+    c.asymmetry.h = get(a, "phase_asymmetry.", "threshold");
+    c.asymmetry.z = get(a, "phase_asymmetry.", "z");
+  }
   return c;
 }
 
@@ -280,6 +306,23 @@ nlohmann::json EvaluationToJson(const EvaluationTotals& t, const EvaluationOptio
                          : nlohmann::json()}};
   }
   j["false_alarms"]["unknown"] = {{"count", t.false_alarms[kModeUnknown]}};
+  j["false_alarms"]["demagnetization"] = {{"count", t.false_alarms[kModeDemagnetization]}};
+  for (int m = 0; m < kNumModes; ++m) {  // per run: any isolation of the mode, and at the end
+    nlohmann::json r = {{"runs", t.runs_with_mode[m]}, {"runs_at_end", t.runs_final_mode[m]}};
+    std::vector<double> first = t.first_isolated[m];
+    if (!first.empty()) {
+      std::sort(first.begin(), first.end());
+      r["first_isolated_median_s"] = first[first.size() / 2];
+    }
+    j["runs_isolated"][ModeName(m)] = r;
+  }
+  const int named = t.phase_correct + t.phase_wrong;
+  j["shorted_phase"] = {
+      {"correct_windows", t.phase_correct},
+      {"wrong_windows", t.phase_wrong},
+      {"not_identifiable_windows", t.phase_unidentified},
+      {"accuracy_of_named", named > 0 ? nlohmann::json(static_cast<double>(t.phase_correct) / named)
+                                      : nlohmann::json()}};
   j["false_alarms"]["any_mode_in_healthy_time"] = {
       {"count", t.false_alarms_any},
       {"healthy_hours", t.healthy_seconds / 3600.0},

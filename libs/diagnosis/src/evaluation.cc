@@ -11,19 +11,21 @@ namespace {
 
 // Truth severity per sample for the three modes (0 when the truth channel is absent).
 std::array<std::vector<double>, 3> TruthSignals(const TimeSeries& ts,
-                                                std::vector<double>* sensor_gain_error) {
+                                                std::vector<double>* sensor_gain_error,
+                                                std::vector<int>* shorted_phase) {
   const std::size_t n = ts.size();
   std::array<std::vector<double>, 3> out;
   for (auto& v : out) v.assign(n, 0.0);
   sensor_gain_error->assign(n, 0.0);
+  shorted_phase->assign(n, -1);
   // A name repeated by several faults on one target gets a ".<index>" suffix (simulator).
   auto matches = [](const std::string& name, const std::string& base) {
     return name == base ||
            (name.size() > base.size() + 1 && name.compare(0, base.size(), base) == 0 &&
             name[base.size()] == '.' && name.find('.', base.size() + 1) == std::string::npos);
   };
-  for (const char* ph : {"a", "b", "c"}) {
-    const std::string base = fmt::format("fault.test.motor.phase_{}.turns_fraction", ph);
+  for (int p = 0; p < 3; ++p) {
+    const std::string base = fmt::format("fault.test.motor.phase_{}.turns_fraction", "abc"[p]);
     std::vector<double> turns(n, 1.0), add(n, 0.0);
     for (const Channel& c : ts.channels()) {
       if (matches(c.name, base + ".gain")) {
@@ -32,7 +34,11 @@ std::array<std::vector<double>, 3> TruthSignals(const TimeSeries& ts,
         for (std::size_t k = 0; k < n; ++k) add[k] += c.values[k];
       }
     }
-    for (std::size_t k = 0; k < n; ++k) out[0][k] = std::max(out[0][k], 1.0 - (turns[k] + add[k]));
+    for (std::size_t k = 0; k < n; ++k) {
+      const double s = 1.0 - (turns[k] + add[k]);
+      if (s > out[0][k]) (*shorted_phase)[k] = p;
+      out[0][k] = std::max(out[0][k], s);
+    }
   }
   for (const Channel& c : ts.channels()) {
     if (matches(c.name, "fault.test.bearing.friction.offset")) {
@@ -87,7 +93,16 @@ void EvaluationTotals::Merge(const EvaluationTotals& o) {
     missed[m] += o.missed[m];
     fault_free_seconds[m] += o.fault_free_seconds[m];
   }
-  for (int m = 0; m < kNumModes; ++m) false_alarms[m] += o.false_alarms[m];
+  for (int m = 0; m < kNumModes; ++m) {
+    false_alarms[m] += o.false_alarms[m];
+    runs_with_mode[m] += o.runs_with_mode[m];
+    runs_final_mode[m] += o.runs_final_mode[m];
+    first_isolated[m].insert(first_isolated[m].end(), o.first_isolated[m].begin(),
+                             o.first_isolated[m].end());
+  }
+  phase_correct += o.phase_correct;
+  phase_wrong += o.phase_wrong;
+  phase_unidentified += o.phase_unidentified;
   healthy_seconds += o.healthy_seconds;
   false_alarms_any += o.false_alarms_any;
   for (int a = 0; a < kClasses; ++a) {
@@ -103,6 +118,7 @@ namespace {
 struct Truth {
   std::array<std::vector<double>, 3> severity;
   std::vector<double> gain_error;
+  std::vector<int> shorted_phase;  ///< phase of the largest winding short (-1: none)
   const EvaluationOptions* ev = nullptr;
   // The fault of mode m counts as a fault (at or above its detect level) at sample k.
   [[nodiscard]] bool Active(int m, std::size_t k) const {
@@ -193,7 +209,7 @@ void AddConfusion(const WindowTruth& w, const WindowDiagnosis& d, EvaluationTota
       which = m;
     }
   }
-  const int pred = nm == 0 ? 0 : nm > 1 ? 5 : which == kModeUnknown ? 4 : which + 1;
+  const int pred = nm == 0 ? 0 : nm > 1 ? EvaluationTotals::kPredicted - 1 : which + 1;
   ++tot->confusion[truth_class][pred];
 }
 
@@ -237,7 +253,7 @@ EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
   tot.runs = 1;
   if (ts.size() < 2) return tot;
   Truth truth;
-  truth.severity = TruthSignals(ts, &truth.gain_error);
+  truth.severity = TruthSignals(ts, &truth.gain_error, &truth.shorted_phase);
   truth.ev = &ev;
   const std::vector<double>& t = ts.time();
   tot.seconds = t.back() - t.front();
@@ -274,6 +290,28 @@ EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
     if (any_alarm && !prev_any && !any_fault) ++tot.false_alarms_any;
     prev_any = any_alarm;
     AddConfusion(wt, d, &tot);
+    const bool single_short = wt.all_active[0] && !wt.any_present[1] && !wt.any_present[2];
+    if (single_short && d.mode_active[kModeWindingShort]) {
+      const int truth_phase = truth.shorted_phase[k1 - 1];
+      if (d.shorted_phase < 0) {
+        ++tot.phase_unidentified;
+      } else if (d.shorted_phase == truth_phase) {
+        ++tot.phase_correct;
+      } else {
+        ++tot.phase_wrong;
+      }
+    }
+    for (int m = 0; m < kNumModes; ++m) {
+      if (d.mode_active[m] && tot.runs_with_mode[m] == 0) {
+        tot.runs_with_mode[m] = 1;
+        tot.first_isolated[m].push_back(w.estimate.t_end);
+      }
+    }
+  }
+  if (!r.windows.empty()) {
+    for (int m = 0; m < kNumModes; ++m) {
+      tot.runs_final_mode[m] = r.windows.back().diagnosis.mode_active[m] ? 1 : 0;
+    }
   }
   for (int m = 0; m < 3; ++m) AddDelays(r, truth, t, ev, m, &tot);
   return tot;

@@ -159,6 +159,7 @@ SampleData ExtractSamples(const TimeSeries& ts, const SignalNames& names,
     d.temperature.push_back(cols[7][k]);
     d.force.push_back(cols[8][k]);
     d.limited.push_back(std::isfinite(limited[k]) && limited[k] > 0.5 ? 1 : 0);
+    for (int p = 0; p < 3; ++p) d.phase_current[p].push_back(cols[2 + p][k]);
   }
   if (nan_skipped != nullptr) *nan_skipped = skipped;
   if (d.size() < 2) throw InputError(SourceMark{src, 0, 0}, "time", "fewer than 2 valid samples");

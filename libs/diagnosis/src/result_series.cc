@@ -40,7 +40,7 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
     add(fmt::format("diag.alarm.{}", IndicatorName(i)), "1", "confirmed alarm (persistence)",
         [i](const WindowRecord& w) { return w.diagnosis.alarm[i] ? 1.0 : 0.0; });
   }
-  static const char* const kSevUnit[kNumModes] = {"1", "1", "m", "1"};
+  static const char* const kSevUnit[kNumModes] = {"1", "1", "m", "1", "1"};
   for (int m = 0; m < kNumModes; ++m) {
     add(fmt::format("diag.mode.{}", ModeName(m)), "1", "mode isolated (1) or not (0)",
         [m](const WindowRecord& w) { return w.diagnosis.mode_active[m] ? 1.0 : 0.0; });
@@ -51,7 +51,15 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
     add(fmt::format("diag.severity.{}.sigma", ModeName(m)), kSevUnit[m], "one standard deviation",
         [m](const WindowRecord& w) { return w.diagnosis.severity_sigma[m]; });
   }
-  add("diag.modes", "1", "bit mask of isolated modes (1 winding, 2 bearing, 4 sensor, 8 unknown)",
+  add("diag.shorted_phase", "1", "shorted phase of winding_short: 0 a, 1 b, 2 c; -1 none or not identifiable",
+      [](const WindowRecord& w) { return static_cast<double>(w.diagnosis.shorted_phase); });
+  add("diag.asymmetry", "1", "phase-current asymmetry a = -min_p beta_p (NaN: not computed)",
+      [](const WindowRecord& w) { return w.asymmetry.statistic; });
+  add("diag.asymmetry.sigma", "1", "one standard deviation",
+      [](const WindowRecord& w) { return w.asymmetry.statistic_sigma; });
+  add("diag.modes", "1",
+      "bit mask of isolated modes (1 winding, 2 bearing, 4 sensor, 8 unknown, 16 "
+      "demagnetization)",
       [](const WindowRecord& w) { return static_cast<double>(w.diagnosis.mode_mask); });
   add("diag.flags", "1",
       "bit mask: 1 current-limited, 2 low excitation, 4 position low excitation, 8 not "

@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
+
+#include "emaphm/core/random.h"
+#include "emaphm/diagnosis/phase_asymmetry.h"
 
 namespace emaphm::diagnosis {
 namespace {
@@ -270,6 +274,182 @@ TEST(Detection, AWindingShortWithoutFrictionChangeIsNotHeldByTheCommonOnsetRule)
   const WindowDiagnosis d = two.Step(m, WindowAt(22.25, 0.95, 0.02 + 0.02 * 3.5));
   EXPECT_TRUE(d.alarm[kIndWinding]);
   EXPECT_TRUE(d.alarm[kIndFriction]);
+}
+
+// Phase currents of a sinusoidal drive at constant electrical frequency f_e whose current-vector
+// magnitude carries the modulation 1 + sum_p beta_p (w_p - 1/3) (w_p = cos^2(theta_e - 2 pi p / 3)
+// / 1.5, the shares of the unmodulated set, which a common scale leaves unchanged), plus white
+// current noise. The local mean over one electrical period is then 1 (mean share 1/3), so
+// q = sum_p beta_p (w_p - 1/3) and the regression must return the centred beta.
+SampleData ModulatedCurrents(const std::array<double, 3>& beta, double noise, uint64_t seed) {
+  SampleData d;
+  const double dt = 1e-3, fe = 37.0, amplitude = 3.0;
+  const int pole_pairs = 4;
+  RandomStream rng(seed, "test.phase_current.noise");
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k * dt, the = 2.0 * std::numbers::pi * fe * t;
+    std::array<double, 3> c{};
+    double m = 1.0;
+    for (int p = 0; p < 3; ++p) {
+      c[p] = std::cos(the - 2.0 * std::numbers::pi * p / 3.0);
+      m += beta[p] * (c[p] * c[p] / 1.5 - 1.0 / 3.0);
+    }
+    d.t.push_back(t);
+    d.theta.push_back(the / pole_pairs);
+    d.limited.push_back(0);
+    for (int p = 0; p < 3; ++p) {
+      d.phase_current[p].push_back(amplitude * m * c[p] + noise * rng.Normal());
+    }
+  }
+  return d;
+}
+
+PhaseAsymmetry AsymmetryOf(const SampleData& d, std::size_t first_bin = 0) {
+  PhaseAsymmetryOptions o;
+  const std::vector<PhaseBinStats> bins = PhaseAsymmetryBins(d, 10, 4, o);
+  EXPECT_EQ(bins.size(), 400u);
+  return EstimatePhaseAsymmetry(bins.data() + first_bin, 100, o);  // a 1 s window of 10 ms bins
+}
+
+TEST(PhaseAsymmetry, RecoversAKnownModulationAndNamesTheShortedPhase) {
+  // beta = (0.05, 0.15, -0.20) (centred): phase c lowest, so the shorted phase is a (c precedes a
+  // in a -> b -> c -> a); a = 0.20.
+  const PhaseAsymmetry a = AsymmetryOf(ModulatedCurrents({0.05, 0.15, -0.20}, 0.01, 1), 50);
+  ASSERT_TRUE(a.valid);
+  EXPECT_NEAR(a.coefficient[0], 0.05, 0.01);
+  EXPECT_NEAR(a.coefficient[1], 0.15, 0.01);
+  EXPECT_NEAR(a.coefficient[2], -0.20, 0.01);
+  EXPECT_NEAR(a.coefficient[0] + a.coefficient[1] + a.coefficient[2], 0.0, 1e-12);
+  EXPECT_EQ(a.lowest_phase, 2);
+  EXPECT_NEAR(a.statistic, 0.20, 0.01);
+  EXPECT_GT(a.statistic_sigma, 0.0);
+  EXPECT_LT(a.statistic_sigma, 0.01);
+  EXPECT_GT(a.samples, 900);  // all but the two ends' half period
+}
+
+TEST(PhaseAsymmetry, SymmetricCurrentsGiveZeroWithinTheirSigma) {
+  // Noise 0.03 A on 3 A: the coefficients scatter about 0 and the sigma covers the scatter (the
+  // normalised errors of 20 independent windows have an RMS near 1).
+  double ss = 0.0;
+  int n = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const PhaseAsymmetry a = AsymmetryOf(ModulatedCurrents({0.0, 0.0, 0.0}, 0.03, seed));
+    ASSERT_TRUE(a.valid);
+    for (int p = 0; p < 3; ++p) {
+      EXPECT_LT(std::abs(a.coefficient[p]), 0.005);
+      ss += (a.coefficient[p] / a.sigma[p]) * (a.coefficient[p] / a.sigma[p]);
+      ++n;
+    }
+  }
+  const double rms_z = std::sqrt(ss / n);
+  EXPECT_GT(rms_z, 0.6);
+  EXPECT_LT(rms_z, 1.5);
+}
+
+TEST(PhaseAsymmetry, NotAvailableWithoutPhaseCurrentsOrBelowTheCurrentFloor) {
+  SampleData none = ModulatedCurrents({0.0, 0.0, 0.0}, 0.0, 1);
+  for (auto& v : none.phase_current) v.clear();
+  EXPECT_TRUE(PhaseAsymmetryBins(none, 10, 4, PhaseAsymmetryOptions{}).empty());
+  PhaseAsymmetryOptions high;
+  high.min_current = 10.0;  // |i| = 3 sqrt(1.5) = 3.67 A
+  const SampleData d = ModulatedCurrents({0.05, 0.15, -0.20}, 0.01, 1);
+  const std::vector<PhaseBinStats> bins = PhaseAsymmetryBins(d, 10, 4, high);
+  EXPECT_FALSE(EstimatePhaseAsymmetry(bins.data(), 100, high).valid);
+}
+
+TEST(PhaseAsymmetry, AccumulatesOverlappingWindowsByInformation) {
+  // Two windows, sigma 0.004 and 0.002 on every phase: weights 1/16e-6 and 1/4e-6 (1 : 4), so
+  // beta = (1 * 0.1 + 4 * 0.2) / 5 = 0.18 on phase a; with overlap r = 4 (1 s windows every
+  // 0.25 s) sigma = sqrt(4 / (62500 + 250000)) = 0.003578.
+  AsymmetryAccumulator acc(4.0);
+  PhaseAsymmetry w;
+  w.valid = true;
+  w.coefficient = {0.1, 0.0, -0.1};
+  w.sigma = {0.004, 0.004, 0.004};
+  acc.Add(w);
+  w.coefficient = {0.2, -0.1, -0.1};
+  w.sigma = {0.002, 0.002, 0.002};
+  acc.Add(w);
+  acc.Add(PhaseAsymmetry{});  // invalid: ignored
+  const PhaseAsymmetry m = acc.Mean();
+  EXPECT_EQ(acc.windows(), 2);
+  EXPECT_NEAR(m.coefficient[0], 0.18, 1e-12);
+  EXPECT_NEAR(m.coefficient[2], -0.1, 1e-12);
+  EXPECT_NEAR(m.sigma[0], std::sqrt(4.0 / 312500.0), 1e-12);
+  EXPECT_EQ(m.lowest_phase, 2);
+  EXPECT_NEAR(m.statistic, 0.1, 1e-12);
+  // Threshold: max(0.01, 1.25 (0.004 + 4.69 * 0.001)) = 0.0108625.
+  PhaseAsymmetry healthy = m;
+  healthy.statistic = 0.004;
+  healthy.statistic_sigma = 0.001;
+  EXPECT_NEAR(SetAsymmetryThreshold(healthy, 100, 4.69, 1.25, 0.01).h, 0.0108625, 1e-12);
+  EXPECT_DOUBLE_EQ(SetAsymmetryThreshold(healthy, 100, 4.69, 1.25, 0.02).h, 0.02);
+  EXPECT_EQ(SetAsymmetryThreshold(PhaseAsymmetry{}, 0, 4.69, 1.25, 0.02).h, 0.0);
+}
+
+TEST(PhaseAsymmetry, IsolatorSeparatesShortDemagnetisationAndNotIdentifiable) {
+  AsymmetryThreshold th;
+  th.h = 0.02;
+  th.z = 4.69;
+  WindowDiagnosis alarm;
+  alarm.mode_active[kModeWindingShort] = true;
+  alarm.mode_mask = 1 << kModeWindingShort;
+  PhaseAsymmetry asym;
+  asym.valid = true;
+  asym.coefficient = {0.05, 0.15, -0.20};
+  asym.sigma = {0.004, 0.004, 0.004};
+  asym.statistic = 0.20;
+  asym.statistic_sigma = 0.004;
+  PhaseAsymmetry sym = asym;
+  sym.coefficient = {0.001, 0.002, -0.003};
+  sym.sigma = {0.001, 0.001, 0.001};
+  PhaseAsymmetry vague = sym;
+  vague.sigma = {0.01, 0.01, 0.01};
+  // A short: after `persistence` (2) windows a = 0.2 > h and > z sigma (4.69 * 0.00566): the
+  // shorted phase is a (c, the lowest, precedes a).
+  WindingIsolator shorted(th, 2, 4.0);
+  WindowDiagnosis d = alarm;
+  shorted.Apply(asym, &d);
+  EXPECT_EQ(d.shorted_phase, -1);
+  d = alarm;
+  shorted.Apply(asym, &d);
+  EXPECT_EQ(d.shorted_phase, 0);
+  EXPECT_TRUE(d.mode_active[kModeWindingShort]);
+  // Demagnetisation: a + z sigma = 0.003 + 4.69 * 0.00141 = 0.0096 < h.
+  WindingIsolator demag(th, 2, 4.0);
+  d = alarm;
+  demag.Apply(sym, &d);
+  EXPECT_TRUE(d.mode_active[kModeWindingShort]);
+  d = alarm;
+  demag.Apply(sym, &d);
+  EXPECT_FALSE(d.mode_active[kModeWindingShort]);
+  EXPECT_TRUE(d.mode_active[kModeDemagnetization]);
+  EXPECT_EQ(d.mode_mask, 1 << kModeDemagnetization);
+  // Not enough information (after 4 windows sigma 0.01, a + z sigma = 0.05 > h, a < h): stays
+  // winding_short without a phase.
+  WindingIsolator unknown(th, 2, 4.0);
+  for (int k = 0; k < 4; ++k) {
+    d = alarm;
+    unknown.Apply(vague, &d);
+    EXPECT_TRUE(d.mode_active[kModeWindingShort]);
+    EXPECT_FALSE(d.mode_active[kModeDemagnetization]);
+    EXPECT_EQ(d.shorted_phase, -1);
+  }
+  // The episode ends with the alarm: the accumulation restarts.
+  WindowDiagnosis quiet;
+  demag.Apply(sym, &quiet);
+  EXPECT_FALSE(quiet.mode_active[kModeDemagnetization]);
+  d = alarm;
+  demag.Apply(asym, &d);
+  EXPECT_TRUE(d.mode_active[kModeWindingShort]);
+  EXPECT_EQ(d.shorted_phase, -1);
+  // Uncalibrated (h = 0): nothing changes.
+  WindingIsolator off(AsymmetryThreshold{}, 2, 4.0);
+  for (int k = 0; k < 3; ++k) {
+    d = alarm;
+    off.Apply(sym, &d);
+    EXPECT_TRUE(d.mode_active[kModeWindingShort]);
+  }
 }
 
 }  // namespace

@@ -49,12 +49,15 @@ enum Mode : int {
   kModeBearingWear,
   kModePositionSensor,
   kModeUnknown,
+  /// Set only by the phase-asymmetry isolation of a winding alarm (phase_asymmetry.h).
+  kModeDemagnetization,
   kNumModes
 };
 constexpr auto EnumNames(Mode) {
   return std::array{
       EnumEntry{kModeWindingShort, "winding_short"}, EnumEntry{kModeBearingWear, "bearing_wear"},
-      EnumEntry{kModePositionSensor, "position_sensor"}, EnumEntry{kModeUnknown, "unknown"}};
+      EnumEntry{kModePositionSensor, "position_sensor"}, EnumEntry{kModeUnknown, "unknown"},
+      EnumEntry{kModeDemagnetization, "demagnetization"}};
 }
 
 /// EnumName of indicator i ("winding", "friction", ...).
@@ -132,9 +135,11 @@ struct WindowDiagnosis {
   std::array<bool, kNumIndicators> alarm{};
   std::array<bool, kNumModes> mode_active{};
   std::array<double, kNumModes> confidence{};
-  std::array<double, kNumModes> severity{};  ///< winding: 1-n; bearing: fraction; sensor: m
+  /// winding: 1-n; bearing: fraction; sensor: m; demagnetization: 1 - kappa (flux lost)
+  std::array<double, kNumModes> severity{};
   std::array<double, kNumModes> severity_sigma{};
-  int mode_mask = 0;  ///< bit m set if mode m active
+  int mode_mask = 0;       ///< bit m set if mode m active
+  int shorted_phase = -1;  ///< 0 a, 1 b, 2 c; -1 none or not identifiable (phase_asymmetry.h)
 };
 
 /// Persistence state machine over the sequence of windows.

@@ -10,6 +10,7 @@
 #include "emaphm/core/enum_names.h"
 #include "emaphm/core/time_series.h"
 #include "emaphm/diagnosis/detection.h"
+#include "emaphm/diagnosis/phase_asymmetry.h"
 #include "emaphm/diagnosis/recursive_estimator.h"
 #include "emaphm/diagnosis/reduced_model.h"
 #include "emaphm/diagnosis/window_estimator.h"
@@ -40,6 +41,9 @@ struct DiagnosisOptions {
   RecursiveEstimatorOptions recursive;
   bool run_recursive = true;
   DetectionOptions detection;
+  /// Phase-asymmetry isolation of winding alarms (config section `isolation`; off by default and
+  /// on board).
+  PhaseAsymmetryOptions isolation;
   CalibrationOptions calibration;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
@@ -58,6 +62,8 @@ struct Calibration {
   FitQuality fit;
   std::array<HealthyStats, kNumIndicators> healthy{};
   Thresholds thresholds;
+  /// Healthy statistics and threshold of the phase asymmetry (h = 0: not calibrated, unused).
+  AsymmetryThreshold asymmetry;
   int healthy_windows = 0;
   double healthy_seconds = 0.0;
 };
@@ -100,6 +106,7 @@ struct CalibrationSummary {
 struct WindowRecord {
   WindowEstimate estimate;
   WindowDiagnosis diagnosis;
+  PhaseAsymmetry asymmetry;  ///< invalid (NaN statistic) when the isolation is off
   std::array<double, kRlsNumParams> recursive{};  ///< RLS state at the window end
   std::array<double, kRlsNumParams> recursive_sigma{};
 };
@@ -113,6 +120,7 @@ struct DetectionEvent {
   double max_severity = 0.0;
   double last_severity = 0.0, last_severity_sigma = 0.0;
   double max_confidence = 0.0;
+  int shorted_phase = -1;  ///< winding_short: the last identified phase (-1: not identifiable)
 };
 
 struct DiagnosisResult {
@@ -132,6 +140,11 @@ struct DiagnosisResult {
                                                           const ReducedModelParams& model,
                                                           const ResidualScales& scales,
                                                           const DiagnosisOptions& options);
+
+/// The phase asymmetry of each window of EstimateWindows (same windows; empty when the run has
+/// no phase currents).
+[[nodiscard]] std::vector<PhaseAsymmetry> EstimateWindowAsymmetries(
+    const SampleData& data, const DiagnosisOptions& options);
 
 /// Per-window output as a time series (time = window end), channel names "diag.*" / "rls.*".
 [[nodiscard]] TimeSeries ResultToTimeSeries(const DiagnosisResult& result);

@@ -34,7 +34,8 @@ struct EvaluationOptions {
 /// Accumulated metrics (sums, so runs can be merged).
 struct EvaluationTotals {
   static constexpr int kClasses = 4;    ///< healthy, winding, bearing, sensor
-  static constexpr int kPredicted = 6;  ///< healthy, winding, bearing, sensor, unknown, multiple
+  /// healthy, winding, bearing, sensor, unknown, demagnetization, multiple
+  static constexpr int kPredicted = kNumModes + 2;
   std::array<double, 3> sq_err_mild{}, sq_err_severe{}, sq_err_nominal{};
   std::array<int, 3> n_mild{}, n_severe{}, n_nominal{};
   std::array<double, 3> max_err_mild{}, max_err_severe{};
@@ -46,6 +47,13 @@ struct EvaluationTotals {
   double healthy_seconds = 0.0;  ///< time with no fault of any mode
   int false_alarms_any = 0;      ///< alarm rising edges in fully healthy time
   std::array<std::array<int, kPredicted>, kClasses> confusion{};
+  /// Windows with a single steady winding short isolated as winding_short: shorted phase
+  /// reported correctly, wrongly, or not identifiable (-1).
+  int phase_correct = 0, phase_wrong = 0, phase_unidentified = 0;
+  /// Runs in which mode m was isolated at some window, and at the last window; the first
+  /// isolation time [s] of each such run.
+  std::array<int, kNumModes> runs_with_mode{}, runs_final_mode{};
+  std::array<std::vector<double>, kNumModes> first_isolated;
   int runs = 0;
   double seconds = 0.0;
   void Merge(const EvaluationTotals& o);

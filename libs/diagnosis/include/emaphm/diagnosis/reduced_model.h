@@ -104,6 +104,8 @@ struct ReducedModelParams {
 struct SampleData {
   std::vector<double> t, theta, x_meas, i_eq, sum_i2, power, temperature, force;
   std::vector<unsigned char> limited;  ///< 1 where the drive limits current (or voltage)
+  /// [A] measured phase currents i_a, i_b, i_c (phase_asymmetry.h; empty: not measured)
+  std::array<std::vector<double>, 3> phase_current;
   [[nodiscard]] std::size_t size() const { return t.size(); }
 };
 
