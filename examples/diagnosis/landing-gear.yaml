@@ -81,6 +81,7 @@ isolation:                   # winding alarms only: short (and its phase) or dem
   min_samples: 100           # usable samples per window
   min_threshold: 0.02        # smallest asymmetry that names a short (healthy units 0.002-0.005)
   z: 3.09                    # quantile of the short / demagnetisation decisions (1e-3 each)
+  phase_agreement: 0.8       # name the phase only if this fraction of significant windows agree
 evaluation:
   full_scale: {winding_short: 1.0, bearing_wear: 0.2, position_sensor: 0.005}
   detect_level: {winding_short: 0.05, bearing_wear: 0.01, position_sensor: 0.0005}

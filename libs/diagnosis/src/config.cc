@@ -157,7 +157,7 @@ void ParseDetection(const yaml::Node& n, DetectionOptions* d) {
 
 void ParseIsolation(const yaml::Node& n, PhaseAsymmetryOptions* o) {
   n.CheckKeys({"phase_asymmetry", "min_current", "max_period", "covariance_lag", "min_samples",
-               "min_threshold", "z"});
+               "min_threshold", "z", "phase_agreement"});
   o->enabled = n.Get<bool>("phase_asymmetry", o->enabled);
   Positive(n, "min_current", &o->min_current);
   Positive(n, "max_period", &o->max_period);
@@ -165,6 +165,7 @@ void ParseIsolation(const yaml::Node& n, PhaseAsymmetryOptions* o) {
   AtLeast(n, "min_samples", 10, &o->min_samples);
   Positive(n, "min_threshold", &o->min_threshold);
   Positive(n, "z", &o->z);
+  if (n.Has("phase_agreement")) o->phase_agreement = n.RequireInRange("phase_agreement", 0.5, 1.0);
 }
 
 void ParseEvaluation(const yaml::Node& n, EvaluationOptions* e) {

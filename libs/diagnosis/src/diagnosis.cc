@@ -102,7 +102,8 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
   const std::vector<PhaseAsymmetry> asym =
       isolate ? EstimateWindowAsymmetries(data, options) : std::vector<PhaseAsymmetry>();
   WindingIsolator isolator(cal.asymmetry, options.detection.persistence,
-                           options.window.length / options.window.step);
+                           options.window.length / options.window.step,
+                           options.isolation.phase_agreement);
   RecursiveEstimator rls(cal.model, cal.scales, options.recursive);
   std::size_t k_rls = 0;
   std::array<int, kNumModes> open_event;

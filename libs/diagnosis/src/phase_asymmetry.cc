@@ -60,6 +60,9 @@ bool PhaseAsymmetryOptions::IsValid(std::string* error) const {
   if (min_samples < 10) return fail("isolation.min_samples must be >= 10");
   if (!(min_threshold > 0.0)) return fail("isolation.min_threshold must be > 0");
   if (!(z > 0.0)) return fail("isolation.z must be > 0");
+  if (!(phase_agreement >= 0.5 && phase_agreement <= 1.0)) {
+    return fail("isolation.phase_agreement must be in [0.5, 1]");
+  }
   return true;
 }
 
@@ -224,14 +227,21 @@ void WindingIsolator::Apply(const PhaseAsymmetry& a, WindowDiagnosis* d) {
   d->shorted_phase = -1;
   if (!d->mode_active[kModeWindingShort]) {  // no winding alarm: a new episode starts next time
     episode_.Reset();
+    votes_.fill(0);
     return;
   }
   if (!(th_.h > 0.0)) return;
   episode_.Add(a);
+  if (a.valid && a.lowest_phase >= 0 && a.statistic > th_.z * a.statistic_sigma) {
+    ++votes_[a.lowest_phase];
+  }
   if (episode_.windows() < persistence_) return;
   const PhaseAsymmetry e = episode_.Mean();
   if (e.statistic > th_.h && e.statistic > th_.z * e.statistic_sigma) {
-    d->shorted_phase = (e.lowest_phase + 1) % 3;  // the lowest precedes the shorted phase
+    const int votes = votes_[0] + votes_[1] + votes_[2];
+    if (votes > 0 && votes_[e.lowest_phase] >= agreement_ * votes) {
+      d->shorted_phase = (e.lowest_phase + 1) % 3;  // the lowest precedes the shorted phase
+    }
   } else if (e.statistic + th_.z * e.statistic_sigma < th_.h) {
     d->mode_active[kModeWindingShort] = false;
     d->mode_active[kModeDemagnetization] = true;

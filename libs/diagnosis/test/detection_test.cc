@@ -400,9 +400,12 @@ TEST(PhaseAsymmetry, IsolatorSeparatesShortDemagnetisationAndNotIdentifiable) {
   asym.sigma = {0.004, 0.004, 0.004};
   asym.statistic = 0.20;
   asym.statistic_sigma = 0.004;
+  asym.lowest_phase = 2;
   PhaseAsymmetry sym = asym;
   sym.coefficient = {0.001, 0.002, -0.003};
   sym.sigma = {0.001, 0.001, 0.001};
+  sym.statistic = 0.003;
+  sym.statistic_sigma = 0.001;
   PhaseAsymmetry vague = sym;
   vague.sigma = {0.01, 0.01, 0.01};
   // A short: after `persistence` (2) windows a = 0.2 > h and > z sigma (4.69 * 0.00566): the
@@ -441,6 +444,18 @@ TEST(PhaseAsymmetry, IsolatorSeparatesShortDemagnetisationAndNotIdentifiable) {
   EXPECT_FALSE(quiet.mode_active[kModeDemagnetization]);
   d = alarm;
   demag.Apply(asym, &d);
+  EXPECT_TRUE(d.mode_active[kModeWindingShort]);
+  EXPECT_EQ(d.shorted_phase, -1);
+  // Windows that disagree on the lowest phase (c, then b): asymmetric (a_e = 0.025 > h and >
+  // z sigma_e = 0.0175), so winding_short, but 1 of 2 votes < phase_agreement 0.8: no phase.
+  WindingIsolator mixed(th, 2, 4.0, 0.8);
+  PhaseAsymmetry rotated = asym;
+  rotated.coefficient = {0.05, -0.20, 0.15};
+  rotated.lowest_phase = 1;
+  d = alarm;
+  mixed.Apply(asym, &d);
+  d = alarm;
+  mixed.Apply(rotated, &d);
   EXPECT_TRUE(d.mode_active[kModeWindingShort]);
   EXPECT_EQ(d.shorted_phase, -1);
   // Uncalibrated (h = 0): nothing changes.

@@ -26,7 +26,9 @@
 // Isolation only (never an alarm): over the windows of a confirmed winding alarm (the episode)
 // the coefficients are accumulated (AsymmetryAccumulator: a_e, sigma_e). Once the episode holds
 // `persistence` valid windows it is
-//   asymmetric  a_e > h_a and a_e > z sigma_e  -> winding_short, the shorted phase named
+//   asymmetric  a_e > h_a and a_e > z sigma_e  -> winding_short, the shorted phase named if
+//               at least `phase_agreement` of the episode's individually significant windows
+//               (a_w > z sigma_w) share the lowest phase of the accumulated coefficients
 //   symmetric   a_e + z sigma_e < h_a          -> demagnetization
 //   otherwise                                  -> winding_short, phase not identifiable
 // with h_a from the healthy calibration windows (SetAsymmetryThreshold) and z =
@@ -55,6 +57,10 @@ struct PhaseAsymmetryOptions {
   /// [1] normal quantile of the episode's decisions (3.09: one-sided 1e-3 per decision; an
   /// isolation, not an alarm, so no per-hour rate)
   double z = 3.09;
+  /// [1] the shorted phase is named only if at least this fraction of the episode's windows
+  /// whose own a exceeds z sigma have the same lowest phase (the pattern can rotate with the
+  /// operating point; an inconsistent episode reports the phase as not identifiable)
+  double phase_agreement = 0.8;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -130,14 +136,18 @@ struct AsymmetryThreshold {
 /// Without a calibrated threshold (h = 0) every window is undecided.
 class WindingIsolator {
  public:
-  WindingIsolator(AsymmetryThreshold threshold, int persistence, double overlap)
-      : th_(threshold), persistence_(persistence), episode_(overlap) {}
+  WindingIsolator(AsymmetryThreshold threshold, int persistence, double overlap,
+                  double phase_agreement = 0.8)
+      : th_(threshold), persistence_(persistence), agreement_(phase_agreement),
+        episode_(overlap) {}
   void Apply(const PhaseAsymmetry& a, WindowDiagnosis* d);
 
  private:
   AsymmetryThreshold th_;
   int persistence_;
+  double agreement_;
   AsymmetryAccumulator episode_;
+  std::array<int, 3> votes_{};  ///< lowest phase of the individually significant windows
 };
 
 /// Phase name "a", "b", "c" (or "" for -1).
