@@ -1,7 +1,7 @@
 #!/bin/sh
 # Demagnetisation versus winding short, and the shorted phase (docs/diagnosis.md §11,
 # "Demagnetisation and the shorted phase"), on held-out envelope draws.
-#   examples/diagnosis/phase-evaluate.sh [EMAPHM] [CONFIG] [OUT_DIR] [FIRST_DEMAG] [FIRST_SHORT] [RUNS]
+#   examples/diagnosis/phase-evaluate.sh [EMAPHM] [CONFIG] [OUT_DIR] [FIRST_DEMAG] [FIRST_SHORT] [RUNS] [all|demag|short]
 # Demagnetisation 5-20 % flux, RUNS units from seed FIRST_DEMAG; winding short 15-40 % in three
 # streams, one per phase (the preset's phase is not drawn): about RUNS / 3 units each from
 # FIRST_SHORT on. 60 s, the fault from 20 s, duty cycle from envelope.yaml, dispersed units as in
@@ -15,6 +15,7 @@ out=${3:-phase-eval}
 demag=${4:-950100}
 short=${5:-910200}
 runs=${6:-50}
+what=${7:-all}
 mkdir -p "$out"
 disperse="--disperse test.motor.resistance=0.05 --disperse test.bearing.coulomb=0.1
   --disperse test.bearing.viscous=0.2 --disperse test.screw.efficiency_forward=0.005
@@ -28,8 +29,11 @@ run() {  # run NAME SCENARIO RUNS FIRST_SEED [args ...]
   echo "$name: $out/$name.json"
 }
 third=$(( (runs + 2) / 3 ))
-run demagnetization "$here/envelope/demagnetization.yaml" "$runs" "$demag" \
-  --draw faults.0.severity=0.05:0.2
+if [ "$what" != short ]; then
+  run demagnetization "$here/envelope/demagnetization.yaml" "$runs" "$demag" \
+    --draw faults.0.severity=0.05:0.2
+fi
+[ "$what" = demag ] && exit 0
 s=$short
 for p in a b c; do
   n=$third

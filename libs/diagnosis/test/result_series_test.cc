@@ -27,7 +27,8 @@ TEST(Names, EveryTableRoundTripsAndCoversItsEnum) {
   static_assert(EnumNames(Mode{}).size() == kNumModes);
   const char* const indicators[] = {"winding", "friction", "bias", "gain", "residual"};
   for (int i = 0; i < kNumIndicators; ++i) EXPECT_STREQ(IndicatorName(i), indicators[i]);
-  const char* const modes[] = {"winding_short", "bearing_wear", "position_sensor", "unknown"};
+  const char* const modes[] = {"winding_short", "bearing_wear", "position_sensor", "unknown",
+                               "demagnetization"};
   for (int m = 0; m < kNumModes; ++m) EXPECT_STREQ(ModeName(m), modes[m]);
 }
 
