@@ -88,11 +88,19 @@ template <typename A>
 void PutAll(std::string* out, const A& a) {
   for (const auto& v : a) Put(out, static_cast<double>(v));
 }
+// The generated C has the on-board monitor's four modes; demagnetization (the window pipeline's
+// phase-asymmetry isolation, phase_asymmetry.h) is never set on board.
+constexpr int kOnboardModes = 4;
+static_assert(dx::kModeDemagnetization == kOnboardModes);
+template <typename A>
+void PutModes(std::string* out, const A& a) {
+  for (int m = 0; m < kOnboardModes; ++m) Put(out, static_cast<double>(a[m]));
+}
 
 // The library side of replay_main.c's record stream; `first_alarm` gets, per mode, the first
 // sample index at which the mode is active (-1 if never).
 std::string LibraryReplay(const dx::OnboardModel& model, const RunData& run,
-                          std::array<long, dx::kNumModes>* first_alarm) {
+                          std::array<long, kOnboardModes>* first_alarm) {
   dx::OnboardMonitor mon(model);
   std::string out;
   first_alarm->fill(-1);
@@ -120,13 +128,14 @@ std::string LibraryReplay(const dx::OnboardModel& model, const RunData& run,
     PutAll(&out, d.indicators.sigma);
     PutAll(&out, d.exceed);
     PutAll(&out, d.alarm);
-    PutAll(&out, d.mode_active);
-    PutAll(&out, d.confidence);
-    PutAll(&out, d.severity);
-    PutAll(&out, d.severity_sigma);
+    PutModes(&out, d.mode_active);
+    PutModes(&out, d.confidence);
+    PutModes(&out, d.severity);
+    PutModes(&out, d.severity_sigma);
     Put(&out, d.mode_mask);
     Put(&out, o.isolated_mode);
-    for (int m = 0; m < dx::kNumModes; ++m) {
+    EXPECT_FALSE(d.mode_active[dx::kModeDemagnetization]);
+    for (int m = 0; m < kOnboardModes; ++m) {
       if (d.mode_active[m] && (*first_alarm)[m] < 0) (*first_alarm)[m] = static_cast<long>(k);
     }
   }
@@ -134,8 +143,8 @@ std::string LibraryReplay(const dx::OnboardModel& model, const RunData& run,
 }
 
 // Per mode, the first sample index at which the C stream reports the mode active.
-std::array<long, dx::kNumModes> FirstAlarms(const std::string& stream) {
-  std::array<long, dx::kNumModes> first;
+std::array<long, kOnboardModes> FirstAlarms(const std::string& stream) {
+  std::array<long, kOnboardModes> first;
   first.fill(-1);
   auto get = [&](std::size_t at) {
     double v;
@@ -148,7 +157,7 @@ std::array<long, dx::kNumModes> FirstAlarms(const std::string& stream) {
     at += 72;
     if (!updated) continue;
     const std::size_t modes = at + 8 * (1 + 5 + 5 + 5 + 5);
-    for (int m = 0; m < dx::kNumModes; ++m) {
+    for (int m = 0; m < kOnboardModes; ++m) {
       if (get(modes + 8 * m) != 0.0 && first[m] < 0) first[m] = k;
     }
     at += 8 * 39;
@@ -238,7 +247,7 @@ TEST_F(CodegenReplay, HostCIsBitIdenticalToTheLibrary) {
   for (const RunData& r : *runs_) {
     const fs::path in = *dir_ / (r.name + ".in"), out = *dir_ / (r.name + ".host");
     ASSERT_EQ(Sh(exe + " " + in.string() + " " + out.string()), 0) << r.name;
-    std::array<long, dx::kNumModes> lib_first;
+    std::array<long, kOnboardModes> lib_first;
     const std::string lib = LibraryReplay(*model_, r, &lib_first);
     const std::string c = ReadBytes(out);
     ASSERT_EQ(lib.size(), c.size()) << r.name;
