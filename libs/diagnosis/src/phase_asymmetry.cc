@@ -74,8 +74,7 @@ std::vector<PhaseBinStats> PhaseAsymmetryBins(const SampleData& d, std::size_t b
   bins.resize(n / bin_samples);
   std::vector<double> mag(n), prefix(n + 1, 0.0);
   for (std::size_t k = 0; k < n; ++k) {
-    const double ia = d.phase_current[0][k], ib = d.phase_current[1][k],
-                 ic = d.phase_current[2][k];
+    const double ia = d.phase_current[0][k], ib = d.phase_current[1][k], ic = d.phase_current[2][k];
     mag[k] = std::sqrt(ia * ia + ib * ib + ic * ic);
     prefix[k + 1] = prefix[k] + mag[k];
   }
@@ -85,15 +84,18 @@ std::vector<PhaseBinStats> PhaseAsymmetryBins(const SampleData& d, std::size_t b
   for (std::size_t k = 1; k + 1 < n && k / bin_samples < bins.size(); ++k) {
     if (d.limited[k] != 0 || !(mag[k] > 0.0)) continue;
     std::size_t r = 1;
-    while (r <= r_max && r <= k && k + r < n && std::abs(d.theta[k + r] - d.theta[k - r]) < period) {
+    while (r <= r_max && r <= k && k + r < n &&
+           std::abs(d.theta[k + r] - d.theta[k - r]) < period) {
       ++r;
     }
     if (r > r_max || r > k || k + r >= n) continue;  // slower than max_period, or at the ends
     // Mean over exactly one period: the 2r - 1 inner samples and the two end samples with the
     // weight f that completes N = 2 pi / (angle per sample) samples, f = (N - (2r - 1)) / 2.
-    const double per_sample = std::abs(d.theta[k + r] - d.theta[k - r]) / static_cast<double>(2 * r);
+    const double per_sample =
+        std::abs(d.theta[k + r] - d.theta[k - r]) / static_cast<double>(2 * r);
     const double samples_per_period = period / per_sample;
-    const double f = std::clamp(0.5 * (samples_per_period - static_cast<double>(2 * r - 1)), 0.0, 1.0);
+    const double f =
+        std::clamp(0.5 * (samples_per_period - static_cast<double>(2 * r - 1)), 0.0, 1.0);
     const double mean = (prefix[k + r] - prefix[k - r + 1] + f * (mag[k - r] + mag[k + r])) /
                         (static_cast<double>(2 * r - 1) + 2.0 * f);
     if (!(mean >= o.min_current)) continue;
@@ -143,7 +145,8 @@ PhaseAsymmetry EstimatePhaseAsymmetry(const PhaseBinStats* bins, std::size_t cou
       const Vec3 v = l == 0 ? u : Score(bins[j + l], c);
       const double w = l == 0 ? 1.0 : 1.0 - static_cast<double>(l) / static_cast<double>(lag + 1);
       for (int a = 0; a < 3; ++a) {
-        for (int b = 0; b < 3; ++b) s[a][b] += w * (l == 0 ? u[a] * v[b] : u[a] * v[b] + v[a] * u[b]);
+        for (int b = 0; b < 3; ++b)
+          s[a][b] += w * (l == 0 ? u[a] * v[b] : u[a] * v[b] + v[a] * u[b]);
       }
     }
   }
@@ -158,7 +161,8 @@ PhaseAsymmetry EstimatePhaseAsymmetry(const PhaseBinStats* bins, std::size_t cou
       cov[a][b] = dof * sum;
     }
   }
-  // Centring beta = (c_a, c_b, 0) - mean: beta = T (c_a, c_b), T rows (2, -1)/3, (-1, 2)/3, (-1, -1)/3.
+  // Centring beta = (c_a, c_b, 0) - mean: beta = T (c_a, c_b), T rows (2, -1)/3, (-1, 2)/3, (-1,
+  // -1)/3.
   const std::array<std::array<double, 2>, 3> t = {
       {{2.0 / 3.0, -1.0 / 3.0}, {-1.0 / 3.0, 2.0 / 3.0}, {-1.0 / 3.0, -1.0 / 3.0}}};
   for (int p = 0; p < 3; ++p) {
@@ -202,8 +206,8 @@ PhaseAsymmetry AsymmetryAccumulator::Mean() const {
     m.coefficient[p] = weighted_[p] / information_[p];
     m.sigma[p] = std::sqrt(std::max(overlap_, 1.0) / information_[p]);
   }
-  m.lowest_phase = static_cast<int>(
-      std::min_element(m.coefficient.begin(), m.coefficient.end()) - m.coefficient.begin());
+  m.lowest_phase = static_cast<int>(std::min_element(m.coefficient.begin(), m.coefficient.end()) -
+                                    m.coefficient.begin());
   m.statistic = -m.coefficient[m.lowest_phase];
   m.statistic_sigma = m.sigma[m.lowest_phase];
   m.samples = samples_;

@@ -51,7 +51,8 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
     add(fmt::format("diag.severity.{}.sigma", ModeName(m)), kSevUnit[m], "one standard deviation",
         [m](const WindowRecord& w) { return w.diagnosis.severity_sigma[m]; });
   }
-  add("diag.shorted_phase", "1", "shorted phase of winding_short: 0 a, 1 b, 2 c; -1 none or not identifiable",
+  add("diag.shorted_phase", "1",
+      "shorted phase of winding_short: 0 a, 1 b, 2 c; -1 none or not identifiable",
       [](const WindowRecord& w) { return static_cast<double>(w.diagnosis.shorted_phase); });
   add("diag.asymmetry", "1", "phase-current asymmetry a = -min_p beta_p (NaN: not computed)",
       [](const WindowRecord& w) { return w.asymmetry.statistic; });

@@ -33,7 +33,7 @@ struct EvaluationOptions {
 
 /// Accumulated metrics (sums, so runs can be merged).
 struct EvaluationTotals {
-  static constexpr int kClasses = 4;    ///< healthy, winding, bearing, sensor
+  static constexpr int kClasses = 4;  ///< healthy, winding, bearing, sensor
   /// healthy, winding, bearing, sensor, unknown, demagnetization, multiple
   static constexpr int kPredicted = kNumModes + 2;
   std::array<double, 3> sq_err_mild{}, sq_err_severe{}, sq_err_nominal{};

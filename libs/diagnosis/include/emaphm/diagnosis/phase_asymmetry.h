@@ -18,7 +18,8 @@
 // are solved with x_k = (w_a - 1/3, w_b - 1/3, 1) (beta_c = 0) and then centred. Covariance:
 // the autocorrelation-consistent (Newey-West) sandwich over the window's bins,
 //   C = A^-1 S A^-1,  A = sum_k x_k x_k^T,  u_j = sum_{k in bin j} x_k (q_k - x_k^T c),
-//   S = m/(m-3) [sum_j u_j u_j^T + sum_{l=1..L} (1 - l/(L+1)) sum_j (u_j u_{j+l}^T + u_{j+l} u_j^T)]
+//   S = m/(m-3) [sum_j u_j u_j^T + sum_{l=1..L} (1 - l/(L+1)) sum_j (u_j u_{j+l}^T + u_{j+l}
+//   u_j^T)]
 // (m bins, L = covariance_lag bins). Statistic: a = -min_p beta_p (>= 0), sigma_a from C, and the
 // phase with the lowest coefficient; on the simulator the lowest is the phase *preceding* the
 // shorted one in the sequence a -> b -> c -> a (§11), so the shorted phase is the next one.
@@ -46,11 +47,11 @@
 namespace emaphm::diagnosis {
 
 struct PhaseAsymmetryOptions {
-  bool enabled = false;       ///< config isolation.phase_asymmetry (off on board)
-  double min_current = 0.5;   ///< [A] samples with a local mean |i| below this are skipped
-  double max_period = 0.1;    ///< [s] longest electrical period used for the local mean
-  int covariance_lag = 10;    ///< [bins] Bartlett bandwidth L
-  int min_samples = 100;      ///< fewer usable samples in a window: not available
+  bool enabled = false;      ///< config isolation.phase_asymmetry (off on board)
+  double min_current = 0.5;  ///< [A] samples with a local mean |i| below this are skipped
+  double max_period = 0.1;   ///< [s] longest electrical period used for the local mean
+  int covariance_lag = 10;   ///< [bins] Bartlett bandwidth L
+  int min_samples = 100;     ///< fewer usable samples in a window: not available
   /// [1] floor of h_a, the smallest asymmetry that names a short (engineering resolution: a
   /// 15 % short gives 0.05-0.3 on the simulator, healthy units 0.002-0.005)
   double min_threshold = 0.02;
@@ -87,7 +88,7 @@ struct PhaseAsymmetry {
   std::array<double, 3> sigma{kNaNValue, kNaNValue, kNaNValue};
   double statistic = kNaNValue;        ///< [1] a = -min_p beta_p
   double statistic_sigma = kNaNValue;  ///< [1]
-  int lowest_phase = -1;                ///< 0 a, 1 b, 2 c
+  int lowest_phase = -1;               ///< 0 a, 1 b, 2 c
   int samples = 0;
 };
 
@@ -138,8 +139,7 @@ class WindingIsolator {
  public:
   WindingIsolator(AsymmetryThreshold threshold, int persistence, double overlap,
                   double phase_agreement = 0.8)
-      : th_(threshold), persistence_(persistence), agreement_(phase_agreement),
-        episode_(overlap) {}
+      : th_(threshold), persistence_(persistence), agreement_(phase_agreement), episode_(overlap) {}
   void Apply(const PhaseAsymmetry& a, WindowDiagnosis* d);
 
  private:
