@@ -33,6 +33,10 @@ window:
   limit_guard: 0.02          # s, samples this close to current limiting are excluded (5 ms left
                              # kappa errors of 0.025 in the bins after saturation: healthy
                              # envelope draws 1015, 900004, docs/diagnosis.md §11)
+  ripple_harmonics: 4        # bins where the 1 kHz log aliases the commutation ripple (6 f_e
+                             # within half the bin rate, 12..24 f_e within 2 / window length of a
+                             # multiple of the log rate) are excluded from the torque and power
+                             # equations (docs/diagnosis.md §11, fourth round)
 estimator:
   loss: huber
   loss_scale: 2.0

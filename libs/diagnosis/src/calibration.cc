@@ -214,7 +214,7 @@ double TrackedEfficiencyReference(const std::vector<SampleData>& runs, const Red
   for (const SampleData& d : runs) {
     const Layout l = MakeLayout(d, options.window);
     EfficiencyTracker tr(m, options.efficiency_tracking);
-    for (const Bin& b : MakeBins(d, 0, d.size(), l.bin_samples, l.guard_samples)) {
+    for (const Bin& b : LayoutBins(d, l, options)) {
       tr.Add(b, l.bin_seconds(), NominalState(m));
     }
     const EfficiencyEstimate e = tr.Estimate();
@@ -291,7 +291,7 @@ CalibrationSummary Calibrate(const std::vector<SampleData>& runs, const ReducedM
   std::vector<std::vector<Bin>> run_bins;
   for (const SampleData& d : runs) {
     const Layout l = MakeLayout(d, options.window);
-    run_bins.push_back(MakeBins(d, 0, d.size(), l.bin_samples, l.guard_samples));
+    run_bins.push_back(LayoutBins(d, l, options));
   }
   std::vector<const Bin*> valid;
   for (const std::vector<Bin>& r : run_bins) {

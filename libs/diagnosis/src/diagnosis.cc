@@ -24,6 +24,7 @@ bool WindowOptions::IsValid(std::string* error) const {
   if (!(bin > 0.0)) return fail("window.bin must be > 0");
   if (!(bin * 4.0 <= length)) return fail("window.length must hold at least 4 bins");
   if (!(limit_guard >= 0.0)) return fail("window.limit_guard must be >= 0");
+  if (ripple_harmonics < 0) return fail("window.ripple_harmonics must be >= 0");
   return true;
 }
 
@@ -36,7 +37,7 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const Reduce
                                             const ResidualScales& scales,
                                             const DiagnosisOptions& options) {
   const Layout l = MakeLayout(data, options.window);
-  const std::vector<Bin> bins = MakeBins(data, 0, data.size(), l.bin_samples, l.guard_samples);
+  const std::vector<Bin> bins = LayoutBins(data, l, options);
   std::vector<std::size_t> lim_prefix(data.size() + 1, 0);
   for (std::size_t k = 0; k < data.size(); ++k) lim_prefix[k + 1] = lim_prefix[k] + data.limited[k];
   const double bin_s = l.bin_seconds();

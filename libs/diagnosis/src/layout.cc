@@ -31,4 +31,12 @@ Layout MakeLayout(const SampleData& d, const WindowOptions& w) {
   return l;
 }
 
+std::vector<Bin> LayoutBins(const SampleData& d, const Layout& l, const DiagnosisOptions& options) {
+  std::vector<Bin> bins = MakeBins(d, 0, d.size(), l.bin_samples, l.guard_samples);
+  (void)MarkRippleAliasedBins(&bins, 1.0 / l.dt, options.extract.pole_pairs, l.bin_seconds(),
+                              static_cast<double>(l.window_bins) * l.bin_seconds(),
+                              options.window.ripple_harmonics);
+  return bins;
+}
+
 }  // namespace emaphm::diagnosis

@@ -3,6 +3,7 @@
 // hop and current-limit guard lengths in samples or bins (shared by Diagnose and Calibrate).
 
 #include <cstddef>
+#include <vector>
 
 #include "emaphm/diagnosis/diagnosis.h"
 
@@ -15,5 +16,10 @@ struct Layout {
 };
 
 [[nodiscard]] Layout MakeLayout(const SampleData& d, const WindowOptions& w);
+
+/// The run's bins (MakeBins over all samples), with the ripple-aliased ones marked when
+/// options.window.ripple_harmonics > 0 (MarkRippleAliasedBins, p = options.extract.pole_pairs).
+[[nodiscard]] std::vector<Bin> LayoutBins(const SampleData& d, const Layout& l,
+                                          const DiagnosisOptions& options);
 
 }  // namespace emaphm::diagnosis

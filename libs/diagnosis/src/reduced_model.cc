@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/units.h"
@@ -244,6 +245,30 @@ std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t
     bins[j].dw = (edge_speed(s1) - edge_speed(s0)) / (data.t[s1] - data.t[s0]);
   }
   return bins;
+}
+
+double RippleAliasDistance(double w, int pole_pairs, int harmonic, double sample_rate) {
+  const double f = static_cast<double>(harmonic * pole_pairs) * std::abs(w) / kTwoPi;
+  const double m = std::round(f / sample_rate);
+  if (m < 1.0) return std::numeric_limits<double>::infinity();
+  return std::abs(f - m * sample_rate);
+}
+
+std::size_t MarkRippleAliasedBins(std::vector<Bin>* bins, double sample_rate, int pole_pairs,
+                                  double bin_seconds, double window_seconds, int harmonics) {
+  std::size_t marked = 0;
+  for (Bin& b : *bins) {
+    for (int k = 1; k <= harmonics; ++k) {
+      const double band = k == 1 ? 0.5 / bin_seconds : 2.0 / window_seconds;
+      if (RippleAliasDistance(b.w, pole_pairs, 6 * k, sample_rate) < band) {
+        b.ripple_aliased = true;
+        b.electrical_valid = false;
+        ++marked;
+        break;
+      }
+    }
+  }
+  return marked;
 }
 
 double ReflectedLoadTorque(const ReducedModelParams& p, double force, double w) {

@@ -520,6 +520,9 @@ WindowEstimate EstimateWindow(const ReducedModelParams& model, const ResidualSca
   }
   est.t_start = bins.front().t;
   est.t_end = bins.back().t;
+  if (std::any_of(bins.begin(), bins.end(), [](const Bin& b) { return b.ripple_aliased; })) {
+    est.flags |= kFlagRippleAliased;
+  }
 
   const Excitation x = CheckExcitation(model, options, bins);
   est.electrical_bins = x.valid_bins;

@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "emaphm/diagnosis/synthetic_plant.h"
 
@@ -170,6 +172,73 @@ TEST(WindowEstimator, StandstillWindowIsFlaggedNotIdentifiable) {
   EXPECT_TRUE(std::isnan(e.value[kKappa]));
   EXPECT_TRUE(e.flags & kFlagPositionLowExcitation);
   EXPECT_TRUE(std::isnan(e.value[kBias]));
+}
+
+// The commutation-ripple alias rule (MarkRippleAliasedBins), hand-worked: p = 4, f_s = 1 kHz,
+// T_b = 10 ms, T_w = 1 s, so the 6 f_e band is 50 Hz and the 12..24 f_e bands are 2 Hz.
+TEST(RippleAlias, AliasDistanceAndBandsByHand) {
+  const double two_pi = 2.0 * 3.14159265358979323846;
+  // 6 f_e = 1003 Hz: f_e = 167.1667 Hz, w = 2 pi f_e / 4 = 262.6 rad/s; 12 f_e = 2006 Hz.
+  const double w3 = two_pi * (1003.0 / 6.0) / 4.0;
+  EXPECT_NEAR(RippleAliasDistance(w3, 4, 6, 1000.0), 3.0, 1e-9);
+  EXPECT_NEAR(RippleAliasDistance(-w3, 4, 12, 1000.0), 6.0, 1e-9);
+  // Below half the log rate there is no alias (m = 0): 6 f_e = 60 Hz at 15.7 rad/s.
+  EXPECT_TRUE(std::isinf(RippleAliasDistance(two_pi * 10.0 / 4.0, 4, 6, 1000.0)));
+  std::vector<Bin> bins(5);
+  bins[0].w = w3;                                   // d_6 = 3 Hz < 50 Hz: marked
+  bins[1].w = two_pi * (1060.0 / 6.0) / 4.0;        // d_6 = 60 Hz, d_12 = 120 Hz: kept
+  bins[2].w = -two_pi * (1040.0 / 6.0) / 4.0;       // d_6 = 40 Hz: marked
+  bins[3].w = two_pi * (1001.5 / 12.0) / 4.0;       // d_6 = 499.25 Hz, d_12 = 1.5 Hz: marked (k 2)
+  bins[4].w = two_pi * (1003.0 / 12.0) / 4.0;       // d_12 = 3 Hz > 2 Hz, d_18 = 495.5, d_24 = 6: kept
+  std::vector<Bin> one = bins;
+  EXPECT_EQ(MarkRippleAliasedBins(&bins, 1000.0, 4, 0.01, 1.0, 4), 3u);
+  const bool expected[5] = {true, false, true, true, false};
+  for (int j = 0; j < 5; ++j) {
+    EXPECT_EQ(bins[j].ripple_aliased, expected[j]) << j;
+    EXPECT_EQ(bins[j].electrical_valid, !expected[j]) << j;
+  }
+  EXPECT_EQ(MarkRippleAliasedBins(&one, 1000.0, 4, 0.01, 1.0, 1), 2u);  // 6 f_e only
+  EXPECT_FALSE(one[3].ripple_aliased);
+  std::vector<Bin> off = bins;
+  for (Bin& b : off) b = Bin{};
+  EXPECT_EQ(MarkRippleAliasedBins(&off, 1000.0, 4, 0.01, 1.0, 0), 0u);
+}
+
+TEST(RippleAlias, MarkedBinsAreExcludedAndFlagged) {
+  // An aliased ripple biases the sampled current of a constant-speed stretch: here the fastest
+  // bins of one direction carry +0.3 A in i_eq. Unmarked they pull kappa off; marked they are
+  // dropped from the torque and power equations and the window is flagged.
+  auto o = Plant();
+  const TimeSeries ts = GenerateSyntheticRun(o);
+  const SampleData d = ExtractSamples(ts, SignalNames{}, ExtractOptions{});
+  std::vector<Bin> bins = MakeBins(d, 1000, 2000, 10, 5);
+  double w_max = 0.0;
+  for (const Bin& b : bins) w_max = std::max(w_max, b.w);
+  std::vector<Bin> biased = bins;
+  int n = 0;
+  for (Bin& b : biased) {
+    if (b.w > 0.6 * w_max) {
+      b.i_eq += 0.3;
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 10);
+  std::vector<Bin> marked = biased;
+  for (Bin& b : marked) {
+    if (b.w > 0.6 * w_max) {
+      b.ripple_aliased = true;
+      b.electrical_valid = false;
+    }
+  }
+  const WindowEstimate clean = EstimateWindow(o.model, Scales(), {}, bins, 0.0);
+  const WindowEstimate bad = EstimateWindow(o.model, Scales(), {}, biased, 0.0);
+  const WindowEstimate kept = EstimateWindow(o.model, Scales(), {}, marked, 0.0);
+  ASSERT_TRUE(clean.electrical_identifiable && kept.electrical_identifiable);
+  EXPECT_EQ(clean.flags & kFlagRippleAliased, 0u);
+  EXPECT_TRUE(kept.flags & kFlagRippleAliased);
+  EXPECT_GT(std::abs(bad.value[kKappa] - clean.value[kKappa]), 0.02);
+  EXPECT_NEAR(kept.value[kKappa], 1.0, 0.01);
+  EXPECT_EQ(kept.electrical_bins, clean.electrical_bins - n);
 }
 
 }  // namespace

@@ -173,6 +173,9 @@ struct Bin {
   double theta = 0.0;            ///< [rad] mean angle
   double x_meas = 0.0;           ///< [m] mean measured position
   bool electrical_valid = true;  ///< false if a current-limited sample lies within the bin
+  /// true if the sampled commutation ripple aliases too slowly for the bin mean (then also
+  /// electrical_valid = false; MarkRippleAliasedBins)
+  bool ripple_aliased = false;
 };
 
 /// Averages samples [begin, end) into bins of `bin_samples` samples. A bin whose span (with
@@ -180,6 +183,27 @@ struct Bin {
 /// torque and power equations.
 [[nodiscard]] std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t end,
                                         std::size_t bin_samples, std::size_t guard_samples);
+
+/// Marks the bins whose sampled currents cannot represent their mean because the logging rate
+/// aliases the commutation ripple (issue 13, fourth round). Six-step (and sinusoidal PWM)
+/// commutation leaves a torque and bus-current ripple at the harmonics h = 6k of the electrical
+/// frequency f_e = p |w| / (2 pi). Sampled at f_s, harmonic h appears at its alias distance
+///   d_h = |h f_e - m f_s|,   m = round(h f_e / f_s) >= 1,
+/// and a bin of length T_b passes it into the bin mean with the factor |sinc(pi d_h T_b)|
+/// (measured at 262 rad/s, p = 4, f_s = 1 kHz: ripple amplitude 0.093 / 0.034 / 0.017 / 0.011 N m
+/// at h = 6 / 12 / 18 / 24, bin-mean errors of +-0.1 N m). A bin is marked (ripple_aliased, and
+/// not electrical_valid) if
+///   d_6 < 1 / (2 T_b)          (below the Nyquist rate of the bin sequence the bin mean passes
+///                               the largest harmonic at >= 2/pi of its amplitude), or
+///   d_6k < 2 / T_w, k = 2..K   (fewer than two alias periods per window T_w: the smaller
+///                               harmonics bias the constant-speed stretches of a window alike).
+/// K = `harmonics`; 0 marks nothing. Returns the number of bins marked.
+std::size_t MarkRippleAliasedBins(std::vector<Bin>* bins, double sample_rate, int pole_pairs,
+                                  double bin_seconds, double window_seconds, int harmonics);
+/// The alias distance d_h [Hz] of harmonic h of f_e = p |w| / (2 pi) sampled at f_s, for
+/// m >= 1 (h f_e below f_s / 2 is no alias: +inf).
+[[nodiscard]] double RippleAliasDistance(double w, int pole_pairs, int harmonic,
+                                         double sample_rate);
 
 /// Load torque reflected to the motor shaft [N m], with the efficiency of the power direction:
 /// s F / eta_d if s F w > 0 (driving quadrant), s F eta_b otherwise; eta_d = p.efficiency_drive.
