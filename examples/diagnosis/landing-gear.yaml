@@ -33,10 +33,10 @@ window:
   limit_guard: 0.02          # s, samples this close to current limiting are excluded (5 ms left
                              # kappa errors of 0.025 in the bins after saturation: healthy
                              # envelope draws 1015, 900004, docs/diagnosis.md §11)
-  ripple_harmonics: 4        # bins where the 1 kHz log aliases the commutation ripple (6 f_e
-                             # within half the bin rate, 12..24 f_e within 2 / window length of a
-                             # multiple of the log rate) are excluded from the torque and power
-                             # equations (docs/diagnosis.md §11, fourth round)
+  ripple_harmonics: 1        # the 1 kHz log aliases the commutation ripple 6 f_e: bins within
+                             # 20 / (pi length) = 6.4 Hz of an alias are excluded from the torque and
+                             # power equations, those within half the bin rate (50 Hz) from the
+                             # residual RMS (docs/diagnosis.md §11, fourth round); 0 = off
 estimator:
   loss: huber
   loss_scale: 2.0

@@ -256,11 +256,14 @@ double RippleAliasDistance(double w, int pole_pairs, int harmonic, double sample
 
 std::size_t MarkRippleAliasedBins(std::vector<Bin>* bins, double sample_rate, int pole_pairs,
                                   double bin_seconds, double window_seconds, int harmonics) {
+  if (harmonics < 1) return 0;
+  const double bias_band = 20.0 / (kTwoPi * 0.5 * window_seconds);
+  const double pass_band = 0.5 / bin_seconds;
   std::size_t marked = 0;
   for (Bin& b : *bins) {
+    b.ripple_passband = RippleAliasDistance(b.w, pole_pairs, 6, sample_rate) < pass_band;
     for (int k = 1; k <= harmonics; ++k) {
-      const double band = k == 1 ? 0.5 / bin_seconds : 2.0 / window_seconds;
-      if (RippleAliasDistance(b.w, pole_pairs, 6 * k, sample_rate) < band) {
+      if (RippleAliasDistance(b.w, pole_pairs, 6 * k, sample_rate) < bias_band) {
         b.ripple_aliased = true;
         b.electrical_valid = false;
         ++marked;

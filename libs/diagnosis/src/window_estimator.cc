@@ -413,8 +413,10 @@ void Covariance(const ReducedModelParams& model, const ResidualScales& scales,
     const double r = Residual(w.eqs[k], model, scales, *w.eq_bins[k], w.p, g);
     const double s = r * r;
     const int e = static_cast<int>(w.eqs[k]);
-    ss[e] += s;
-    ++cnt[e];
+    if (e == static_cast<int>(Equation::kPosition) || !w.eq_bins[k]->ripple_passband) {
+      ss[e] += s;  // the residual RMS leaves out the bins that pass the aliased ripple
+      ++cnt[e];
+    }
     const double psi = LossWeight(options, s) * r;  // psi(r) = rho'(r^2) r
     const double c_e = curv[e];
     const auto j = static_cast<Eigen::Index>(w.eq_bins[k] - bins.data());

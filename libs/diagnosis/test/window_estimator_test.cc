@@ -175,33 +175,34 @@ TEST(WindowEstimator, StandstillWindowIsFlaggedNotIdentifiable) {
 }
 
 // The commutation-ripple alias rule (MarkRippleAliasedBins), hand-worked: p = 4, f_s = 1 kHz,
-// T_b = 10 ms, T_w = 1 s, so the 6 f_e band is 50 Hz and the 12..24 f_e bands are 2 Hz.
+// T_b = 10 ms, T_w = 1 s, so the bias band is 20 / pi = 6.37 Hz and the passband 50 Hz.
 TEST(RippleAlias, AliasDistanceAndBandsByHand) {
   const double two_pi = 2.0 * 3.14159265358979323846;
   // 6 f_e = 1003 Hz: f_e = 167.1667 Hz, w = 2 pi f_e / 4 = 262.6 rad/s; 12 f_e = 2006 Hz.
-  const double w3 = two_pi * (1003.0 / 6.0) / 4.0;
-  EXPECT_NEAR(RippleAliasDistance(w3, 4, 6, 1000.0), 3.0, 1e-9);
-  EXPECT_NEAR(RippleAliasDistance(-w3, 4, 12, 1000.0), 6.0, 1e-9);
+  const auto speed = [&](double h_fe, int h) { return two_pi * (h_fe / h) / 4.0; };
+  EXPECT_NEAR(RippleAliasDistance(speed(1003.0, 6), 4, 6, 1000.0), 3.0, 1e-9);
+  EXPECT_NEAR(RippleAliasDistance(-speed(1003.0, 6), 4, 12, 1000.0), 6.0, 1e-9);
   // Below half the log rate there is no alias (m = 0): 6 f_e = 60 Hz at 15.7 rad/s.
-  EXPECT_TRUE(std::isinf(RippleAliasDistance(two_pi * 10.0 / 4.0, 4, 6, 1000.0)));
+  EXPECT_TRUE(std::isinf(RippleAliasDistance(speed(60.0, 6), 4, 6, 1000.0)));
   std::vector<Bin> bins(5);
-  bins[0].w = w3;                                   // d_6 = 3 Hz < 50 Hz: marked
-  bins[1].w = two_pi * (1060.0 / 6.0) / 4.0;        // d_6 = 60 Hz, d_12 = 120 Hz: kept
-  bins[2].w = -two_pi * (1040.0 / 6.0) / 4.0;       // d_6 = 40 Hz: marked
-  bins[3].w = two_pi * (1001.5 / 12.0) / 4.0;       // d_6 = 499.25 Hz, d_12 = 1.5 Hz: marked (k 2)
-  bins[4].w = two_pi * (1003.0 / 12.0) / 4.0;       // d_12 = 3 Hz > 2 Hz, d_18 = 495.5, d_24 = 6: kept
-  std::vector<Bin> one = bins;
-  EXPECT_EQ(MarkRippleAliasedBins(&bins, 1000.0, 4, 0.01, 1.0, 4), 3u);
-  const bool expected[5] = {true, false, true, true, false};
+  bins[0].w = speed(1003.0, 6);    // d_6 = 3 Hz: biased (< 6.37 Hz) and in the passband
+  bins[1].w = speed(1060.0, 6);    // d_6 = 60 Hz, d_12 = 120 Hz: neither
+  bins[2].w = -speed(1040.0, 6);   // d_6 = 40 Hz: passband only (fitted, not in the RMS)
+  bins[3].w = speed(1001.5, 12);   // d_6 = 499.25 Hz, d_12 = 1.5 Hz: biased with 2 harmonics
+  bins[4].w = speed(993.0, 6);     // d_6 = 7 Hz: just outside the bias band, in the passband
+  std::vector<Bin> two = bins, off = bins;
+  EXPECT_EQ(MarkRippleAliasedBins(&bins, 1000.0, 4, 0.01, 1.0, 1), 1u);
+  const bool biased[5] = {true, false, false, false, false};
+  const bool passband[5] = {true, false, true, false, true};
   for (int j = 0; j < 5; ++j) {
-    EXPECT_EQ(bins[j].ripple_aliased, expected[j]) << j;
-    EXPECT_EQ(bins[j].electrical_valid, !expected[j]) << j;
+    EXPECT_EQ(bins[j].ripple_aliased, biased[j]) << j;
+    EXPECT_EQ(bins[j].electrical_valid, !biased[j]) << j;
+    EXPECT_EQ(bins[j].ripple_passband, passband[j]) << j;
   }
-  EXPECT_EQ(MarkRippleAliasedBins(&one, 1000.0, 4, 0.01, 1.0, 1), 2u);  // 6 f_e only
-  EXPECT_FALSE(one[3].ripple_aliased);
-  std::vector<Bin> off = bins;
-  for (Bin& b : off) b = Bin{};
+  EXPECT_EQ(MarkRippleAliasedBins(&two, 1000.0, 4, 0.01, 1.0, 2), 2u);
+  EXPECT_TRUE(two[3].ripple_aliased);
   EXPECT_EQ(MarkRippleAliasedBins(&off, 1000.0, 4, 0.01, 1.0, 0), 0u);
+  for (const Bin& b : off) EXPECT_TRUE(b.electrical_valid && !b.ripple_passband);
 }
 
 TEST(RippleAlias, MarkedBinsAreExcludedAndFlagged) {
@@ -239,6 +240,13 @@ TEST(RippleAlias, MarkedBinsAreExcludedAndFlagged) {
   EXPECT_GT(std::abs(bad.value[kKappa] - clean.value[kKappa]), 0.02);
   EXPECT_NEAR(kept.value[kKappa], 1.0, 0.01);
   EXPECT_EQ(kept.electrical_bins, clean.electrical_bins - n);
+  // The same biased bins kept in the fit but marked as passing the ripple: the fit still sees
+  // them, the torque residual RMS does not.
+  std::vector<Bin> passed = biased;
+  for (Bin& b : passed) b.ripple_passband = b.w > 0.6 * w_max;
+  const WindowEstimate pass = EstimateWindow(o.model, Scales(), {}, passed, 0.0);
+  EXPECT_DOUBLE_EQ(pass.value[kKappa], bad.value[kKappa]);
+  EXPECT_LT(pass.rms_torque, 0.8 * bad.rms_torque);
 }
 
 }  // namespace

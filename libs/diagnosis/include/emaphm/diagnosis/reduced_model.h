@@ -173,9 +173,12 @@ struct Bin {
   double theta = 0.0;            ///< [rad] mean angle
   double x_meas = 0.0;           ///< [m] mean measured position
   bool electrical_valid = true;  ///< false if a current-limited sample lies within the bin
-  /// true if the sampled commutation ripple aliases too slowly for the bin mean (then also
+  /// true if the sampled commutation ripple aliases near DC, biasing the bin mean (then also
   /// electrical_valid = false; MarkRippleAliasedBins)
   bool ripple_aliased = false;
+  /// true if the ripple's alias lies below the bins' Nyquist rate: the bin mean passes it as a
+  /// zero-mean error, so the bin is fitted but left out of the residual RMS
+  bool ripple_passband = false;
 };
 
 /// Averages samples [begin, end) into bins of `bin_samples` samples. A bin whose span (with
@@ -188,16 +191,16 @@ struct Bin {
 /// aliases the commutation ripple (issue 13, fourth round). Six-step (and sinusoidal PWM)
 /// commutation leaves a torque and bus-current ripple at the harmonics h = 6k of the electrical
 /// frequency f_e = p |w| / (2 pi). Sampled at f_s, harmonic h appears at its alias distance
-///   d_h = |h f_e - m f_s|,   m = round(h f_e / f_s) >= 1,
-/// and a bin of length T_b passes it into the bin mean with the factor |sinc(pi d_h T_b)|
+///   d_h = |h f_e - m f_s|,   m = round(h f_e / f_s) >= 1
 /// (measured at 262 rad/s, p = 4, f_s = 1 kHz: ripple amplitude 0.093 / 0.034 / 0.017 / 0.011 N m
-/// at h = 6 / 12 / 18 / 24, bin-mean errors of +-0.1 N m). A bin is marked (ripple_aliased, and
-/// not electrical_valid) if
-///   d_6 < 1 / (2 T_b)          (below the Nyquist rate of the bin sequence the bin mean passes
-///                               the largest harmonic at >= 2/pi of its amplitude), or
-///   d_6k < 2 / T_w, k = 2..K   (fewer than two alias periods per window T_w: the smaller
-///                               harmonics bias the constant-speed stretches of a window alike).
-/// K = `harmonics`; 0 marks nothing. Returns the number of bins marked.
+/// at h = 6 / 12 / 18 / 24; 1 kHz bin means off the 10 kHz ones by up to 0.14 N m).
+/// * bias: a window's constant-speed stretch (about half a window T_w) averages the alias to
+///   |sinc(pi d T_w / 2)| <= 2 / (pi d T_w); below 10 %, d_h < 20 / (pi T_w), the bin mean is
+///   biased alike over the stretch: ripple_aliased, not electrical_valid (for k = 1..harmonics);
+/// * passband: d_6 < 1 / (2 T_b), below the Nyquist rate of the bin sequence, a bin of length T_b
+///   passes the alias with >= 2/pi of its amplitude as a zero-mean bin-to-bin error: the bin is
+///   fitted, but ripple_passband keeps it out of the residual RMS (the `unknown` indicator).
+/// `harmonics` 0 marks nothing. Returns the number of bins marked ripple_aliased.
 std::size_t MarkRippleAliasedBins(std::vector<Bin>* bins, double sample_rate, int pole_pairs,
                                   double bin_seconds, double window_seconds, int harmonics);
 /// The alias distance d_h [Hz] of harmonic h of f_e = p |w| / (2 pi) sampled at f_s, for
