@@ -126,7 +126,8 @@ TEST(WindowEstimator, KappaIsUnbiasedWithoutLoad) {
     o.current_noise = 0.3;
     o.duration = 1.1;
     const WindowEstimate e = EstimateRun(o, 0.0, 1.0);
-    ASSERT_TRUE(e.electrical_identifiable) << "seed " << o.seed << ": kappa " << e.value[kKappa] << ", flags " << e.flags;
+    ASSERT_TRUE(e.electrical_identifiable)
+        << "seed " << o.seed << ": kappa " << e.value[kKappa] << ", flags " << e.flags;
     sum += e.value[kKappa];
     sum2 += e.value[kKappa] * e.value[kKappa];
   }
@@ -185,11 +186,11 @@ TEST(RippleAlias, AliasDistanceAndBandsByHand) {
   // Below half the log rate there is no alias (m = 0): 6 f_e = 60 Hz at 15.7 rad/s.
   EXPECT_TRUE(std::isinf(RippleAliasDistance(speed(60.0, 6), 4, 6, 1000.0)));
   std::vector<Bin> bins(5);
-  bins[0].w = speed(1003.0, 6);    // d_6 = 3 Hz: biased (< 6.37 Hz) and in the passband
-  bins[1].w = speed(1060.0, 6);    // d_6 = 60 Hz, d_12 = 120 Hz: neither
-  bins[2].w = -speed(1040.0, 6);   // d_6 = 40 Hz: passband only (fitted, not in the RMS)
-  bins[3].w = speed(1001.5, 12);   // d_6 = 499.25 Hz, d_12 = 1.5 Hz: biased with 2 harmonics
-  bins[4].w = speed(993.0, 6);     // d_6 = 7 Hz: just outside the bias band, in the passband
+  bins[0].w = speed(1003.0, 6);   // d_6 = 3 Hz: biased (< 6.37 Hz) and in the passband
+  bins[1].w = speed(1060.0, 6);   // d_6 = 60 Hz, d_12 = 120 Hz: neither
+  bins[2].w = -speed(1040.0, 6);  // d_6 = 40 Hz: passband only (fitted, not in the RMS)
+  bins[3].w = speed(1001.5, 12);  // d_6 = 499.25 Hz, d_12 = 1.5 Hz: biased with 2 harmonics
+  bins[4].w = speed(993.0, 6);    // d_6 = 7 Hz: just outside the bias band, in the passband
   std::vector<Bin> two = bins, off = bins;
   EXPECT_EQ(MarkRippleAliasedBins(&bins, 1000.0, 4, 0.01, 1.0, 1), 1u);
   const bool biased[5] = {true, false, false, false, false};

@@ -98,7 +98,7 @@ enum WindowFlag : uint32_t {
   kFlagPositionLowExcitation = 1u << 2,  ///< sensor gain/bias not identifiable
   kFlagNotConverged = 1u << 3,           ///< solver did not converge
   kFlagInsufficientData = 1u << 4,       ///< too few valid bins (e.g. mostly current-limited)
-  kFlagRippleAliased = 1u << 5,  ///< some bins excluded: commutation ripple aliased (Bin)
+  kFlagRippleAliased = 1u << 5,          ///< some bins excluded: commutation ripple aliased (Bin)
 };
 
 /// Index of each unknown in the estimate vectors.
