@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/units.h"
@@ -245,6 +246,33 @@ std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t
     bins[j].dw = (edge_speed(s1) - edge_speed(s0)) / (data.t[s1] - data.t[s0]);
   }
   return bins;
+}
+
+double RippleAliasDistance(double w, int pole_pairs, int harmonic, double sample_rate) {
+  const double f = static_cast<double>(harmonic * pole_pairs) * std::abs(w) / kTwoPi;
+  const double m = std::round(f / sample_rate);
+  if (m < 1.0) return std::numeric_limits<double>::infinity();
+  return std::abs(f - m * sample_rate);
+}
+
+std::size_t MarkRippleAliasedBins(std::vector<Bin>* bins, double sample_rate, int pole_pairs,
+                                  double bin_seconds, double window_seconds, int harmonics) {
+  if (harmonics < 1) return 0;
+  const double bias_band = 20.0 / (kTwoPi * 0.5 * window_seconds);
+  const double pass_band = 0.5 / bin_seconds;
+  std::size_t marked = 0;
+  for (Bin& b : *bins) {
+    b.ripple_passband = RippleAliasDistance(b.w, pole_pairs, 6, sample_rate) < pass_band;
+    for (int k = 1; k <= harmonics; ++k) {
+      if (RippleAliasDistance(b.w, pole_pairs, 6 * k, sample_rate) < bias_band) {
+        b.ripple_aliased = true;
+        b.electrical_valid = false;
+        ++marked;
+        break;
+      }
+    }
+  }
+  return marked;
 }
 
 double ReflectedLoadTorque(const ReducedModelParams& p, double force, double w) {

@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "emaphm/diagnosis/synthetic_plant.h"
 
@@ -124,7 +126,8 @@ TEST(WindowEstimator, KappaIsUnbiasedWithoutLoad) {
     o.current_noise = 0.3;
     o.duration = 1.1;
     const WindowEstimate e = EstimateRun(o, 0.0, 1.0);
-    ASSERT_TRUE(e.electrical_identifiable) << "seed " << o.seed << ": kappa " << e.value[kKappa] << ", flags " << e.flags;
+    ASSERT_TRUE(e.electrical_identifiable)
+        << "seed " << o.seed << ": kappa " << e.value[kKappa] << ", flags " << e.flags;
     sum += e.value[kKappa];
     sum2 += e.value[kKappa] * e.value[kKappa];
   }
@@ -170,6 +173,81 @@ TEST(WindowEstimator, StandstillWindowIsFlaggedNotIdentifiable) {
   EXPECT_TRUE(std::isnan(e.value[kKappa]));
   EXPECT_TRUE(e.flags & kFlagPositionLowExcitation);
   EXPECT_TRUE(std::isnan(e.value[kBias]));
+}
+
+// The commutation-ripple alias rule (MarkRippleAliasedBins), hand-worked: p = 4, f_s = 1 kHz,
+// T_b = 10 ms, T_w = 1 s, so the bias band is 20 / pi = 6.37 Hz and the passband 50 Hz.
+TEST(RippleAlias, AliasDistanceAndBandsByHand) {
+  const double two_pi = 2.0 * 3.14159265358979323846;
+  // 6 f_e = 1003 Hz: f_e = 167.1667 Hz, w = 2 pi f_e / 4 = 262.6 rad/s; 12 f_e = 2006 Hz.
+  const auto speed = [&](double h_fe, int h) { return two_pi * (h_fe / h) / 4.0; };
+  EXPECT_NEAR(RippleAliasDistance(speed(1003.0, 6), 4, 6, 1000.0), 3.0, 1e-9);
+  EXPECT_NEAR(RippleAliasDistance(-speed(1003.0, 6), 4, 12, 1000.0), 6.0, 1e-9);
+  // Below half the log rate there is no alias (m = 0): 6 f_e = 60 Hz at 15.7 rad/s.
+  EXPECT_TRUE(std::isinf(RippleAliasDistance(speed(60.0, 6), 4, 6, 1000.0)));
+  std::vector<Bin> bins(5);
+  bins[0].w = speed(1003.0, 6);   // d_6 = 3 Hz: biased (< 6.37 Hz) and in the passband
+  bins[1].w = speed(1060.0, 6);   // d_6 = 60 Hz, d_12 = 120 Hz: neither
+  bins[2].w = -speed(1040.0, 6);  // d_6 = 40 Hz: passband only (fitted, not in the RMS)
+  bins[3].w = speed(1001.5, 12);  // d_6 = 499.25 Hz, d_12 = 1.5 Hz: biased with 2 harmonics
+  bins[4].w = speed(993.0, 6);    // d_6 = 7 Hz: just outside the bias band, in the passband
+  std::vector<Bin> two = bins, off = bins;
+  EXPECT_EQ(MarkRippleAliasedBins(&bins, 1000.0, 4, 0.01, 1.0, 1), 1u);
+  const bool biased[5] = {true, false, false, false, false};
+  const bool passband[5] = {true, false, true, false, true};
+  for (int j = 0; j < 5; ++j) {
+    EXPECT_EQ(bins[j].ripple_aliased, biased[j]) << j;
+    EXPECT_EQ(bins[j].electrical_valid, !biased[j]) << j;
+    EXPECT_EQ(bins[j].ripple_passband, passband[j]) << j;
+  }
+  EXPECT_EQ(MarkRippleAliasedBins(&two, 1000.0, 4, 0.01, 1.0, 2), 2u);
+  EXPECT_TRUE(two[3].ripple_aliased);
+  EXPECT_EQ(MarkRippleAliasedBins(&off, 1000.0, 4, 0.01, 1.0, 0), 0u);
+  for (const Bin& b : off) EXPECT_TRUE(b.electrical_valid && !b.ripple_passband);
+}
+
+TEST(RippleAlias, MarkedBinsAreExcludedAndFlagged) {
+  // An aliased ripple biases the sampled current of a constant-speed stretch: here the fastest
+  // bins of one direction carry +0.3 A in i_eq. Unmarked they pull kappa off; marked they are
+  // dropped from the torque and power equations and the window is flagged.
+  auto o = Plant();
+  const TimeSeries ts = GenerateSyntheticRun(o);
+  const SampleData d = ExtractSamples(ts, SignalNames{}, ExtractOptions{});
+  std::vector<Bin> bins = MakeBins(d, 1000, 2000, 10, 5);
+  double w_max = 0.0;
+  for (const Bin& b : bins) w_max = std::max(w_max, b.w);
+  std::vector<Bin> biased = bins;
+  int n = 0;
+  for (Bin& b : biased) {
+    if (b.w > 0.6 * w_max) {
+      b.i_eq += 0.3;
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 10);
+  std::vector<Bin> marked = biased;
+  for (Bin& b : marked) {
+    if (b.w > 0.6 * w_max) {
+      b.ripple_aliased = true;
+      b.electrical_valid = false;
+    }
+  }
+  const WindowEstimate clean = EstimateWindow(o.model, Scales(), {}, bins, 0.0);
+  const WindowEstimate bad = EstimateWindow(o.model, Scales(), {}, biased, 0.0);
+  const WindowEstimate kept = EstimateWindow(o.model, Scales(), {}, marked, 0.0);
+  ASSERT_TRUE(clean.electrical_identifiable && kept.electrical_identifiable);
+  EXPECT_EQ(clean.flags & kFlagRippleAliased, 0u);
+  EXPECT_TRUE(kept.flags & kFlagRippleAliased);
+  EXPECT_GT(std::abs(bad.value[kKappa] - clean.value[kKappa]), 0.02);
+  EXPECT_NEAR(kept.value[kKappa], 1.0, 0.01);
+  EXPECT_EQ(kept.electrical_bins, clean.electrical_bins - n);
+  // The same biased bins kept in the fit but marked as passing the ripple: the fit still sees
+  // them, the torque residual RMS does not.
+  std::vector<Bin> passed = biased;
+  for (Bin& b : passed) b.ripple_passband = b.w > 0.6 * w_max;
+  const WindowEstimate pass = EstimateWindow(o.model, Scales(), {}, passed, 0.0);
+  EXPECT_DOUBLE_EQ(pass.value[kKappa], bad.value[kKappa]);
+  EXPECT_LT(pass.rms_torque, 0.8 * bad.rms_torque);
 }
 
 }  // namespace

@@ -175,6 +175,12 @@ struct Bin {
   double theta = 0.0;            ///< [rad] mean angle
   double x_meas = 0.0;           ///< [m] mean measured position
   bool electrical_valid = true;  ///< false if a current-limited sample lies within the bin
+  /// true if the sampled commutation ripple aliases near DC, biasing the bin mean (then also
+  /// electrical_valid = false; MarkRippleAliasedBins)
+  bool ripple_aliased = false;
+  /// true if the ripple's alias lies below the bins' Nyquist rate: the bin mean passes it as a
+  /// zero-mean error, so the bin is fitted but left out of the residual RMS
+  bool ripple_passband = false;
 };
 
 /// Averages samples [begin, end) into bins of `bin_samples` samples. A bin whose span (with
@@ -182,6 +188,27 @@ struct Bin {
 /// torque and power equations.
 [[nodiscard]] std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t end,
                                         std::size_t bin_samples, std::size_t guard_samples);
+
+/// Marks the bins whose sampled currents cannot represent their mean because the logging rate
+/// aliases the commutation ripple (issue 13, fourth round). Six-step (and sinusoidal PWM)
+/// commutation leaves a torque and bus-current ripple at the harmonics h = 6k of the electrical
+/// frequency f_e = p |w| / (2 pi). Sampled at f_s, harmonic h appears at its alias distance
+///   d_h = |h f_e - m f_s|,   m = round(h f_e / f_s) >= 1
+/// (measured at 262 rad/s, p = 4, f_s = 1 kHz: ripple amplitude 0.093 / 0.034 / 0.017 / 0.011 N m
+/// at h = 6 / 12 / 18 / 24; 1 kHz bin means off the 10 kHz ones by up to 0.14 N m).
+/// * bias: a window's constant-speed stretch (about half a window T_w) averages the alias to
+///   |sinc(pi d T_w / 2)| <= 2 / (pi d T_w); below 10 %, d_h < 20 / (pi T_w), the bin mean is
+///   biased alike over the stretch: ripple_aliased, not electrical_valid (for k = 1..harmonics);
+/// * passband: d_6 < 1 / (2 T_b), below the Nyquist rate of the bin sequence, a bin of length T_b
+///   passes the alias with >= 2/pi of its amplitude as a zero-mean bin-to-bin error: the bin is
+///   fitted, but ripple_passband keeps it out of the residual RMS (the `unknown` indicator).
+/// `harmonics` 0 marks nothing. Returns the number of bins marked ripple_aliased.
+std::size_t MarkRippleAliasedBins(std::vector<Bin>* bins, double sample_rate, int pole_pairs,
+                                  double bin_seconds, double window_seconds, int harmonics);
+/// The alias distance d_h [Hz] of harmonic h of f_e = p |w| / (2 pi) sampled at f_s, for
+/// m >= 1 (h f_e below f_s / 2 is no alias: +inf).
+[[nodiscard]] double RippleAliasDistance(double w, int pole_pairs, int harmonic,
+                                         double sample_rate);
 
 /// Load torque reflected to the motor shaft [N m], with the efficiency of the power direction:
 /// s F / eta_d if s F w > 0 (driving quadrant), s F eta_b otherwise; eta_d = p.efficiency_drive.
