@@ -14,6 +14,17 @@ if(EMAPHM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# EMAPHM_UNITY_BUILD compiles a library's sources as unity batches (CMake UNITY_BUILD): the
+# headers every file of a library includes (Eigen, nlohmann/json, the project's own) are parsed
+# once per batch instead of once per file. scripts/test.sh (one full build, CI) turns it on;
+# an incremental developer build keeps it off (one edited file recompiles only itself).
+function(emaphm_unity target)
+  if(EMAPHM_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON
+                          UNITY_BUILD_BATCH_SIZE ${EMAPHM_UNITY_BATCH_SIZE})
+  endif()
+endfunction()
+
 # emaphm_add_library(NAME <name> [DEPS <public deps>...] [PRIVATE_DEPS <deps>...]
 #                    [NO_SANITIZER_TESTS])
 # Sources: src/*.cc; public headers: include/emaphm/<name>/*.h; tests: test/*_test.cc, each a
@@ -36,6 +47,7 @@ function(emaphm_add_library)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_definitions(${target} PRIVATE EMAPHM_VERSION="${PROJECT_VERSION}")
   emaphm_set_warnings(${target})
+  emaphm_unity(${target})
   if(EMAPHM_BUILD_TESTS AND NOT (EMAPHM_SANITIZE AND ARG_NO_SANITIZER_TESTS))
     file(GLOB tests CONFIGURE_DEPENDS ${dir}/test/*_test.cc)
     foreach(t ${tests})

@@ -15,6 +15,11 @@ if [[ "${1:-}" == "--asan" ]]; then
   export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 fi
 bash scripts/install-deps.sh
-cmake --preset "$preset" -B "$dir" >/dev/null
+# The Release build compiles each library's sources in unity batches (EMAPHM_UNITY_BUILD,
+# docs/architecture.md "Build time"): one full build parses the shared headers once per batch.
+# The sanitizer build still compiles file by file (unity under ASan is not yet verified).
+unity=ON
+[[ "$preset" == asan ]] && unity=OFF
+cmake --preset "$preset" -B "$dir" -DEMAPHM_UNITY_BUILD=$unity >/dev/null
 cmake --build "$dir" -j"$(nproc)"
 ctest --test-dir "$dir" -j"$(nproc)" --output-on-failure --timeout 900

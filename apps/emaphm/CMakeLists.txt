@@ -13,6 +13,7 @@ target_link_libraries(emaphm_cli PUBLIC emaphm::ema emaphm::design emaphm::diagn
                       fmt::fmt PRIVATE PkgConfig::GVC)
 target_compile_definitions(emaphm_cli PRIVATE EMAPHM_VERSION="${PROJECT_VERSION}")
 emaphm_set_warnings(emaphm_cli)
+emaphm_unity(emaphm_cli)
 add_executable(emaphm main.cc)
 target_link_libraries(emaphm PRIVATE emaphm_cli)
 target_compile_definitions(emaphm PRIVATE EMAPHM_VERSION="${PROJECT_VERSION}")

@@ -3,8 +3,8 @@
 // bad input (exit 2, a location, no partial output). A fast-wearing bearing keeps it short: with
 // k = 2e-5 (8x the bundled example) the median unit reaches 10 % extra friction after about
 // 86,400 s / 8 = 10,800 s of cycling, i.e. 18 simulated cycles and 6 health checks.
-#include <gmock/gmock.h>
 #include <fmt/format.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -19,6 +19,7 @@
 #include "emaphm/core/json.h"
 #include "emaphm/prognostics/config.h"
 #include "emaphm/workflow/run_to_failure.h"
+#include "sanitizers.h"
 
 namespace emaphm {
 namespace {
@@ -99,6 +100,8 @@ class RtfCli : public ::testing::Test {
 // Each trajectory ends at the exact crossing of the threshold, after its last health check; the
 // measurements before it track the true severity within a few of their sigmas.
 TEST_F(RtfCli, TrajectoryEndsAtTheExactCrossing) {
+  EMAPHM_SKIP_UNDER_SANITIZERS(
+      "long run-to-failure trajectories; workflow_run_to_failure_test runs their code");
   const prognostics::PrognosticsConfig config = prognostics::LoadPrognosticsConfig(config_);
   const workflow::RtfScenario scenario = workflow::LoadRunToFailureScenario(scenario_);
   const workflow::RunToFailureBench bench(scenario, config);
@@ -128,6 +131,8 @@ TEST_F(RtfCli, TrajectoryEndsAtTheExactCrossing) {
 // `after_detection.interval`; the unit's physics is unchanged (same missions, same segment runs,
 // the damage exact in the cumulative stress), so its truth end of life is the fixed schedule's.
 TEST_F(RtfCli, AdaptiveChecksAfterDetectionKeepThePhysics) {
+  EMAPHM_SKIP_UNDER_SANITIZERS(
+      "long run-to-failure trajectories; workflow_run_to_failure_test runs their code");
   std::string text = kScenario;
   text.replace(text.find("  interval: 1800\n"), 16,
                "  interval: 1800\n  after_detection: {severity: 0.02, interval: 300}\n");
@@ -161,6 +166,8 @@ TEST_F(RtfCli, AdaptiveChecksAfterDetectionKeepThePhysics) {
 // Screw wear: the health check under a reversing load gives the lost-motion estimate of the
 // backlash (no diagnosis estimate exists); it tracks the simulated screw's dead zone.
 TEST_F(RtfCli, ScrewWearIsMeasuredByTheLostMotionIndicator) {
+  EMAPHM_SKIP_UNDER_SANITIZERS(
+      "long run-to-failure trajectories; workflow_run_to_failure_test runs their code");
   // k = 6.4e-5 (8x the bundled screw): the median unit reaches 100 um in about 3 h.
   const std::string config = Write("screw.yaml", R"(mechanism: screw_wear
 law: {wear_coefficient: 6.4e-5, feedback_severity: 50.0e-6, coefficient_scatter: 0.3}
@@ -189,6 +196,8 @@ prediction: {samples: 300, interval: 1800}
 }
 
 TEST_F(RtfCli, SameBytesWhateverTheThreadCount) {
+  EMAPHM_SKIP_UNDER_SANITIZERS(
+      "long run-to-failure trajectories; workflow_run_to_failure_test runs their code");
   const CliResult one = Cli({"prognose", "evaluate", config_, "--scenario", scenario_, "--runs",
                              "3", "--threads", "1", "--json", Path("one.json")});
   ASSERT_EQ(one.code, 0) << one.err;

@@ -14,6 +14,7 @@
 #include "emaphm/ema/parameters.h"
 #include "emaphm/ema/run.h"
 #include "emaphm/ema/scenario.h"
+#include "sanitizers.h"
 
 namespace emaphm::ema {
 namespace {
@@ -90,9 +91,7 @@ double RmsPhase(const TimeSeries& ts, double t0, double t1) {
 }
 
 double Last(const TimeSeries& ts, const std::string& name) { return ts.Get(name).values.back(); }
-double First(const TimeSeries& ts, const std::string& name) {
-  return ts.Get(name).values.front();
-}
+double First(const TimeSeries& ts, const std::string& name) { return ts.Get(name).values.front(); }
 
 // The per-phase clamp bounds every phase current of every bundled fault scenario. The clamp acts
 // at the current-loop samples (T = 100 us): a phase at I_ph = 8 A gets the opposite rail at the
@@ -102,6 +101,8 @@ double First(const TimeSeries& ts, const std::string& name) {
 // limit and the measured overshoot is about 1 A. The bound asserted: 1.25 I_ph = 10 A. (Before
 // the clamp: 17 A on winding-short.yaml at 30.4 s, 5 % of the samples over 8 A in 30-34 s.)
 TEST(SimFidelity, PhaseCurrentsStayWithinTheClampOnEveryFaultScenario) {
+  EMAPHM_SKIP_UNDER_SANITIZERS(
+      "eight whole fault scenarios; the simulator's unit tests run its code");
   const DriveParams drive;
   const double bound = 1.25 * drive.phase_current_limit;
   for (const char* name : {"winding-short", "power-loss", "jam", "bearing-wear", "demagnetization",
@@ -110,8 +111,8 @@ TEST(SimFidelity, PhaseCurrentsStayWithinTheClampOnEveryFaultScenario) {
     const double end = r.series.time().back() + 1.0;
     double peak = 0.0;
     for (const char* ph : {"a", "b", "c"}) {
-      peak = std::max(peak, MaxAbs(r.series, std::string("test.motor.phase_") + ph + "_current",
-                                   0.0, end));
+      peak = std::max(
+          peak, MaxAbs(r.series, std::string("test.motor.phase_") + ph + "_current", 0.0, end));
     }
     EXPECT_LT(peak, bound) << name;
     if (std::string(name) == "winding-short") {
@@ -198,7 +199,8 @@ profiles:
     const RunResult healthy = RunYaml(base, sets);
     const RunResult biased = RunYaml(base + R"(faults:
   - {target: test.drive.voltage_command, kind: bias, value: -1.0}
-)", sets);
+)",
+                                     sets);
     const double i0 = RmsPhase(healthy.series, 0.5, 2.0);
     EXPECT_NEAR(RmsPhase(biased.series, 0.5, 2.0), i0, 0.02 * i0) << fidelity;
     auto max_error = [](const TimeSeries& ts) {
@@ -260,16 +262,15 @@ profiles:
   const double source = Last(ts, "test.energy.source");
   const double cap = Last(ts, "test.energy.capacitor") - First(ts, "test.energy.capacitor");
   const double chopper = Last(ts, "test.energy.chopper");
-  const double supply_side = Last(ts, "test.energy.supply_loss") + chopper + cap +
-                             Last(ts, "test.energy.electrical");
+  const double supply_side =
+      Last(ts, "test.energy.supply_loss") + chopper + cap + Last(ts, "test.energy.electrical");
   EXPECT_GT(chopper, 1.0);
   EXPECT_GT(Extreme(ts, "test.supply.bus_voltage", 0.0, 3.0, true), 275.0);
   EXPECT_NEAR(supply_side, source, 0.01 * source);
   const double motor_side = Last(ts, "test.energy.copper") + Last(ts, "test.energy.friction") +
                             Last(ts, "test.energy.output") + Last(ts, "test.energy.stored") -
                             First(ts, "test.energy.stored") + Last(ts, "test.energy.inductance");
-  EXPECT_NEAR(motor_side + supply_side - Last(ts, "test.energy.electrical"), source,
-              0.01 * source);
+  EXPECT_NEAR(motor_side + supply_side - Last(ts, "test.energy.electrical"), source, 0.01 * source);
 }
 
 // Through a step and a ramp of phase A's turns fraction: v = R i + d(L i)/dt + e keeps each
@@ -280,7 +281,8 @@ profiles:
 // than 10 % of that work (before: the residual jumped by the whole magnetic-energy change,
 // -12.4 mJ, with nothing to book it).
 TEST(SimFidelity, EnergyBalanceThroughATurnsFractionStepAndRamp) {
-  for (const char* profile : {"{shape: step, start: 0.5}", "{shape: ramp, start: 0.5, full: 0.52}"}) {
+  for (const char* profile :
+       {"{shape: step, start: 0.5}", "{shape: ramp, start: 0.5, full: 0.52}"}) {
     const RunResult r = RunYaml(std::string(R"(
 configuration: single-actuator
 duration: 1
@@ -300,7 +302,8 @@ faults:
           static_cast<std::size_t>(std::lower_bound(tt.begin(), tt.end(), t) - tt.begin());
       auto at = [&](const char* n) { return ts.Get(n).values[i]; };
       return at("test.energy.electrical") - at("test.energy.copper") - at("test.energy.friction") -
-             at("test.energy.output") - (at("test.energy.stored") - First(ts, "test.energy.stored")) -
+             at("test.energy.output") -
+             (at("test.energy.stored") - First(ts, "test.energy.stored")) -
              at("test.energy.inductance");
     };
     const double work = std::fabs(Last(ts, "test.energy.inductance"));

@@ -5,11 +5,9 @@
 #include <cmath>
 #include <limits>
 
-namespace emaphm::diagnosis {
+#include "emaphm/core/numbers.h"
 
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}  // namespace
+namespace emaphm::diagnosis {
 
 const char* IndicatorUnit(int i) {
   static const char* const k[kNumIndicators] = {"1", "1", "m", "1", "1"};

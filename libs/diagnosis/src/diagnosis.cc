@@ -5,12 +5,11 @@
 #include <limits>
 
 #include "layout.h"
+#include "emaphm/core/numbers.h"
 
 namespace emaphm::diagnosis {
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace
 

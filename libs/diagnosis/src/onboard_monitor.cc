@@ -8,12 +8,11 @@
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/waveforms.h"
+#include "emaphm/core/numbers.h"
 
 namespace emaphm::diagnosis {
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // InputError at `dotted_key` of the config file (at its deepest present parent if absent).
 [[noreturn]] void ConfigError(const DiagnosisConfig& config, std::string_view dotted_key,

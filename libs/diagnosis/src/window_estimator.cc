@@ -10,11 +10,11 @@
 #include <limits>
 #include <memory>
 
+#include "emaphm/core/numbers.h"
+
 namespace emaphm::diagnosis {
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The unknowns in the diagnosis's own namespace "diag.estimate." (estimated, lumped quantities
 // of the reduced model, not simulator parameters), with units and meaning.

@@ -8,11 +8,11 @@
 #include <numeric>
 
 #include "emaphm/core/error.h"
+#include "emaphm/core/numbers.h"
 
 namespace emaphm::prognostics {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kLast = kQuantileCount - 1;
 
 // P(X <= x) and P(X < x) of the piecewise-linear CDF through the quantiles (equal at every x

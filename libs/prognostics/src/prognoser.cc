@@ -7,14 +7,13 @@
 #include <limits>
 
 #include "emaphm/core/error.h"
+#include "emaphm/core/numbers.h"
 
 namespace emaphm::prognostics {
 
 namespace dg = emaphm::degradation;
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Normalised weights into data->weight; returns the effective sample size 1 / sum w^2.
 double Normalize(PrognoserData* d) {

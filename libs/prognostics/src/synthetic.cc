@@ -11,14 +11,13 @@
 #include <thread>
 
 #include "emaphm/core/error.h"
+#include "emaphm/core/numbers.h"
 
 namespace emaphm::prognostics {
 
 namespace dg = emaphm::degradation;
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Index of the duty segment for a uniform draw u, by cumulative fraction.
 std::size_t DrawSegment(const dg::Usage& usage, double u) {

@@ -13,7 +13,9 @@
 
 namespace emaphm::report {
 
-namespace {
+// Named rather than anonymous: the sections share helper names (Recognise, Build, ...)
+// and are compiled together in unity builds (EMAPHM_UNITY_BUILD).
+namespace campaign_section {
 
 Role Recognise(const Input& in) {
   return !in.is_series && in.json.is_object() &&
@@ -88,8 +90,11 @@ Figure ConfusionFigure(const nlohmann::json& c) {
                       {"fraction", Number(total > 0 ? n / total : 0.0)}});
     }
   }
-  const nlohmann::json x = {{"field", "isolated"}, {"type", "nominal"}, {"sort", cols},
-                            {"title", "isolated output"}, {"axis", {{"orient", "top"}}}};
+  const nlohmann::json x = {{"field", "isolated"},
+                            {"type", "nominal"},
+                            {"sort", cols},
+                            {"title", "isolated output"},
+                            {"axis", {{"orient", "top"}}}};
   const nlohmann::json y = {
       {"field", "inserted"}, {"type", "nominal"}, {"sort", names}, {"title", "inserted"}};
   nlohmann::json layers = nlohmann::json::array();
@@ -107,8 +112,9 @@ Figure ConfusionFigure(const nlohmann::json& c) {
   Figure f;
   f.slug = "campaign-confusion";
   f.title = "Confusion matrix over failure modes";
-  f.caption = "Runs by inserted failure mode (rows) and the output the diagnosis isolated "
-              "(columns, 'none' = no alarm after onset); colour: share of the row.";
+  f.caption =
+      "Runs by inserted failure mode (rows) and the output the diagnosis isolated "
+      "(columns, 'none' = no alarm after onset); colour: share of the row.";
   f.spec = TopLevel({{"width", 400}, {"data", {{"values", rows}}}, {"layer", layers}});
   return f;
 }
@@ -129,10 +135,11 @@ Section Build(const BuildContext& ctx, std::size_t index) {
                                Num(NumberAt(h, "false_alarm_rate_per_h"), 3),
                                Num(NumberAt(h, "false_alarm_rate_upper_95_per_h"), 3))});
   Table t;
-  t.caption = "Per failure mode (DXC terms): detection probability with its 95 % interval, "
-              "correct isolation, time to detect, severity error.";
-  t.header = {"failure mode", "runs", "Pd", "95 % interval", "P isolation", "TTD median [s]",
-              "TTD p90 [s]", "severity RMSE"};
+  t.caption =
+      "Per failure mode (DXC terms): detection probability with its 95 % interval, "
+      "correct isolation, time to detect, severity error.";
+  t.header = {"failure mode", "runs",           "Pd",          "95 % interval",
+              "P isolation",  "TTD median [s]", "TTD p90 [s]", "severity RMSE"};
   for (const auto& [id, m] : Child(j, "failure_modes").items()) {
     const auto& iv = Child(m, "detection_interval");
     t.rows.push_back(
@@ -149,8 +156,9 @@ Section Build(const BuildContext& ctx, std::size_t index) {
   return s;
 }
 
-}  // namespace
+}  // namespace campaign_section
 
-const SectionType kCampaignSection = {"campaign", "campaign summary JSON", Recognise, Build};
+const SectionType kCampaignSection = {"campaign", "campaign summary JSON",
+                                      campaign_section::Recognise, campaign_section::Build};
 
 }  // namespace emaphm::report

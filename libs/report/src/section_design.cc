@@ -16,7 +16,9 @@
 
 namespace emaphm::report {
 
-namespace {
+// Named rather than anonymous: the sections share helper names (Recognise, Build, ...)
+// and are compiled together in unity builds (EMAPHM_UNITY_BUILD).
+namespace design_section {
 
 constexpr const char* kSchema = "emaphm.design.analysis/";
 constexpr const char* kRoman[] = {"I", "II", "III", "IV"};
@@ -379,9 +381,9 @@ Section Build(const BuildContext& ctx, std::size_t index) {
   return s;
 }
 
-}  // namespace
+}  // namespace design_section
 
 const SectionType kDesignSection = {"design", "design analysis JSON (emaphm.design.analysis/1)",
-                                    Recognise, Build};
+                                    design_section::Recognise, design_section::Build};
 
 }  // namespace emaphm::report

@@ -22,7 +22,9 @@
 
 namespace emaphm::report {
 
-namespace {
+// Named rather than anonymous: the sections share helper names (Recognise, Build, ...)
+// and are compiled together in unity builds (EMAPHM_UNITY_BUILD).
+namespace diagnosis_section {
 
 constexpr const char* kModes[] = {"winding_short", "bearing_wear", "position_sensor"};
 constexpr const char* kIndicators[] = {"winding", "friction", "bias", "gain", "residual"};
@@ -457,9 +459,9 @@ Section Build(const BuildContext& ctx, std::size_t index) {
   return s;
 }
 
-}  // namespace
+}  // namespace diagnosis_section
 
 const SectionType kDiagnosisSection = {"diagnosis", "diagnosis output (HDF5/CSV) or summary JSON",
-                                       Recognise, Build};
+                                       diagnosis_section::Recognise, diagnosis_section::Build};
 
 }  // namespace emaphm::report

@@ -13,7 +13,9 @@
 
 namespace emaphm::report {
 
-namespace {
+// Named rather than anonymous: the sections share helper names (Recognise, Build, ...)
+// and are compiled together in unity builds (EMAPHM_UNITY_BUILD).
+namespace evaluation_section {
 
 constexpr const char* kTruth[] = {"healthy", "winding_short", "bearing_wear", "position_sensor"};
 constexpr const char* kPredicted[] = {"healthy",         "winding_short", "bearing_wear",
@@ -221,9 +223,9 @@ Section Build(const BuildContext& ctx, std::size_t index) {
   return s;
 }
 
-}  // namespace
+}  // namespace evaluation_section
 
-const SectionType kEvaluationSection = {"evaluation", "diagnosis evaluation JSON", Recognise,
-                                        Build};
+const SectionType kEvaluationSection = {"evaluation", "diagnosis evaluation JSON",
+                                        evaluation_section::Recognise, evaluation_section::Build};
 
 }  // namespace emaphm::report

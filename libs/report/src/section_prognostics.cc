@@ -19,7 +19,9 @@
 
 namespace emaphm::report {
 
-namespace {
+// Named rather than anonymous: the sections share helper names (Recognise, Build, ...)
+// and are compiled together in unity builds (EMAPHM_UNITY_BUILD).
+namespace prognostics_section {
 
 constexpr const char* kRunSchema = "emaphm.prognostics.run/";
 constexpr const char* kEvaluationSchema = "emaphm.prognostics.evaluation/";
@@ -351,11 +353,13 @@ Section BuildEvaluation(const BuildContext& ctx, std::size_t index) {
   return s;
 }
 
-}  // namespace
+}  // namespace prognostics_section
 
 const SectionType kPrognosticsSection = {"prognostics", "prognostics run summary JSON",
-                                         RecogniseRun, BuildRun};
+                                         prognostics_section::RecogniseRun,
+                                         prognostics_section::BuildRun};
 const SectionType kPrognosticsEvaluationSection = {
-    "prognostics-evaluation", "prognostics evaluation JSON", RecogniseEvaluation, BuildEvaluation};
+    "prognostics-evaluation", "prognostics evaluation JSON",
+    prognostics_section::RecogniseEvaluation, prognostics_section::BuildEvaluation};
 
 }  // namespace emaphm::report

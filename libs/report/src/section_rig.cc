@@ -13,7 +13,9 @@
 
 namespace emaphm::report {
 
-namespace {
+// Named rather than anonymous: the sections share helper names (Recognise, Build, ...)
+// and are compiled together in unity builds (EMAPHM_UNITY_BUILD).
+namespace rig_section {
 
 constexpr const char* kSchema = "emaphm.validation.rig/";
 
@@ -254,9 +256,10 @@ Section Build(const BuildContext& ctx, std::size_t index) {
   return s;
 }
 
-}  // namespace
+}  // namespace rig_section
 
-const SectionType kRigValidationSection = {
-    "rig-validation", "rig validation JSON (emaphm.validation.rig/1)", Recognise, Build};
+const SectionType kRigValidationSection = {"rig-validation",
+                                           "rig validation JSON (emaphm.validation.rig/1)",
+                                           rig_section::Recognise, rig_section::Build};
 
 }  // namespace emaphm::report

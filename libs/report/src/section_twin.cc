@@ -19,7 +19,9 @@
 
 namespace emaphm::report {
 
-namespace {
+// Named rather than anonymous: the sections share helper names (Recognise, Build, ...)
+// and are compiled together in unity builds (EMAPHM_UNITY_BUILD).
+namespace twin_section {
 
 constexpr const char* kTuningSchema = "emaphm.twin.tuning/";
 constexpr double kRatioTarget = 2.0;  // issue 19: healthy-trace RMS within 2x the scatter
@@ -368,10 +370,10 @@ Section Build(const BuildContext& ctx, std::size_t index) {
   return s;
 }
 
-}  // namespace
+}  // namespace twin_section
 
 const SectionType kTwinSection = {
     "twin", "twin check JSON (emaphm.twin.tuning/1) or twin overlay JSON (emaphm.twin.overlay/1)",
-    Recognise, Build};
+    twin_section::Recognise, twin_section::Build};
 
 }  // namespace emaphm::report

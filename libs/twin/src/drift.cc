@@ -8,11 +8,10 @@
 
 #include "emaphm/core/error.h"
 #include "emaphm/validation/rig_validation.h"
+#include "run_list.h"
 
 namespace emaphm::twin {
 namespace {
-
-bool Contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
 double RmsAbout(const std::vector<double>& y, const std::vector<double>& reference) {
   double s = 0.0;

@@ -6,20 +6,21 @@
 #include <numbers>
 
 #include "emaphm/core/error.h"
+#include "emaphm/core/units.h"
 #include "emaphm/validation/cranfield_labels.h"
 
 namespace emaphm::twin {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kNominalBall = 3.15e-3;  // README
 
-double LeadAngleTangent(const ScrewParams& s) { return s.lead / (kPi * s.pitch_diameter); }
+double LeadAngleTangent(const ScrewParams& s) { return s.lead / (units::kPi * s.pitch_diameter); }
 
 // Preload drag torque T_p = K tan(lambda)^-1/2 F_p l / (2 pi) (ball-screw catalogue formula).
 double PreloadDragForce(const ScrewParams& s, const FaultPhysics& f, double k) {
-  const double torque = k / std::sqrt(LeadAngleTangent(s)) * f.preload * s.lead / (2.0 * kPi);
-  return torque / (s.lead / (2.0 * kPi));  // as an axial force at the nut [N]
+  const double torque =
+      k / std::sqrt(LeadAngleTangent(s)) * f.preload * s.lead / (2.0 * units::kPi);
+  return torque / (s.lead / (2.0 * units::kPi));  // as an axial force at the nut [N]
 }
 
 // Degreasing scales the contacts' friction by mu_s,dry / mu_s,lub (DryContactFriction): the
@@ -32,14 +33,15 @@ void LackOfLubrication(int stage, const FaultPhysics& f, RigParams* p) {
   p->friction.coulomb_retract += extra;
   p->friction.viscous *= f.viscous_dry_fraction;
   if (stage >= 2) {
-    p->friction.seal_drag += f.seals * f.seal_friction * f.seal_pressure * kPi *
+    p->friction.seal_drag += f.seals * f.seal_friction * f.seal_pressure * units::kPi *
                              p->screw.pitch_diameter * f.seal_width;
   }
 }
 
 void Backlash(int stage, const FaultPhysics& f, RigParams* p) {
   const double ball = stage == 1 ? 3.0e-3 : 2.5e-3;
-  p->screw.backlash = BallInGothicArch(kNominalBall, ball, f.contact_angle, f.groove_conformity).axial_play;
+  p->screw.backlash =
+      BallInGothicArch(kNominalBall, ball, f.contact_angle, f.groove_conformity).axial_play;
   p->screw.ball_diameter = ball;
   p->screw.stiffness *= f.unloaded_stiffness_fraction;
   const double drag = PreloadDragForce(p->screw, f, f.preload_drag_factor);  // preload lost
@@ -65,27 +67,29 @@ void Spalling(int stage, const FaultPhysics& f, RigParams* p) {
     if (stage >= 7) defects.push_back({-1.0, 4.0e-3, 1.0});
   }
   const auto& s = p->screw;
-  const double balls_per_turn = kPi * s.pitch_diameter / s.ball_diameter;
+  const double balls_per_turn = units::kPi * s.pitch_diameter / s.ball_diameter;
   // Each ball crossing a pit sinks by h and is lifted out against its load P_b, the work P_b h
   // lost per crossing; N_pt / 2 balls cross per screw revolution, so the mean drag is
   // T = P_b h N_pt / (4 pi), P_b = (F_p + |F_ax|) / (z sin alpha). The a / d_b balls over a pit
   // carry no preload (its depth is far beyond their Hertz deflection): the preload drag T_p
   // falls by their share a / (d_b z) while the defect is under the nut.
   const double per_ball = 1.0 / (s.balls * std::sin(f.contact_angle));
-  const double preload_torque = PreloadDragForce(s, f, f.preload_drag_factor) * s.lead / (2.0 * kPi);
+  const double preload_torque =
+      PreloadDragForce(s, f, f.preload_drag_factor) * s.lead / (2.0 * units::kPi);
   for (const auto& d : defects) {
     const double depth = f.pit_depth * d.depth_factor * d.length / 4.0e-3;  // grows with the pit
     const double h = BallDrop(s.ball_diameter, d.length, depth);
-    const double c = per_ball * h * balls_per_turn / (4.0 * kPi);
+    const double c = per_ball * h * balls_per_turn / (4.0 * units::kPi);
     const double relief = preload_torque * d.length / (s.ball_diameter * s.balls);
-    p->screw.spalls.push_back({f.spall_position + d.offset_leads * s.lead, c * f.preload, c, 1.0, relief});
+    p->screw.spalls.push_back(
+        {f.spall_position + d.offset_leads * s.lead, c * f.preload, c, 1.0, relief});
   }
 }
 
 }  // namespace
 
 bool FaultPhysics::IsValid(std::string* error) const {
-  const bool ok = contact_angle > 0.0 && contact_angle < kPi / 2 && preload >= 0.0 &&
+  const bool ok = contact_angle > 0.0 && contact_angle < units::kPi / 2 && preload >= 0.0 &&
                   rolling_friction_lubricated > 0.0 && sliding_friction_lubricated > 0.0 &&
                   sliding_friction_dry > 0.0 && groove_conformity > 0.5 &&
                   viscous_dry_fraction >= 0.0 && seal_pressure >= 0.0 && seal_width >= 0.0 &&
@@ -106,7 +110,8 @@ double DryContactFriction(const FaultPhysics& f) {
 
 double PreloadLiftOffLoad(double preload) { return std::pow(2.0, 1.5) * preload; }
 
-GrooveContact BallInGothicArch(double nominal_ball, double ball, double contact_angle, double conformity) {
+GrooveContact BallInGothicArch(double nominal_ball, double ball, double contact_angle,
+                               double conformity) {
   const double c = (2.0 * conformity - 1.0) * nominal_ball;
   const double span = std::max(2.0 * conformity * nominal_ball - ball, c);  // 2 R - d, >= c
   const double axial = std::sqrt(span * span - std::pow(c * std::cos(contact_angle), 2));
@@ -136,10 +141,17 @@ RigParams ApplyRigFault(const RigParams& healthy, const std::string& condition,
                                  condition, max_stage[static_cast<int>(fault)]));
   }
   switch (fault) {
-    case validation::RigFault::kNone: break;
-    case validation::RigFault::kLubrication: LackOfLubrication(stage, physics, &p); break;
-    case validation::RigFault::kBacklash: Backlash(stage, physics, &p); break;
-    case validation::RigFault::kSpalling: Spalling(stage, physics, &p); break;
+    case validation::RigFault::kNone:
+      break;
+    case validation::RigFault::kLubrication:
+      LackOfLubrication(stage, physics, &p);
+      break;
+    case validation::RigFault::kBacklash:
+      Backlash(stage, physics, &p);
+      break;
+    case validation::RigFault::kSpalling:
+      Spalling(stage, physics, &p);
+      break;
   }
   return p;
 }

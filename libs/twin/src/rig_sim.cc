@@ -5,26 +5,27 @@
 #include <numbers>
 
 #include "emaphm/core/random.h"
+#include "emaphm/core/units.h"
 #include "emaphm/core/waveforms.h"
 
 namespace emaphm::twin {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kTwoPi = 2.0 * kPi;
+constexpr double kTwoPi = 2.0 * units::kPi;
 constexpr double kAmplitudeTimeConstant = 2.0e-2;  // [s] drive's supply-limit loop
 
 struct MotionState {
   double theta = 0.0, omega = 0.0, theta_cmd = 0.0;
-  double ia = 0.0, ib = 0.0;  // kFull
-  double amplitude = 0.0;     // I [A]
+  double ia = 0.0, ib = 0.0;                        // kFull
+  double amplitude = 0.0;                           // I [A]
   double integral = 0.0, u = 0.0, step_rate = 0.0;  // [m/s]
   double x = 0.0, x_filtered = 0.0, i_filtered = 0.0;
   double electromagnetic_power = 0.0;  // T_e omega without detent, low-passed [W]
   double torque_demand = 0.0;          // r F_ax + b_r omega, low-passed [N*m]
 };
 
-double FrictionForce(const FrictionParams& f, const ProfileParams& pr, double load, double x, double v) {
+double FrictionForce(const FrictionParams& f, const ProfileParams& pr, double load, double x,
+                     double v) {
   const double s = SmoothSign(v / f.smoothing_speed);
   const double w = 0.5 * (1.0 + s);
   const double xi = std::clamp(2.0 * (x - pr.low) / (pr.high - pr.low) - 1.0, -1.0, 1.0);
@@ -59,7 +60,8 @@ double AmplitudeTarget(const RigParams& p, double electromagnetic_power, double 
       p.drive.efficiency * (limit * p.drive.bus_voltage - p.drive.quiescent_power) -
       electromagnetic_power;
   const double amplitude = std::sqrt(std::max(copper, 0.0) / p.motor.resistance);
-  const double floor = std::fabs(torque_demand) / (p.motor.torque_constant * std::sin(kPi / 3.0));
+  const double floor =
+      std::fabs(torque_demand) / (p.motor.torque_constant * std::sin(units::kPi / 3.0));
   return std::clamp(amplitude, std::min(floor, run), run);
 }
 
@@ -116,7 +118,8 @@ SimulatedCycle SimulateRigCycle(const RigParams& p, const CycleRequest& req) {
     const double t = t0 + k * h;
     if (k % n_ctrl == 0) {
       const double e = SetPoint(p.profile, t) - (s.x_filtered + sd_x * loop_noise.Normal());
-      const double raw = p.controller.kp * e + p.controller.ki * (s.integral + e * p.controller.period);
+      const double raw =
+          p.controller.kp * e + p.controller.ki * (s.integral + e * p.controller.period);
       if (std::fabs(raw) < p.controller.max_speed) s.integral += e * p.controller.period;
       s.u = std::clamp(raw, -p.controller.max_speed, p.controller.max_speed);
     }

@@ -11,11 +11,10 @@
 #include "emaphm/twin/rig_sim.h"
 #include "emaphm/validation/cranfield_labels.h"
 #include "emaphm/validation/features.h"
+#include "run_list.h"
 
 namespace emaphm::twin {
 namespace {
-
-bool Contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
 struct MeanStd {
   double mean = 0.0, std = 0.0;

@@ -9,11 +9,10 @@
 
 #include "emaphm/core/error.h"
 #include "protocol.h"
+#include "ratio.h"
 
 namespace emaphm::validation {
 namespace {
-
-double Ratio(int a, int b) { return b > 0 ? double(a) / double(b) : std::nan(""); }
 
 }  // namespace
 

@@ -4,11 +4,10 @@
 #include <string>
 
 #include "emaphm/core/json.h"
+#include "ratio.h"
 
 namespace emaphm::validation {
 namespace {
-
-double Ratio(int a, int b) { return b > 0 ? double(a) / double(b) : std::nan(""); }
 
 nlohmann::json ConfusionJson(const int m[kRigFaultClasses][kRigFaultClasses]) {
   nlohmann::json j;

@@ -4,14 +4,11 @@
 #include <utility>
 
 #include "emaphm/core/error.h"
+#include "elapsed.h"
 
 namespace emaphm::workflow {
 
 namespace {
-
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 
 CampaignStore OpenStore(const CampaignSpec& spec, const std::string& path, bool resume,
                         std::size_t planned) {

@@ -10,6 +10,7 @@
 #include "emaphm/diagnosis/detection.h"
 #include "emaphm/ema/scenario.h"
 #include "emaphm/workflow/campaign_dispatch.h"
+#include "elapsed.h"
 
 namespace emaphm::workflow {
 
@@ -18,10 +19,6 @@ namespace dx = emaphm::diagnosis;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
 
 struct TimeLimitReached {};
 

@@ -17,6 +17,7 @@
 #include "emaphm/ema/blocks.h"
 #include "emaphm/ema/scenario.h"
 #include "run_to_failure_internal.h"
+#include "emaphm/core/numbers.h"
 
 namespace emaphm::workflow {
 
@@ -25,9 +26,6 @@ namespace dx = emaphm::diagnosis;
 namespace pg = emaphm::prognostics;
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 constexpr const char* kCopperEnergy = "test.energy.copper";
 constexpr const char* kWindingTemperature = "test.motor.winding_temperature";

@@ -9,6 +9,7 @@
 #include "emaphm/core/random.h"
 #include "emaphm/prognostics/report_json.h"
 #include "run_to_failure_internal.h"
+#include "emaphm/core/numbers.h"
 
 namespace emaphm::workflow {
 
@@ -16,8 +17,6 @@ namespace dg = emaphm::degradation;
 namespace pg = emaphm::prognostics;
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Index of the mission for a uniform draw u, by cumulative fraction.
 std::size_t DrawMission(const std::vector<RtfMission>& missions, double u) {
