@@ -5,11 +5,12 @@
 #include <limits>
 #include <numbers>
 
+#include "emaphm/core/numbers.h"
+
 namespace emaphm::diagnosis {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 using Vec3 = std::array<double, 3>;
 using Mat3 = std::array<std::array<double, 3>, 3>;
 
