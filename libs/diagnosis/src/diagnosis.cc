@@ -9,10 +9,6 @@
 
 namespace emaphm::diagnosis {
 
-namespace {
-
-}  // namespace
-
 bool WindowOptions::IsValid(std::string* error) const {
   auto fail = [&](const char* m) {
     if (error != nullptr) *error = m;

@@ -12,9 +12,6 @@
 #include "ratio.h"
 
 namespace emaphm::validation {
-namespace {
-
-}  // namespace
 
 CycleRecord MakeCycleRecord(const RigCycle& cycle, const SegmentationOptions& segmentation,
                             const FeatureOptions& features) {
