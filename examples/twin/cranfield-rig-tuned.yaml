@@ -35,7 +35,11 @@ screw:
   inertia: 3e-05
   stiffness: 3608185.233888928
   backlash: 0
-  backlash_force: 5
+load_train:
+  nut_mass: 2
+  restitution: 0.5
+  cell_stiffness: 0
+  bandwidth: 125
 friction:
   coulomb_extend: 480.56147493493705
   coulomb_retract: 449.2833186822854

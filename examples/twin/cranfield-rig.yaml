@@ -26,8 +26,13 @@ screw:
   inertia: 3.0e-5            # G: 16 mm x 0.3 m steel screw (2.5e-5) + coupling
   stiffness: 4.4e6           # G, T: N/m screw, nut, load cell and frame in series
   backlash: 0.0              # R: anti-backlash (preloaded) nut
-  backlash_force: 5.0        # G
-friction:                    # T (identified); nut, seals and motor losses as one force
+load_train:                  # twin/nut.h; the README is silent
+  nut_mass: 2.0              # G: double nut ~0.4 kg, carriage ~1 kg, load cell half and rod end
+  restitution: 0.5           # G: steel ball on steel groove through a grease film
+  cell_stiffness: 0.0        # ideal load force (the load actuator's loop is not identified)
+  bandwidth: 125.0           # G: ~20 Hz force loop of a stepper-driven load actuator
+friction:                    # T (identified); motor, bearing and ball-contact losses on the screw side
+
   coulomb_extend: 470.0
   coulomb_retract: 440.0
   load_coefficient: 0.5

@@ -43,7 +43,6 @@ void Backlash(int stage, const FaultPhysics& f, RigParams* p) {
   p->screw.backlash =
       BallInGothicArch(kNominalBall, ball, f.contact_angle, f.groove_conformity).axial_play;
   p->screw.ball_diameter = ball;
-  p->screw.stiffness *= f.unloaded_stiffness_fraction;
   const double drag = PreloadDragForce(p->screw, f, f.preload_drag_factor);  // preload lost
   p->friction.coulomb_extend = std::max(0.0, p->friction.coulomb_extend - drag);
   p->friction.coulomb_retract = std::max(0.0, p->friction.coulomb_retract - drag);
@@ -93,7 +92,7 @@ bool FaultPhysics::IsValid(std::string* error) const {
                   rolling_friction_lubricated > 0.0 && sliding_friction_lubricated > 0.0 &&
                   sliding_friction_dry > 0.0 && groove_conformity > 0.5 &&
                   viscous_dry_fraction >= 0.0 && seal_pressure >= 0.0 && seal_width >= 0.0 &&
-                  seals >= 0 && seal_friction >= 0.0 && unloaded_stiffness_fraction > 0.0 &&
+                  seals >= 0 && seal_friction >= 0.0 &&
                   pit_depth > 0.0;
   if (!ok && error) *error = "fault physics: a constant is out of its physical range";
   return ok;

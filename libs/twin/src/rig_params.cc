@@ -57,7 +57,7 @@ void ReadSpalls(const yaml::Node& list, ScrewParams* s) {
 }
 
 void ReadSections(const yaml::Node& root, RigParams* p) {
-  root.CheckKeys({"motor", "drive", "screw", "friction", "controller", "profile", "sensors",
+  root.CheckKeys({"motor", "drive", "screw", "load_train", "friction", "controller", "profile", "sensors",
                   "electrical", "step"});
   auto section = [&](const char* key) { return root.Optional(key); };
   if (const auto n = section("motor")) {
@@ -86,13 +86,19 @@ void ReadSections(const yaml::Node& root, RigParams* p) {
                      {"inertia", &s.inertia, 0.0, 1.0},
                      {"stiffness", &s.stiffness, 1e3, 1e12},
                      {"backlash", &s.backlash, 0.0, 0.01},
-                     {"backlash_force", &s.backlash_force, 1e-3, 1e4},
                      {"nut_length", &s.nut_length, 1e-3, 1.0},
                      {"ball_diameter", &s.ball_diameter, 1e-4, 0.05},
                      {"pitch_diameter", &s.pitch_diameter, 1e-3, 0.5}},
                 {"balls", "spalls"});
     s.balls = ReadInt(*n, "balls", s.balls, 1, 10000);
     if (const auto sp = n->Optional("spalls")) ReadSpalls(*sp, &s);
+  }
+  if (const auto n = section("load_train")) {
+    auto& l = p->load_train;
+    ReadNumbers(*n, {{"nut_mass", &l.nut_mass, 1e-3, 1e3},
+                     {"restitution", &l.restitution, 1e-3, 1.0},
+                     {"cell_stiffness", &l.cell_stiffness, 0.0, 1e12},
+                     {"bandwidth", &l.bandwidth, 1e-2, 1e6}});
   }
   if (const auto n = section("friction")) {
     auto& f = p->friction;
@@ -206,8 +212,7 @@ std::string FormatRigParams(const RigParams& p, const std::string& header) {
   section("screw", {{"lead", s.lead}, {"pitch_diameter", s.pitch_diameter},
                     {"ball_diameter", s.ball_diameter}, {"balls", s.balls},
                     {"nut_length", s.nut_length}, {"inertia", s.inertia},
-                    {"stiffness", s.stiffness}, {"backlash", s.backlash},
-                    {"backlash_force", s.backlash_force}});
+                    {"stiffness", s.stiffness}, {"backlash", s.backlash}});
   if (!s.spalls.empty()) {
     out += "  spalls:\n";
     for (const auto& sp : s.spalls) {
@@ -216,6 +221,9 @@ std::string FormatRigParams(const RigParams& p, const std::string& header) {
                          sp.position, sp.drag_torque, sp.drag_per_newton, sp.ripple, sp.preload_relief);
     }
   }
+  const auto& l = p.load_train;
+  section("load_train", {{"nut_mass", l.nut_mass}, {"restitution", l.restitution},
+                         {"cell_stiffness", l.cell_stiffness}, {"bandwidth", l.bandwidth}});
   const auto& f = p.friction;
   section("friction", {{"coulomb_extend", f.coulomb_extend}, {"coulomb_retract", f.coulomb_retract},
                        {"load_coefficient", f.load_coefficient}, {"seal_drag", f.seal_drag},

@@ -7,6 +7,7 @@
 #include "emaphm/core/random.h"
 #include "emaphm/core/units.h"
 #include "emaphm/core/waveforms.h"
+#include "emaphm/twin/nut.h"
 
 namespace emaphm::twin {
 namespace {
@@ -19,7 +20,8 @@ struct MotionState {
   double ia = 0.0, ib = 0.0;                        // kFull
   double amplitude = 0.0;                           // I [A]
   double integral = 0.0, u = 0.0, step_rate = 0.0;  // [m/s]
-  double x = 0.0, x_filtered = 0.0, i_filtered = 0.0;
+  NutState nut;
+  double x_filtered = 0.0, i_filtered = 0.0;
   double electromagnetic_power = 0.0;  // T_e omega without detent, low-passed [W]
   double torque_demand = 0.0;          // r F_ax + b_r omega, low-passed [N*m]
 };
@@ -31,7 +33,7 @@ double FrictionForce(const FrictionParams& f, const ProfileParams& pr, double lo
   const double xi = std::clamp(2.0 * (x - pr.low) / (pr.high - pr.low) - 1.0, -1.0, 1.0);
   const double coulomb = f.coulomb_extend * w + f.coulomb_retract * (1.0 - w) +
                          f.stroke_slope * xi + f.stroke_curvature * 0.5 * (3.0 * xi * xi - 1.0) +
-                         f.load_coefficient * std::fabs(load) + f.seal_drag;
+                         f.load_coefficient * std::fabs(load);
   return coulomb * s + f.viscous * v;
 }
 
@@ -104,12 +106,15 @@ SimulatedCycle SimulateRigCycle(const RigParams& p, const CycleRequest& req) {
   c.load = req.load;
 
   MotionState s;
-  s.theta_cmd = p.profile.low / r;
-  // At rest the field holds the load at the static load angle: k I sin(N_r delta) = r F_ext.
+  // At rest the nut sits at the low end on its flank (NutAtRest) and the field holds the load at
+  // the static load angle: k I sin(N_r delta) = r F_ext.
+  const double flank = p.profile.low - NutAtRest(p.screw.stiffness, p.screw.backlash, 0.0, req.load).x;
   const double hold = r * req.load / (m.torque_constant * p.drive.run_current);
-  s.theta = s.theta_cmd + (std::fabs(hold) < 1.0 ? std::asin(hold) / m.rotor_teeth : 0.0);
+  s.theta = flank / r;
+  s.theta_cmd = s.theta - (std::fabs(hold) < 1.0 ? std::asin(hold) / m.rotor_teeth : 0.0);
   s.amplitude = p.drive.run_current;
-  s.x = s.x_filtered = p.profile.low;
+  s.nut = NutAtRest(p.screw.stiffness, p.screw.backlash, flank, req.load);
+  s.x_filtered = s.nut.x;
   s.i_filtered = ema::StepperSupplyCurrent(p.drive, m.resistance * s.amplitude * s.amplitude);
   const double a_x = p.sensors.position_tau > 0 ? std::min(1.0, h / p.sensors.position_tau) : 1.0;
   const double a_i = p.sensors.current_tau > 0 ? std::min(1.0, h / p.sensors.current_tau) : 1.0;
@@ -151,16 +156,22 @@ SimulatedCycle SimulateRigCycle(const RigParams& p, const CycleRequest& req) {
       terminal_power = ema::StepperIdealTerminalPower(m, s.amplitude, amplitude_rate, em_power);
     }
     const double supply = ema::StepperSupplyCurrent(p.drive, terminal_power);
-    const double f_ax = FrictionForce(p.friction, p.profile, req.load, s.x, r * s.omega) - req.load;
+    const NutInputs nut_in{.screw = r * s.theta, .screw_velocity = r * s.omega,
+                           .external_load = req.load, .seal_drag = p.friction.seal_drag,
+                           .smoothing_speed = p.friction.smoothing_speed};
+    const double x_nut = s.nut.x;
+    const FlankFriction friction = [&](double v) {
+      return FrictionForce(p.friction, p.profile, req.load, x_nut, v);
+    };
+    const double f_ax =
+        StepNut(p.load_train, p.screw.stiffness, p.screw.backlash, nut_in, friction, h, &s.nut).screw_load;
     const double a_lim = h / kAmplitudeTimeConstant;
     s.electromagnetic_power += a_lim * (em_power - s.electromagnetic_power);
     s.torque_demand += a_lim * (r * f_ax + p.friction.rotor_damping * s.omega - s.torque_demand);
-    const double t_spall = SpallTorque(p.screw, s.x, s.theta, s.omega, omega_s, f_ax);
+    const double t_spall = SpallTorque(p.screw, s.nut.x, s.theta, s.omega, omega_s, f_ax);
     s.omega += h * (torque - p.friction.rotor_damping * s.omega - r * f_ax - t_spall) / inertia;
     s.theta += h * s.omega;
-    s.x = r * s.theta - f_ax / p.screw.stiffness -
-          0.5 * p.screw.backlash * std::tanh(f_ax / p.screw.backlash_force);
-    s.x_filtered += a_x * (s.x - s.x_filtered);
+    s.x_filtered += a_x * (s.nut.x - s.x_filtered);
     s.i_filtered += a_i * (supply - s.i_filtered);
 
     const double load_angle = std::fabs(m.rotor_teeth * (s.theta - s.theta_cmd));

@@ -92,24 +92,27 @@ TEST(Faults, SpallDragGrowsWithTheStages) {
   EXPECT_THROW((void)ApplyRigFault(healthy, "rust1"), InputError);
 }
 
-// The faults' signatures in the simulated traces: more current with dry friction, a position
-// step at the force reversal with backlash.
+// The faults' signatures in the simulated cycle: more current with dry friction; with backlash
+// the lost preload drag (-47.6 N of the nut's friction, -47.6 v / (eta_d V) of supply current)
+// and no position step at +20 kgf, where the load keeps the play closed.
 TEST(Faults, SignaturesInTheSimulatedCycle) {
   RigParams healthy = LoadRigParams(EMAPHM_SOURCE_DIR "/examples/twin/cranfield-rig.yaml");
+  healthy.drive.supply_current_limit = 0.0;
   const CycleRequest req{.load = 196.1, .noise = false};
   const auto h = SimulateRigCycle(healthy, req);
   const auto lub = SimulateRigCycle(ApplyRigFault(healthy, "lackLubrication2"), req);
   EXPECT_GT(Mean(lub.cycle.current, 60, 120), Mean(h.cycle.current, 60, 120) + 0.01);
-  const auto bl = SimulateRigCycle(ApplyRigFault(healthy, "backlash2"), req);
-  // At +20 kgf the axial force reverses at the retraction: the nut crosses the play b, and the
-  // loop sees a position step of up to b.
-  const double play = ApplyRigFault(healthy, "backlash2").screw.backlash;
+  const RigParams b2 = ApplyRigFault(healthy, "backlash2");
+  EXPECT_EQ(b2.screw.stiffness, healthy.screw.stiffness);
+  const auto bl = SimulateRigCycle(b2, req);
+  const double drop = 47.560 * 0.024 / (healthy.drive.efficiency * healthy.drive.bus_voltage);
+  EXPECT_NEAR(Mean(bl.cycle.current, 60, 120) - Mean(h.cycle.current, 60, 120), -drop, 2e-3);
+  EXPECT_NEAR(Mean(bl.cycle.current, 260, 320) - Mean(h.cycle.current, 260, 320), -drop, 2e-3);
   double largest = 0.0;
   for (std::size_t k = 0; k < h.position_error.size(); ++k) {
     largest = std::max(largest, std::fabs(bl.position_error[k] - h.position_error[k]));
   }
-  EXPECT_GT(largest, 0.3 * play);
-  EXPECT_LT(largest, 1.5 * play);
+  EXPECT_LT(largest, 0.05 * b2.screw.backlash);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "emaphm/core/error.h"
+#include "emaphm/twin/nut.h"
 #include "emaphm/twin/rig_params.h"
 
 namespace emaphm::twin {
@@ -136,6 +137,109 @@ TEST(RigSim, SameSeedSameCycleOtherSeedOtherNoise) {
   EXPECT_EQ(a.cycle.position, b.cycle.position);
   EXPECT_EQ(a.cycle.current, b.cycle.current);
   EXPECT_NE(a.cycle.current, c.cycle.current);
+}
+
+const FlankFriction kNoFriction = [](double) { return 0.0; };
+
+// Across the play under a constant force F the nut flies freely, x = -b/2 + F t^2 / (2 m), and
+// reaches the far flank after t_f = sqrt(2 m b / F) at v_i = sqrt(2 F b / m); without damping
+// (e = 1) it then compresses the contact to F / k + sqrt((F / k)^2 + m v_i^2 / k) (energy).
+TEST(Nut, FreeFlightAcrossThePlayAndTheTakeUp) {
+  const double b = 1.0e-3, k = 1.0e7, F = 50.0, h = 1.0e-7;
+  LoadTrainParams train{.nut_mass = 2.0, .restitution = 1.0};
+  NutState s{.x = -0.5 * b, .v = 0.0, .load_force = F};
+  const NutInputs in{.external_load = F};
+  const double t_f = std::sqrt(2.0 * train.nut_mass * b / F);
+  const double v_i = std::sqrt(2.0 * F * b / train.nut_mass);
+  double t = 0.0, arrival = -1.0, deepest = 0.0, largest_force = 0.0;
+  while (t < t_f + 0.01) {
+    const double f_b = StepNut(train, k, b, in, kNoFriction, h, &s).ball_force;
+    t += h;
+    if (arrival < 0.0 && s.x >= 0.5 * b) {
+      arrival = t;
+      EXPECT_NEAR(s.v, v_i, 1e-4 * v_i);
+    }
+    if (arrival < 0.0) {
+      EXPECT_EQ(f_b, 0.0);
+    }
+    deepest = std::max(deepest, s.x - 0.5 * b);
+    largest_force = std::max(largest_force, -f_b);
+  }
+  EXPECT_NEAR(arrival, t_f, 1e-5 * t_f);
+  const double d = F / k + std::sqrt(std::pow(F / k, 2) + train.nut_mass * v_i * v_i / k);
+  EXPECT_NEAR(deepest, d, 1e-3 * d);
+  EXPECT_NEAR(largest_force, k * d, 1e-3 * k * d);
+}
+
+// A free nut hitting the flank at v_0 rebounds at -e v_0 after half a damped period
+// pi / (omega_0 sqrt(1 - zeta^2)), omega_0 = sqrt(k / m), zeta = -ln e / sqrt(pi^2 + ln^2 e).
+TEST(Nut, TakeUpReboundsAtTheRestitution) {
+  const double b = 1.0e-3, k = 3.6e6, v0 = 0.01, h = 1.0e-7;
+  const LoadTrainParams train{.nut_mass = 2.0, .restitution = 0.5};
+  NutState s{.x = 0.5 * b, .v = v0};
+  bool contact = false;
+  double start = 0.0, t = 0.0;
+  while (t < 0.05) {
+    (void)StepNut(train, k, b, {}, kNoFriction, h, &s);
+    t += h;
+    if (!contact && s.x > 0.5 * b) {
+      contact = true;
+      start = t;
+    } else if (contact && s.x <= 0.5 * b) {
+      break;
+    }
+  }
+  const double l = std::log(0.5), zeta = -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+  EXPECT_NEAR(zeta, 0.2155, 1e-4);
+  EXPECT_NEAR(ContactDamping(k, 2.0, 0.5), 2.0 * zeta * std::sqrt(k * 2.0), 1e-9);
+  EXPECT_NEAR(s.v, -0.5 * v0, 2e-3 * v0);
+  EXPECT_NEAR(t - start, std::numbers::pi / (std::sqrt(k / 2.0) * std::sqrt(1 - zeta * zeta)), 1e-6);
+}
+
+// The load actuator follows the nut: at constant speed F_L = F_ext; under a constant
+// acceleration a the load cell's force falls behind by k_L a / omega_L^2 (apparent mass).
+TEST(Nut, LoadTrainLagsByItsApparentMassUnderAcceleration) {
+  const double k = 3.6e6, a = 0.1, h = 2.0e-5, F = 196.1;
+  const LoadTrainParams train{.nut_mass = 2.0, .cell_stiffness = 2.0e7, .bandwidth = 125.0};
+  NutState s = NutAtRest(k, 0.0, 0.0, F);
+  double t = 0.0;
+  for (; t < 0.3; t += h) {
+    (void)StepNut(train, k, 0.0, {.screw = 0.5 * a * t * t, .screw_velocity = a * t, .external_load = F},
+                  kNoFriction, h, &s);
+  }
+  EXPECT_NEAR(s.load_force - F, -2.0e7 * a / (125.0 * 125.0), 1.0);  // -128 N
+  const double v = a * t;
+  for (double t2 = 0.0; t2 < 0.3; t2 += h) {
+    (void)StepNut(train, k, 0.0, {.screw = 0.5 * a * t * t + v * t2, .screw_velocity = v, .external_load = F},
+                  kNoFriction, h, &s);
+  }
+  EXPECT_NEAR(s.load_force, F, 0.5);
+}
+
+// The play is crossed only where the nut-side force reverses. At +20 kgf the load holds the nut
+// on one flank through both movements (the friction acts on the screw side), so 1.43 mm of play
+// leaves the tracking as it was; with no load and a seal drag the nut crosses at each reversal
+// and the loop sees a step of up to b.
+TEST(RigSim, TheLoadKeepsThePlayClosed) {
+  RigParams p = Example();
+  RigParams loose = p;
+  loose.screw.backlash = 1.432e-3;
+  const auto h = SimulateRigCycle(p, {.load = 196.1, .noise = false});
+  const auto bl = SimulateRigCycle(loose, {.load = 196.1, .noise = false});
+  double largest = 0.0;
+  for (std::size_t k = 0; k < h.position_error.size(); ++k) {
+    largest = std::max(largest, std::fabs(bl.position_error[k] - h.position_error[k]));
+  }
+  EXPECT_LT(largest, 0.02 * loose.screw.backlash);
+  p.friction.seal_drag = loose.friction.seal_drag = 50.0;
+  const auto h0 = SimulateRigCycle(p, {.load = 0.0, .noise = false});
+  const auto bl0 = SimulateRigCycle(loose, {.load = 0.0, .noise = false});
+  largest = 0.0;
+  for (std::size_t k = 0; k < h0.position_error.size(); ++k) {
+    largest = std::max(largest, std::fabs(bl0.position_error[k] - h0.position_error[k]));
+  }
+  EXPECT_GT(largest, 0.5 * loose.screw.backlash);
+  EXPECT_LT(largest, 1.5 * loose.screw.backlash);
 }
 
 TEST(RigParams, BadConfigurationNamesFileLineAndKey) {

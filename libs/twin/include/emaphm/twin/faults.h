@@ -24,7 +24,6 @@ struct FaultPhysics {
   double seal_width = 2.0e-3;          ///< [m] seal lip contact width
   int seals = 2;
   double seal_friction = 0.25;         ///< polymer on steel, dry
-  double unloaded_stiffness_fraction = 0.5;  ///< Hertz: k ~ F^(1/3) without the preload
   double groove_conformity = 0.55;     ///< f = groove arc radius / design ball diameter
   double spall_position = 0.080;       ///< [m] nut position over the first defect (mid-stroke)
   double pit_depth = 0.2e-3;           ///< [m] depth of a 4 mm spall (others in proportion)

@@ -44,7 +44,6 @@ struct ScrewParams {
   double inertia = 3.0e-5;        ///< J_s [kg*m^2] screw, coupling and reflected nut + load mass
   double stiffness = 2.0e7;       ///< k_ax [N/m] axial stiffness screw-nut-frame
   double backlash = 0.0;          ///< b [m] total axial play (0 for the preloaded nut)
-  double backlash_force = 5.0;    ///< F_s [N] force over which the nut crosses the play
   double nut_length = 0.04;       ///< [m] loaded ball track length
   double ball_diameter = 3.175e-3;  ///< d_b [m]
   double pitch_diameter = 0.016;    ///< D_p [m] ball circle diameter
@@ -52,8 +51,21 @@ struct ScrewParams {
   std::vector<Spall> spalls;
 };
 
-/// Nut friction, a force opposing the nut's velocity v [N]:
-///   F_f = (F_c(dir) + F_1 P1(xi) + F_2 P2(xi) + mu |F_ext| + F_seal) s(v / v_s) + c v,
+/// What lies between the screw's flank and the load (twin/nut.h): the nut with its carriage and
+/// the load cell's moving half, and the load actuator that holds the load through the load cell.
+/// With cell_stiffness = 0 the load force is ideal (F_L = F_ext).
+struct LoadTrainParams {
+  double nut_mass = 2.0;         ///< m_n [kg] nut, carriage, load cell's moving half
+  double restitution = 0.5;      ///< e [1] of the take-up impact on the flank
+  double cell_stiffness = 0.0;   ///< k_L [N/m] load cell and load-actuator train (0: ideal)
+  double bandwidth = 125.0;      ///< omega_L [rad/s] load actuator's force loop
+};
+
+/// Friction [N at the nut] opposing the screw's surface speed v = r omega, acting on the screw
+/// side of the play (motor and bearing losses, the ball contacts' rolling friction, which the
+/// ball force transmits as torque, not as an axial force on the nut):
+///   F_f = (F_c(dir) + F_1 P1(xi) + F_2 P2(xi) + mu |F_ext|) s(v / v_s) + c v,
+/// and the seals' drag F_seal s(v_n / v_s), the one friction acting on the nut body itself.
 /// F_c(dir) = F_c+ for extension (v > 0), F_c- for retraction (blended through s); P1, P2
 /// Legendre polynomials of the stroke coordinate xi = 2 (x - low) / (high - low) - 1 (clamped to
 /// [-1, 1]): friction varying along the stroke (screw straightness and alignment with the
@@ -108,6 +120,7 @@ struct RigParams {
   ema::StepperParams motor;
   ema::StepperDriveParams drive;
   ScrewParams screw;
+  LoadTrainParams load_train;
   FrictionParams friction;
   ControllerParams controller;
   ProfileParams profile;
@@ -117,7 +130,7 @@ struct RigParams {
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
-/// Reads a rig configuration (keys: motor, drive, screw, friction, controller, profile,
+/// Reads a rig configuration (keys: motor, drive, screw, load_train, friction, controller, profile,
 /// sensors, electrical, step; every key optional over the defaults above, unknown keys and
 /// invalid values are InputErrors naming file:line:column and key).
 [[nodiscard]] RigParams LoadRigParams(const std::string& path);

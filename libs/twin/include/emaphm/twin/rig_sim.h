@@ -2,10 +2,13 @@
 // One trapezoidal motion cycle of the rig twin (rig_params.h), sampled as the Cranfield files
 // record it: set point, potentiometer position and Hall drive current at 25 Hz.
 //
-// Mechanics (rotor and screw as one inertia J = J_r + J_s, nut quasi-static):
-//   J omega' = T_e(theta, i) - b_r omega - r F_ax - T_spall(x, omega),   r = l / (2 pi)
-//   F_ax = F_f(v) - F_ext        (force of the screw on the nut, +: towards extension)
-//   x = r theta - F_ax / k_ax - (b / 2) tanh(F_ax / F_s)    (compliance and axial play)
+// Mechanics (rotor and screw as one inertia J = J_r + J_s; the nut a mass behind the play,
+// twin/nut.h):
+//   J omega' = T_e(theta, i) - b_r omega - r F_ax - T_spall(x_n, omega),   r = l / (2 pi)
+//   F_ax = F_f + F_b, the screw-side friction F_f and the ball force F_b on the nut (+: towards
+//   extension), through the compliance k_ax; at rest and in slow motion F_b = F_seal s - F_ext
+//   and x_n = r theta - F_ax / k_ax -/+ b / 2: the load keeps the play closed unless the
+//   nut-side forces (seals, the nut's inertia, the load train's lag) exceed it.
 // Drive: microstep currents of amplitude I on the commanded angle theta_c = x_c / r, with
 // x_c' = u from the position loop; I = I_run lowered (first order, 5 ms) to the amplitude that
 // keeps the supply current at its limit: R I^2 = eta_d (i_lim V_bus - P_q) - T_e omega.
