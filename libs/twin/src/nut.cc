@@ -14,8 +14,8 @@ double ContactDamping(double stiffness, double mass, double restitution) {
   return 2.0 * zeta * std::sqrt(stiffness * mass);
 }
 
-NutStep StepNut(const LoadTrainParams& train, double stiffness, double backlash, const NutInputs& in,
-                const FlankFriction& friction, double h, NutState* s) {
+NutStep StepNut(const LoadTrainParams& train, double stiffness, double backlash,
+                const NutInputs& in, const FlankFriction& friction, double h, NutState* s) {
   const double m = train.nut_mass;
   const double c = ContactDamping(stiffness, m, train.restitution);
   const double other = s->load_force - in.seal_drag * SmoothSign(s->v / in.smoothing_speed);

@@ -57,7 +57,8 @@ void ReadSpalls(const yaml::Node& list, ScrewParams* s) {
 }
 
 void ReadSections(const yaml::Node& root, RigParams* p) {
-  root.CheckKeys({"motor", "drive", "screw", "load_train", "friction", "controller", "profile", "sensors",
+  root.CheckKeys({"motor", "drive", "screw", "load_train", "friction", "controller", "profile",
+                  "sensors",
                   "electrical", "step"});
   auto section = [&](const char* key) { return root.Optional(key); };
   if (const auto n = section("motor")) {

@@ -108,7 +108,8 @@ SimulatedCycle SimulateRigCycle(const RigParams& p, const CycleRequest& req) {
   MotionState s;
   // At rest the nut sits at the low end on its flank (NutAtRest) and the field holds the load at
   // the static load angle: k I sin(N_r delta) = r F_ext.
-  const double flank = p.profile.low - NutAtRest(p.screw.stiffness, p.screw.backlash, 0.0, req.load).x;
+  const double flank =
+      p.profile.low - NutAtRest(p.screw.stiffness, p.screw.backlash, 0.0, req.load).x;
   const double hold = r * req.load / (m.torque_constant * p.drive.run_current);
   s.theta = flank / r;
   s.theta_cmd = s.theta - (std::fabs(hold) < 1.0 ? std::asin(hold) / m.rotor_teeth : 0.0);
@@ -163,8 +164,8 @@ SimulatedCycle SimulateRigCycle(const RigParams& p, const CycleRequest& req) {
     const FlankFriction friction = [&](double v) {
       return FrictionForce(p.friction, p.profile, req.load, x_nut, v);
     };
-    const double f_ax =
-        StepNut(p.load_train, p.screw.stiffness, p.screw.backlash, nut_in, friction, h, &s.nut).screw_load;
+    const double f_ax = StepNut(p.load_train, p.screw.stiffness, p.screw.backlash, nut_in, friction,
+                                h, &s.nut).screw_load;
     const double a_lim = h / kAmplitudeTimeConstant;
     s.electromagnetic_power += a_lim * (em_power - s.electromagnetic_power);
     s.torque_demand += a_lim * (r * f_ax + p.friction.rotor_damping * s.omega - s.torque_demand);

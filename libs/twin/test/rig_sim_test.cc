@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "emaphm/core/error.h"
+#include "emaphm/core/waveforms.h"
 #include "emaphm/twin/nut.h"
 #include "emaphm/twin/rig_params.h"
 
@@ -189,11 +190,13 @@ TEST(Nut, TakeUpReboundsAtTheRestitution) {
       break;
     }
   }
-  const double l = std::log(0.5), zeta = -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+  const double l = std::log(0.5);
+  const double zeta = -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
   EXPECT_NEAR(zeta, 0.2155, 1e-4);
   EXPECT_NEAR(ContactDamping(k, 2.0, 0.5), 2.0 * zeta * std::sqrt(k * 2.0), 1e-9);
   EXPECT_NEAR(s.v, -0.5 * v0, 2e-3 * v0);
-  EXPECT_NEAR(t - start, std::numbers::pi / (std::sqrt(k / 2.0) * std::sqrt(1 - zeta * zeta)), 1e-6);
+  const double half_period = std::numbers::pi / (std::sqrt(k / 2.0) * std::sqrt(1 - zeta * zeta));
+  EXPECT_NEAR(t - start, half_period, 1e-6);
 }
 
 // The load actuator follows the nut: at constant speed F_L = F_ext; under a constant
@@ -204,16 +207,39 @@ TEST(Nut, LoadTrainLagsByItsApparentMassUnderAcceleration) {
   NutState s = NutAtRest(k, 0.0, 0.0, F);
   double t = 0.0;
   for (; t < 0.3; t += h) {
-    (void)StepNut(train, k, 0.0, {.screw = 0.5 * a * t * t, .screw_velocity = a * t, .external_load = F},
-                  kNoFriction, h, &s);
+    const NutInputs in{.screw = 0.5 * a * t * t, .screw_velocity = a * t, .external_load = F};
+    (void)StepNut(train, k, 0.0, in, kNoFriction, h, &s);
   }
   EXPECT_NEAR(s.load_force - F, -2.0e7 * a / (125.0 * 125.0), 1.0);  // -128 N
   const double v = a * t;
   for (double t2 = 0.0; t2 < 0.3; t2 += h) {
-    (void)StepNut(train, k, 0.0, {.screw = 0.5 * a * t * t + v * t2, .screw_velocity = v, .external_load = F},
-                  kNoFriction, h, &s);
+    const NutInputs in{.screw = 0.5 * a * t * t + v * t2, .screw_velocity = v, .external_load = F};
+    (void)StepNut(train, k, 0.0, in, kNoFriction, h, &s);
   }
   EXPECT_NEAR(s.load_force, F, 0.5);
+}
+
+// The screw-side friction F_f acts at the flank: in slow motion F_b = -F_ext whatever the
+// direction, the screw carries F_f + F_b, and x_n = r theta - (F_f + F_b) / k + b / 2 (the load
+// holds the nut on the same flank both ways).
+TEST(Nut, FrictionAtTheFlankLeavesTheNutOnItsFlank) {
+  const double k = 3.6e6, b = 1.432e-3, F = 196.1, h = 1.0e-4;
+  const LoadTrainParams train;
+  const FlankFriction coulomb = [](double v) { return 400.0 * SmoothSign(v / 1e-3); };
+  for (double v : {0.024, -0.024}) {
+    NutState s = NutAtRest(k, b, 0.0, F);
+    NutStep step;
+    double screw = 0.0;
+    for (int i = 0; i < 20000; ++i) {
+      step = StepNut(train, k, b, {.screw = screw, .screw_velocity = v, .external_load = F},
+                     coulomb, h, &s);
+      screw += h * v;  // the step took the screw from screw to screw + h v
+    }
+    const double f = v > 0 ? 400.0 : -400.0;
+    EXPECT_NEAR(step.ball_force, -F, 0.5) << v;
+    EXPECT_NEAR(step.screw_load, f - F, 1.0) << v;
+    EXPECT_NEAR(s.x, screw - (f - F) / k + 0.5 * b, 1e-6) << v;
+  }
 }
 
 // The play is crossed only where the nut-side force reverses. At +20 kgf the load holds the nut

@@ -35,10 +35,10 @@ struct NutState {
 
 /// The screw's side at one step and the forces on the nut.
 struct NutInputs {
-  double screw = 0.0;           ///< r theta [m]
-  double screw_velocity = 0.0;  ///< r omega [m/s]
-  double external_load = 0.0;   ///< F_ext [N] commanded
-  double seal_drag = 0.0;       ///< F_seal [N]
+  double screw = 0.0;             ///< r theta [m]
+  double screw_velocity = 0.0;    ///< r omega [m/s]
+  double external_load = 0.0;     ///< F_ext [N] commanded
+  double seal_drag = 0.0;         ///< F_seal [N]
   double smoothing_speed = 1e-3;  ///< v_s [m/s]
 };
 
@@ -54,11 +54,12 @@ using FlankFriction = std::function<double(double)>;
 [[nodiscard]] double ContactDamping(double stiffness, double mass, double restitution);
 
 /// Advances the nut by h [s].
-NutStep StepNut(const LoadTrainParams& train, double stiffness, double backlash, const NutInputs& in,
-                const FlankFriction& friction, double h, NutState* s);
+NutStep StepNut(const LoadTrainParams& train, double stiffness, double backlash,
+                const NutInputs& in, const FlankFriction& friction, double h, NutState* s);
 
 /// The nut at rest on its flank under the load F_ext (F_b = -F_ext, no friction): x_n =
 /// r theta + F_ext / k + sign(F_ext) b / 2, F_L = F_ext.
-[[nodiscard]] NutState NutAtRest(double stiffness, double backlash, double screw, double external_load);
+[[nodiscard]] NutState NutAtRest(double stiffness, double backlash, double screw,
+                                 double external_load);
 
 }  // namespace emaphm::twin
