@@ -11,6 +11,12 @@
 #   screw.stiffness 4.4e+06 -> 3.60819e+06
 #   sensors.current_tau 0.005 -> 0.002
 #   controller.max_acceleration 0.3 -> 0.105039
+# Round 3 (issue 19): the load train tuned alone from the table above with load_train.cell_stiffness 2e7,
+# bandwidth 125 as start: emaphm twin tune examples/twin/cranfield-rig-tuned.yaml --data
+# ../shared/data/cranfield-linear-actuator --parameters load_train.cell_stiffness,load_train.bandwidth
+# (runs 1,2,3,4), 25 iterations, cost 1247.12 -> 1211.15 (the table without the load train: 1291.26):
+#   load_train.cell_stiffness 2e+07 -> 6.77775e+06
+#   load_train.bandwidth 125 -> 54.231
 motor:
   rotor_teeth: 50
   rated_current: 5
@@ -38,13 +44,15 @@ screw:
 load_train:
   nut_mass: 2
   restitution: 0.5
-  cell_stiffness: 0
-  bandwidth: 125
+  cell_stiffness: 6777746.777104128
+  bandwidth: 54.231045244536546
 friction:
   coulomb_extend: 480.56147493493705
   coulomb_retract: 449.2833186822854
   load_coefficient: 0.4675238510875464
   seal_drag: 0
+  stroke_slope: 0
+  stroke_curvature: 0
   viscous: 500
   smoothing_speed: 0.001
   rotor_damping: 0.005

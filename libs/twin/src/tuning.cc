@@ -34,6 +34,8 @@ std::vector<ParameterSlot> TunedSlots() {
       {"screw.stiffness", [](RigParams& p) -> double& { return p.screw.stiffness; }, 1.0e5, 1.0e9},
       {"sensors.current_tau", [](RigParams& p) -> double& { return p.sensors.current_tau; }, 2.0e-3, 0.5},
       {"controller.max_acceleration", [](RigParams& p) -> double& { return p.controller.max_acceleration; }, 0.02, 10.0},
+      {"load_train.cell_stiffness", [](RigParams& p) -> double& { return p.load_train.cell_stiffness; }, 0.0, 1.0e8},
+      {"load_train.bandwidth", [](RigParams& p) -> double& { return p.load_train.bandwidth; }, 10.0, 2000.0},
   };
 }
 

@@ -266,6 +266,24 @@ TEST(RigSim, TheLoadKeepsThePlayClosed) {
   }
   EXPECT_GT(largest, 0.5 * loose.screw.backlash);
   EXPECT_LT(largest, 1.5 * loose.screw.backlash);
+  // Through a load train of apparent mass M = k_L / omega_L^2 the load force drops by M a while
+  // the nut accelerates: the play stays closed at +20 kgf while M a_max < 196 N (M = 222 kg,
+  // 67 N) and opens when it exceeds it (M = 8000 kg, 2400 N at a_max = 0.3 m/s^2).
+  p.friction.seal_drag = loose.friction.seal_drag = 0.0;
+  for (double bandwidth : {300.0, 50.0}) {
+    p.load_train = loose.load_train = {.cell_stiffness = 2.0e7, .bandwidth = bandwidth};
+    const auto ht = SimulateRigCycle(p, {.load = 196.1, .noise = false});
+    const auto blt = SimulateRigCycle(loose, {.load = 196.1, .noise = false});
+    largest = 0.0;
+    for (std::size_t k = 0; k < ht.position_error.size(); ++k) {
+      largest = std::max(largest, std::fabs(blt.position_error[k] - ht.position_error[k]));
+    }
+    if (bandwidth > 100.0) {
+      EXPECT_LT(largest, 0.02 * loose.screw.backlash);
+    } else {
+      EXPECT_GT(largest, 0.3 * loose.screw.backlash);
+    }
+  }
 }
 
 TEST(RigParams, BadConfigurationNamesFileLineAndKey) {
