@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "emaphm/core/units.h"
-#include "emaphm/core/waveforms.h"
 #include "emaphm/ema/blocks.h"
 
 namespace emaphm::twin {
@@ -14,43 +13,26 @@ double ContactDamping(double stiffness, double mass, double restitution) {
   return 2.0 * zeta * std::sqrt(stiffness * mass);
 }
 
-NutStep StepNut(const LoadTrainParams& train, double stiffness, double backlash,
-                const NutInputs& in, const FlankFriction& friction, double h, NutState* s) {
-  const double m = train.nut_mass;
-  const double c = ContactDamping(stiffness, m, train.restitution);
-  const double other = s->load_force - in.seal_drag * SmoothSign(s->v / in.smoothing_speed);
-  const double f_nut = friction(s->v);
-  ema::ScrewParams unit;  // the dead zone alone: delta_e = DrivetrainForce with k = 1, c = 0
+NutContact MakeNutContact(const LoadTrainParams& train, double stiffness, double backlash) {
+  return {stiffness, backlash, ContactDamping(stiffness, train.nut_mass, train.restitution)};
+}
+
+double DeadZoneOverlap(double delta, double backlash) {
+  ema::ScrewParams unit;  // DrivetrainForce with k = 1, c = 0 is delta_e itself
   unit.stiffness = 1.0;
   unit.damping = 0.0;
   unit.backlash = backlash;
-  const double overlap = ema::DrivetrainForce(unit, in.screw - f_nut / stiffness - s->x, 0.0);
-  NutStep out;
-  double v_new = 0.0;
-  if (overlap == 0.0) {
-    v_new = s->v + h * other / m;
-    out.screw_load = friction(in.screw_velocity);
-  } else {
-    // At the step's end: F_b = k (delta_e + h (v_r - v')) - F_f' (v' - v) + c (v_r - v'),
-    // m (v' - v) / h = F_b + other; solved for v' (F_f' the friction's slope at v_n).
-    const double eps = 1e-2 * in.smoothing_speed;
-    const double slope = (friction(s->v + eps) - friction(s->v - eps)) / (2.0 * eps);
-    const double g = stiffness * h + c;
-    v_new = (m / h * s->v + stiffness * overlap + g * in.screw_velocity + slope * s->v + other) /
-            (m / h + g + slope);
-    out.ball_force = stiffness * overlap + g * (in.screw_velocity - v_new) - slope * (v_new - s->v);
-    out.screw_load = f_nut + slope * (v_new - s->v) + out.ball_force;
-  }
-  s->v = v_new;
-  s->x += h * v_new;
+  return ema::DrivetrainForce(unit, delta, 0.0);
+}
+
+void StepLoadTrain(const LoadTrainParams& train, double external_load, double h, NutState* s) {
   if (train.cell_stiffness > 0.0) {
-    s->load_force += h * (train.bandwidth * (in.external_load - s->load_force) +
+    s->load_force += h * (train.bandwidth * (external_load - s->load_force) +
                           train.cell_stiffness * (s->follow - s->v));
     s->follow += h * train.bandwidth * (s->v - s->follow);
   } else {
-    s->load_force = in.external_load;
+    s->load_force = external_load;
   }
-  return out;
 }
 
 NutState NutAtRest(double stiffness, double backlash, double screw, double external_load) {

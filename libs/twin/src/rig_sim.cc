@@ -90,6 +90,7 @@ SimulatedCycle SimulateRigCycle(const RigParams& p, const CycleRequest& req) {
   const long first_sample = std::lround(-t0 / h);
   const long n_steps = first_sample + static_cast<long>(p.sensors.samples - 1) * n_sample;
   const double omega_s = p.friction.smoothing_speed / r;
+  const NutContact contact = MakeNutContact(p.load_train, p.screw.stiffness, p.screw.backlash);
 
   RandomStream pos_noise(req.seed, "twin.sensor.position");
   RandomStream cur_noise(req.seed, "twin.sensor.current");
@@ -161,11 +162,10 @@ SimulatedCycle SimulateRigCycle(const RigParams& p, const CycleRequest& req) {
                            .external_load = req.load, .seal_drag = p.friction.seal_drag,
                            .smoothing_speed = p.friction.smoothing_speed};
     const double x_nut = s.nut.x;
-    const FlankFriction friction = [&](double v) {
+    const auto friction = [&](double v) {
       return FrictionForce(p.friction, p.profile, req.load, x_nut, v);
     };
-    const double f_ax = StepNut(p.load_train, p.screw.stiffness, p.screw.backlash, nut_in, friction,
-                                h, &s.nut).screw_load;
+    const double f_ax = StepNut(p.load_train, contact, nut_in, friction, h, &s.nut).screw_load;
     const double a_lim = h / kAmplitudeTimeConstant;
     s.electromagnetic_power += a_lim * (em_power - s.electromagnetic_power);
     s.torque_demand += a_lim * (r * f_ax + p.friction.rotor_damping * s.omega - s.torque_demand);

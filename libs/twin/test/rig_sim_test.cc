@@ -140,7 +140,8 @@ TEST(RigSim, SameSeedSameCycleOtherSeedOtherNoise) {
   EXPECT_NE(a.cycle.current, c.cycle.current);
 }
 
-const FlankFriction kNoFriction = [](double) { return 0.0; };
+double NoFriction(double) { return 0.0; }
+const auto kNoFriction = NoFriction;
 
 // Across the play under a constant force F the nut flies freely, x = -b/2 + F t^2 / (2 m), and
 // reaches the far flank after t_f = sqrt(2 m b / F) at v_i = sqrt(2 F b / m); without damping
@@ -154,7 +155,7 @@ TEST(Nut, FreeFlightAcrossThePlayAndTheTakeUp) {
   const double v_i = std::sqrt(2.0 * F * b / train.nut_mass);
   double t = 0.0, arrival = -1.0, deepest = 0.0, largest_force = 0.0;
   while (t < t_f + 0.01) {
-    const double f_b = StepNut(train, k, b, in, kNoFriction, h, &s).ball_force;
+    const double f_b = StepNut(train, MakeNutContact(train, k, b), in, kNoFriction, h, &s).ball_force;
     t += h;
     if (arrival < 0.0 && s.x >= 0.5 * b) {
       arrival = t;
@@ -181,7 +182,7 @@ TEST(Nut, TakeUpReboundsAtTheRestitution) {
   bool contact = false;
   double start = 0.0, t = 0.0;
   while (t < 0.05) {
-    (void)StepNut(train, k, b, {}, kNoFriction, h, &s);
+    (void)StepNut(train, MakeNutContact(train, k, b), {}, kNoFriction, h, &s);
     t += h;
     if (!contact && s.x > 0.5 * b) {
       contact = true;
@@ -208,13 +209,13 @@ TEST(Nut, LoadTrainLagsByItsApparentMassUnderAcceleration) {
   double t = 0.0;
   for (; t < 0.3; t += h) {
     const NutInputs in{.screw = 0.5 * a * t * t, .screw_velocity = a * t, .external_load = F};
-    (void)StepNut(train, k, 0.0, in, kNoFriction, h, &s);
+    (void)StepNut(train, MakeNutContact(train, k, 0.0), in, kNoFriction, h, &s);
   }
   EXPECT_NEAR(s.load_force - F, -2.0e7 * a / (125.0 * 125.0), 1.0);  // -128 N
   const double v = a * t;
   for (double t2 = 0.0; t2 < 0.3; t2 += h) {
     const NutInputs in{.screw = 0.5 * a * t * t + v * t2, .screw_velocity = v, .external_load = F};
-    (void)StepNut(train, k, 0.0, in, kNoFriction, h, &s);
+    (void)StepNut(train, MakeNutContact(train, k, 0.0), in, kNoFriction, h, &s);
   }
   EXPECT_NEAR(s.load_force, F, 0.5);
 }
@@ -225,14 +226,14 @@ TEST(Nut, LoadTrainLagsByItsApparentMassUnderAcceleration) {
 TEST(Nut, FrictionAtTheFlankLeavesTheNutOnItsFlank) {
   const double k = 3.6e6, b = 1.432e-3, F = 196.1, h = 1.0e-4;
   const LoadTrainParams train;
-  const FlankFriction coulomb = [](double v) { return 400.0 * SmoothSign(v / 1e-3); };
+  const auto coulomb = [](double v) { return 400.0 * SmoothSign(v / 1e-3); };
   for (double v : {0.024, -0.024}) {
     NutState s = NutAtRest(k, b, 0.0, F);
     NutStep step;
     double screw = 0.0;
     for (int i = 0; i < 20000; ++i) {
-      step = StepNut(train, k, b, {.screw = screw, .screw_velocity = v, .external_load = F},
-                     coulomb, h, &s);
+      step = StepNut(train, MakeNutContact(train, k, b),
+                     {.screw = screw, .screw_velocity = v, .external_load = F}, coulomb, h, &s);
       screw += h * v;  // the step took the screw from screw to screw + h v
     }
     const double f = v > 0 ? 400.0 : -400.0;

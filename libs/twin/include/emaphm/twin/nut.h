@@ -20,8 +20,7 @@
 // Contact and friction are integrated implicitly in v_n (friction linearised), the load train
 // semi-implicitly.
 
-#include <functional>
-
+#include "emaphm/core/waveforms.h"
 #include "emaphm/twin/rig_params.h"
 
 namespace emaphm::twin {
@@ -42,20 +41,58 @@ struct NutInputs {
   double smoothing_speed = 1e-3;  ///< v_s [m/s]
 };
 
+/// delta_e = delta - clamp(delta, -b/2, b/2), the dead zone of ema::DrivetrainForce.
+[[nodiscard]] double DeadZoneOverlap(double delta, double backlash);
+/// The load train's step (F_L, v_f) after the nut's; F_L = F_ext when k_L = 0.
+void StepLoadTrain(const LoadTrainParams& train, double external_load, double h, NutState* s);
+
 struct NutStep {
   double ball_force = 0.0;  ///< F_b [N] on the nut
   double screw_load = 0.0;  ///< F_f + F_b [N], the axial load the screw carries (its torque / r)
 };
 
-/// Screw-side friction F_f(v) [N] at the flank's velocity v [m/s].
-using FlankFriction = std::function<double(double)>;
+/// The contact of flank and nut: stiffness k, total play b, damping c (ContactDamping).
+struct NutContact {
+  double stiffness = 0.0;  ///< k [N/m] (k_ax)
+  double backlash = 0.0;   ///< b [m]
+  double damping = 0.0;    ///< c [N*s/m]
+};
 
 /// Contact damping c [N*s/m] of a linear contact k on the mass m that rebounds at restitution e.
 [[nodiscard]] double ContactDamping(double stiffness, double mass, double restitution);
+[[nodiscard]] NutContact MakeNutContact(const LoadTrainParams& train, double stiffness,
+                                        double backlash);
 
-/// Advances the nut by h [s].
-NutStep StepNut(const LoadTrainParams& train, double stiffness, double backlash,
-                const NutInputs& in, const FlankFriction& friction, double h, NutState* s);
+/// Advances the nut by h [s]; `friction(v)` is the screw-side friction F_f [N] at the flank's
+/// velocity v [m/s].
+template <class Friction>
+NutStep StepNut(const LoadTrainParams& train, const NutContact& contact, const NutInputs& in,
+                const Friction& friction, double h, NutState* s) {
+  const double m = train.nut_mass, k = contact.stiffness;
+  const double other = s->load_force - in.seal_drag * SmoothSign(s->v / in.smoothing_speed);
+  const double f_nut = friction(s->v);
+  NutStep out;
+  double v_new = 0.0;
+  const double overlap = DeadZoneOverlap(in.screw - f_nut / k - s->x, contact.backlash);
+  if (overlap == 0.0) {
+    v_new = s->v + h * other / m;
+    out.screw_load = friction(in.screw_velocity);
+  } else {
+    // At the step's end: F_b = k (delta_e + h (v_r - v')) - F_f' (v' - v) + c (v_r - v'),
+    // m (v' - v) / h = F_b + other; solved for v' (F_f' the friction's slope at v_n).
+    const double eps = 1e-2 * in.smoothing_speed;
+    const double slope = (friction(s->v + eps) - friction(s->v - eps)) / (2.0 * eps);
+    const double g = k * h + contact.damping;
+    v_new = (m / h * s->v + k * overlap + g * in.screw_velocity + slope * s->v + other) /
+            (m / h + g + slope);
+    out.ball_force = k * overlap + g * (in.screw_velocity - v_new) - slope * (v_new - s->v);
+    out.screw_load = f_nut + slope * (v_new - s->v) + out.ball_force;
+  }
+  s->v = v_new;
+  s->x += h * v_new;
+  StepLoadTrain(train, in.external_load, h, s);
+  return out;
+}
 
 /// The nut at rest on its flank under the load F_ext (F_b = -F_ext, no friction): x_n =
 /// r theta + F_ext / k + sign(F_ext) b / 2, F_L = F_ext.
