@@ -74,6 +74,8 @@ detection:
   max_margin: 1.25
   common_onset: 1.0          # s: winding and friction exceeding together from onsets this close
                              # hold until a window wholly after the later onset (a step inside)
+  sequential: true           # an exceedance adds d / level (> 1) to the evidence, confirmed at
+                             # `persistence`: a window at >= 2x its level confirms alone (§4)
   # floors of the thresholds; friction 1.5% of capacity keeps the cross-talk of a severe winding
   # short (>50% of a phase's turns, friction estimate up to ~1.9%) from isolating as bearing wear
   min_threshold: {winding: 0.02, friction: 0.015, bias: 0.0002, gain: 0.005, residual: 3.0}

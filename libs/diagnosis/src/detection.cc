@@ -128,11 +128,13 @@ bool Detector::CommonOnset(const WindowEstimate& e, const IndicatorValues& v) {
 WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEstimate& e) {
   WindowDiagnosis out;
   out.indicators = ComputeIndicators(model, e);
+  std::array<bool, kNumIndicators> resolved{};
   const bool common = CommonOnset(e, out.indicators);
   for (int i = 0; i < kNumIndicators; ++i) {
     const double v = out.indicators.value[i];
     const double sw = out.indicators.sigma[i];
     const bool tested = th_.z_window[i] > 0.0 && std::isfinite(sw) && sw > 0.0;
+    resolved[i] = std::isfinite(v) && !(tested && th_.z_window[i] * sw > th_.h[i]);
     if (!std::isfinite(v)) {
       out.alarm[i] = alarm_[i];
       continue;
@@ -141,28 +143,31 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
     // A window whose detection limit z sigma exceeds h (a light load for the winding) cannot
     // show d < h; it still shows an exceedance significant at z sigma in its own window (d > z
     // sigma > h). Otherwise it holds the state and the persistence counts.
-    if (tested && th_.z_window[i] * sw > th_.h[i]) {
-      out.exceed[i] = d > th_.z_window[i] * sw;
+    const bool own_level = tested && th_.z_window[i] * sw > th_.h[i];
+    const double level = own_level ? th_.z_window[i] * sw : th_.h[i];
+    if (own_level) {
+      out.exceed[i] = d > level;
       if (!out.exceed[i]) {
         out.alarm[i] = alarm_[i];
         continue;
       }
     } else {
-      out.exceed[i] = d > th_.h[i];  // with z sigma <= h, d > h is also significant at z sigma
+      out.exceed[i] = d > level;  // with z sigma <= h, d > h is also significant at z sigma
     }
+    const double evidence = opt_.sequential && th_.z_window[i] > 0.0 ? d / level : 1.0;
     if (common && (i == kIndWinding || i == kIndFriction)) {
       // Deferred: the exceedance counts only if the next deciding window shows it too.
-      pending_[i] += out.exceed[i] ? 1 : 0;
+      pending_[i] += out.exceed[i] ? evidence : 0.0;
       out.exceed[i] = false;
       out.alarm[i] = alarm_[i];
       continue;
     }
-    int credit = 0;
+    double credit = 0.0;
     if (i == kIndWinding || i == kIndFriction) std::swap(credit, pending_[i]);
     const bool low = d < opt_.clear_ratio * th_.h[i];
-    above_[i] = out.exceed[i] ? above_[i] + 1 + credit : 0;
+    above_[i] = out.exceed[i] ? above_[i] + evidence + credit : 0.0;
     below_[i] = low ? below_[i] + 1 : 0;
-    if (!alarm_[i] && above_[i] >= opt_.persistence) alarm_[i] = true;
+    if (!alarm_[i] && above_[i] >= static_cast<double>(opt_.persistence)) alarm_[i] = true;
     if (alarm_[i] && below_[i] >= opt_.persistence) alarm_[i] = false;
     out.alarm[i] = alarm_[i];
   }
@@ -198,6 +203,8 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
   out.confidence[kModeDemagnetization] = out.confidence[kModeWindingShort];
   out.severity[kModeDemagnetization] = out.severity[kModeWindingShort] / 3.0;  // 1 - kappa
   out.severity_sigma[kModeDemagnetization] = out.severity_sigma[kModeWindingShort] / 3.0;
+  out.severity_resolved = {resolved[kIndWinding], resolved[kIndFriction], resolved[kIndBias],
+                           resolved[kIndResidual], resolved[kIndWinding]};
   for (int m = 0; m < kNumModes; ++m) {
     if (out.mode_active[m]) out.mode_mask |= 1 << m;
   }

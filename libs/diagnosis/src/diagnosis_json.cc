@@ -250,6 +250,13 @@ nlohmann::json SeverityJson(const EvaluationTotals& t, const EvaluationOptions& 
   s["rmse_mild_pct_fs"] = pct(t.sq_err_mild[m], t.n_mild[m], ev.full_scale[m]);
   s["max_abs_error_mild"] = t.max_err_mild[m];
   s["windows_mild"] = t.n_mild[m];
+  // Over the windows that resolve the severity (their sigma resolves the detection threshold).
+  s["rmse_moderate_severe_resolved_pct_fs"] =
+      pct(t.sq_err_severe_resolved[m], t.n_severe_resolved[m], ev.full_scale[m]);
+  s["windows_moderate_severe_resolved"] = t.n_severe_resolved[m];
+  s["rmse_mild_resolved_pct_fs"] =
+      pct(t.sq_err_mild_resolved[m], t.n_mild_resolved[m], ev.full_scale[m]);
+  s["windows_mild_resolved"] = t.n_mild_resolved[m];
   s["rmse_nominal"] = rmse(t.sq_err_nominal[m], t.n_nominal[m]);
   s["rmse_nominal_pct_fs"] = pct(t.sq_err_nominal[m], t.n_nominal[m], ev.full_scale[m]);
   s["windows_nominal"] = t.n_nominal[m];

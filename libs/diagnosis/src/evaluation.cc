@@ -84,6 +84,10 @@ void EvaluationTotals::Merge(const EvaluationTotals& o) {
     n_mild[m] += o.n_mild[m];
     n_severe[m] += o.n_severe[m];
     n_nominal[m] += o.n_nominal[m];
+    sq_err_mild_resolved[m] += o.sq_err_mild_resolved[m];
+    sq_err_severe_resolved[m] += o.sq_err_severe_resolved[m];
+    n_mild_resolved[m] += o.n_mild_resolved[m];
+    n_severe_resolved[m] += o.n_severe_resolved[m];
     max_err_mild[m] = std::max(max_err_mild[m], o.max_err_mild[m]);
     max_err_severe[m] = std::max(max_err_severe[m], o.max_err_severe[m]);
     delays[m].insert(delays[m].end(), o.delays[m].begin(), o.delays[m].end());
@@ -169,6 +173,7 @@ void AddSeverityErrors(const WindowTruth& w, const WindowDiagnosis& d, const Eva
     if (!steady || !std::isfinite(est)) continue;
     const double err = est - w.mean[m];
     const double level = std::abs(w.mean[m]);
+    const int resolved = d.severity_resolved[m] ? 1 : 0;
     if (!w.any_present[m]) {
       tot->sq_err_nominal[m] += err * err;
       ++tot->n_nominal[m];
@@ -176,11 +181,15 @@ void AddSeverityErrors(const WindowTruth& w, const WindowDiagnosis& d, const Eva
       if (level >= ev.detect_level[m]) {
         tot->sq_err_mild[m] += err * err;
         ++tot->n_mild[m];
+        tot->sq_err_mild_resolved[m] += resolved * err * err;
+        tot->n_mild_resolved[m] += resolved;
         tot->max_err_mild[m] = std::max(tot->max_err_mild[m], std::abs(err));
       }
     } else {
       tot->sq_err_severe[m] += err * err;
       ++tot->n_severe[m];
+      tot->sq_err_severe_resolved[m] += resolved * err * err;
+      tot->n_severe_resolved[m] += resolved;
       tot->max_err_severe[m] = std::max(tot->max_err_severe[m], std::abs(err));
     }
   }

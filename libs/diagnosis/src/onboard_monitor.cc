@@ -61,6 +61,9 @@ OnboardModel MakeOnboardModel(const DiagnosisConfig& config, const Calibration& 
   // The common-onset rule reasons about the window estimator's direction contrast; the
   // recursive estimate forgets over seconds and has no windows to hold (docs/codegen.md).
   m.detection.common_onset = 0.0;
+  // Sequential confirmation weighs an exceedance by the window's own level (z_window sigma),
+  // which the on-board path does not use: it counts exceedances (docs/codegen.md).
+  m.detection.sequential = false;
   m.current_method = o.extract.current_method;
   m.back_emf = o.extract.back_emf;
   m.pole_pairs = o.extract.pole_pairs;

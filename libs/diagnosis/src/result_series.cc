@@ -51,6 +51,13 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
     add(fmt::format("diag.severity.{}.sigma", ModeName(m)), kSevUnit[m], "one standard deviation",
         [m](const WindowRecord& w) { return w.diagnosis.severity_sigma[m]; });
   }
+  add("diag.severity_resolved", "1",
+      "bit mask of the modes whose severity this window resolves (bits as diag.modes)",
+      [](const WindowRecord& w) {
+        int mask = 0;
+        for (int m = 0; m < kNumModes; ++m) mask |= w.diagnosis.severity_resolved[m] ? 1 << m : 0;
+        return static_cast<double>(mask);
+      });
   add("diag.shorted_phase", "1",
       "shorted phase of winding_short: 0 a, 1 b, 2 c; -1 none or not identifiable",
       [](const WindowRecord& w) { return static_cast<double>(w.diagnosis.shorted_phase); });

@@ -185,6 +185,68 @@ TEST(Detection, AWindowThatCannotResolveTheThresholdStillShowsALargeExceedance) 
   EXPECT_FALSE(det.Step(m, Window(1.0, 0.02, 0.0)).alarm[kIndWinding]);
 }
 
+TEST(Detection, SequentialConfirmationWeighsEachExceedanceByItsLevel) {
+  // h_w = 0.05, z_window 5; sigma_kappa 0.001 (sigma_w 0.003) resolves h, so the level is h and
+  // u = d_w / 0.05; a weak window (sigma_w 0.0195) has the level 5 * 0.0195 = 0.0975.
+  ReducedModelParams m;
+  DetectionOptions o = PersistenceTwo();
+  o.sequential = true;
+  {
+    // kappa 0.96: d_w = 0.12, u = 2.4 >= 2: confirmed by the one window (counting: the second).
+    Detector seq(GatedThresholds(), o), count(GatedThresholds(), PersistenceTwo());
+    EXPECT_TRUE(seq.Step(m, Window(0.96, 0.02, 0.0)).alarm[kIndWinding]);
+    EXPECT_FALSE(count.Step(m, Window(0.96, 0.02, 0.0)).alarm[kIndWinding]);
+    EXPECT_TRUE(count.Step(m, Window(0.96, 0.02, 0.0)).alarm[kIndWinding]);
+  }
+  {
+    // Marginal: kappa 0.98, d_w = 0.06, u = 1.2; then kappa 0.99, d_w = 0.03 < h resets the
+    // evidence; then 1.2 again (not confirmed: 1.2 < 2), a held weak window (0.09 < 0.0975),
+    // and 1.2 + 1.2 = 2.4 >= 2 confirms, as the count of two does.
+    Detector det(GatedThresholds(), o);
+    EXPECT_FALSE(det.Step(m, Window(0.98, 0.02, 0.0)).alarm[kIndWinding]);
+    EXPECT_FALSE(det.Step(m, Window(0.99, 0.02, 0.0)).alarm[kIndWinding]);
+    EXPECT_FALSE(det.Step(m, Window(0.98, 0.02, 0.0)).alarm[kIndWinding]);
+    EXPECT_FALSE(det.Step(m, WeakWindow(0.97)).alarm[kIndWinding]);
+    EXPECT_TRUE(det.Step(m, Window(0.98, 0.02, 0.0)).alarm[kIndWinding]);
+  }
+  {
+    // A weak window is weighed against its own level: kappa 0.95, d_w = 0.15, u = 0.15 / 0.0975
+    // = 1.54 (not alone); kappa 0.93, d_w = 0.21, u = 2.15 >= 2 confirms alone.
+    Detector det(GatedThresholds(), o);
+    EXPECT_FALSE(det.Step(m, WeakWindow(0.95)).alarm[kIndWinding]);
+    Detector det2(GatedThresholds(), o);
+    EXPECT_TRUE(det2.Step(m, WeakWindow(0.93)).alarm[kIndWinding]);
+  }
+  {
+    // The residual (no window sigma) counts 1 per exceedance whatever its size: 9 > 3 * h.
+    Detector det(GatedThresholds(), o);
+    WindowEstimate e = Window(1.0, 0.02, 0.0);
+    e.rms_torque = 9.0;
+    EXPECT_FALSE(det.Step(m, e).alarm[kIndResidual]);
+    EXPECT_TRUE(det.Step(m, e).alarm[kIndResidual]);
+  }
+}
+
+TEST(Detection, TheSeverityIsResolvedOnlyWhereTheWindowResolvesTheThreshold) {
+  // z_window 5, h_w = 0.05: sigma_w 0.003 (limit 0.015) resolves it, sigma_w 0.0195 (limit
+  // 0.0975) does not; the severity is reported in both, flagged in the second. Bias: sigma
+  // 1e-5 m, limit 5e-5 <= 2e-4 m. The residual is always resolved.
+  ReducedModelParams m;
+  Detector det(GatedThresholds(), PersistenceTwo());
+  const WindowDiagnosis strong = det.Step(m, Window(0.9, 0.02, 0.0));
+  EXPECT_TRUE(strong.severity_resolved[kModeWindingShort]);
+  EXPECT_TRUE(strong.severity_resolved[kModeDemagnetization]);
+  EXPECT_TRUE(strong.severity_resolved[kModePositionSensor]);
+  EXPECT_TRUE(strong.severity_resolved[kModeUnknown]);
+  const WindowDiagnosis weak = det.Step(m, WeakWindow(0.9));
+  EXPECT_NEAR(weak.severity[kModeWindingShort], 0.3, 1e-12);
+  EXPECT_FALSE(weak.severity_resolved[kModeWindingShort]);
+  EXPECT_FALSE(weak.severity_resolved[kModeDemagnetization]);
+  EXPECT_TRUE(weak.severity_resolved[kModeBearingWear]);  // sigma_f 0.001 / 3.5: resolved
+  const WindowDiagnosis none = det.Step(m, Window(NAN, NAN, 0.0, false));
+  EXPECT_FALSE(none.severity_resolved[kModeWindingShort]);
+}
+
 TEST(Detection, PowerResidualEntersWithItsFitWeight) {
   ReducedModelParams m;
   WindowEstimate e = Window(1.0, 0.02, 0.0);

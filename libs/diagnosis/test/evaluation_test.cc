@@ -33,6 +33,9 @@ DiagnosisResult Result() {
     w.estimate.t_end = t0 + 1.0;
     const double truth = t0 >= 4.0 ? 0.3 : (t0 + 1.0 <= 4.0 ? 0.0 : NAN);
     w.diagnosis.severity = {std::isfinite(truth) ? truth + 0.02 : 0.15, 0.0, 0.0, 0.0};
+    // From t0 = 7.0 the windows do not resolve the severity, and their error is 0.1.
+    w.diagnosis.severity_resolved.fill(t0 < 7.0 - 1e-9);
+    if (t0 >= 7.0 - 1e-9) w.diagnosis.severity[0] = truth + 0.1;
     w.diagnosis.mode_active[kModeWindingShort] = w.estimate.t_end >= 5.0 - 1e-9;
     w.diagnosis.mode_active[kModeBearingWear] = std::abs(w.estimate.t_end - 2.0) < 1e-9;
     r.windows.push_back(w);
@@ -50,9 +53,13 @@ TEST(Evaluation, HandWorkedMetrics) {
   EXPECT_NEAR(t.delays[0][0], 1.0, 1e-9);
   EXPECT_EQ(t.delays_moderate[0].size(), 1u);
   EXPECT_EQ(t.missed[0], 0);
-  // Steady faulty windows: t0 = 4.0 ... 9.0 -> 11 windows, error 0.02 each (severe class).
+  // Steady faulty windows: t0 = 4.0 ... 9.0 -> 11 windows (severe class), error 0.02 in the 6
+  // resolved ones (t0 = 4.0 ... 6.5) and 0.1 in the 5 others (t0 = 7.0 ... 9.0): RMSE over all
+  // sqrt((6 * 0.02^2 + 5 * 0.1^2) / 11) = 0.069019, over the resolved 0.02.
   EXPECT_EQ(t.n_severe[0], 11);
-  EXPECT_NEAR(std::sqrt(t.sq_err_severe[0] / t.n_severe[0]), 0.02, 1e-12);
+  EXPECT_NEAR(std::sqrt(t.sq_err_severe[0] / t.n_severe[0]), 0.069019, 1e-6);
+  EXPECT_EQ(t.n_severe_resolved[0], 6);
+  EXPECT_NEAR(std::sqrt(t.sq_err_severe_resolved[0] / t.n_severe_resolved[0]), 0.02, 1e-12);
   // Healthy windows: t0 = 0 ... 2.5 -> 6 windows with error 0.02 (nominal class); the window
   // [3, 4] includes the sample at t = 4.0 where the fault is on, so it is neither.
   EXPECT_EQ(t.n_nominal[0], 6);
@@ -69,8 +76,12 @@ TEST(Evaluation, HandWorkedMetrics) {
   EXPECT_EQ(t.confusion[1][1], 11);
   const auto j = EvaluationToJson(t, ev);
   EXPECT_NEAR(j["isolation"]["accuracy_of_detected"].get<double>(), 1.0, 1e-12);
-  EXPECT_NEAR(j["severity"]["winding_short"]["rmse_moderate_severe_pct_fs"].get<double>(), 2.0,
-              1e-9);
+  EXPECT_NEAR(j["severity"]["winding_short"]["rmse_moderate_severe_pct_fs"].get<double>(), 6.9019,
+              1e-4);
+  EXPECT_NEAR(
+      j["severity"]["winding_short"]["rmse_moderate_severe_resolved_pct_fs"].get<double>(), 2.0,
+      1e-9);
+  EXPECT_EQ(j["severity"]["winding_short"]["windows_moderate_severe_resolved"].get<int>(), 6);
 }
 
 }  // namespace

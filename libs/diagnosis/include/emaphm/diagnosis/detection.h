@@ -103,6 +103,13 @@ struct DetectionOptions {
   /// persistence only for the indicator that also exceeds in the next window that decides (not
   /// common), and dropped for the other.
   double common_onset = 0.0;
+  /// Sequential confirmation (config detection.sequential): an exceeding window of a parameter
+  /// indicator adds its normalised exceedance u = d / r (r = h, or z_window sigma in a window that
+  /// cannot resolve h; u > 1) instead of 1 to the evidence, and the alarm is confirmed when the
+  /// evidence of consecutive exceedances reaches `persistence`: marginal exceedances confirm as
+  /// before, a window with d >= persistence * r confirms alone. Off: every exceedance counts 1.
+  /// The residual indicator (no window sigma) always counts 1; clearing is unchanged.
+  bool sequential = false;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -138,6 +145,12 @@ struct WindowDiagnosis {
   /// winding: 1-n; bearing: fraction; sensor: m; demagnetization: 1 - kappa (flux lost)
   std::array<double, kNumModes> severity{};
   std::array<double, kNumModes> severity_sigma{};
+  /// The window resolves mode m's severity: its indicator's window sigma resolves the detection
+  /// threshold, z_window sigma <= h (the rule by which a window decides against h; always for
+  /// unknown). A window that cannot tell d < h from d > h cannot size the fault to within h
+  /// either (a light load, where kappa and the Coulomb torque trade off): its severity is
+  /// reported with this flag clear and left out of the detection events' severities.
+  std::array<bool, kNumModes> severity_resolved{};
   int mode_mask = 0;       ///< bit m set if mode m active
   int shorted_phase = -1;  ///< 0 a, 1 b, 2 c; -1 none or not identifiable (phase_asymmetry.h)
 };
@@ -153,9 +166,10 @@ class Detector {
   [[nodiscard]] bool CommonOnset(const WindowEstimate& e, const IndicatorValues& v);
   Thresholds th_;
   DetectionOptions opt_;
-  std::array<int, kNumIndicators> above_{}, below_{};
+  std::array<double, kNumIndicators> above_{};  ///< evidence of consecutive exceedances
+  std::array<int, kNumIndicators> below_{};
   /// [s] end of the first window of the current exceedance of winding and friction (NaN: none).
-  std::array<int, 2> pending_{};  ///< deferred exceedances of winding and friction
+  std::array<double, 2> pending_{};  ///< deferred evidence of winding and friction
   std::array<double, 2> onset_{std::numeric_limits<double>::quiet_NaN(),
                                std::numeric_limits<double>::quiet_NaN()};
   std::array<bool, kNumIndicators> alarm_{};

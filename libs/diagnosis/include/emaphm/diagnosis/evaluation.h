@@ -39,6 +39,9 @@ struct EvaluationTotals {
   std::array<double, 3> sq_err_mild{}, sq_err_severe{}, sq_err_nominal{};
   std::array<int, 3> n_mild{}, n_severe{}, n_nominal{};
   std::array<double, 3> max_err_mild{}, max_err_severe{};
+  /// The same over the windows that resolve the severity (WindowDiagnosis::severity_resolved).
+  std::array<double, 3> sq_err_mild_resolved{}, sq_err_severe_resolved{};
+  std::array<int, 3> n_mild_resolved{}, n_severe_resolved{};
   std::array<std::vector<double>, 3> delays;           ///< all detected onsets [s]
   std::array<std::vector<double>, 3> delays_moderate;  ///< onsets reaching mild_fraction FS
   std::array<int, 3> onsets{}, missed{};
