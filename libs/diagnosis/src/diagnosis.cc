@@ -143,7 +143,7 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
       }
       if (open_event[m] >= 0) {
         DetectionEvent& ev = res.events[static_cast<std::size_t>(open_event[m])];
-        if (std::isfinite(wd.severity[m]) && wd.severity_resolved[m]) {
+        if (std::isfinite(wd.severity[m])) {
           ev.max_severity = std::max(ev.max_severity, std::abs(wd.severity[m]));
           ev.last_severity = wd.severity[m];
           ev.last_severity_sigma = wd.severity_sigma[m];
