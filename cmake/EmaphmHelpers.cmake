@@ -65,21 +65,48 @@ function(emaphm_add_library)
   endif()
 endfunction()
 
+# The options every test translation unit is compiled with (the test executables and the
+# precompiled header they share must agree, or GCC rejects the header).
+function(emaphm_test_options target)
+  target_link_libraries(${target} PRIVATE emaphm::core GTest::gtest GTest::gmock)
+  target_compile_definitions(${target} PRIVATE
+    EMAPHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    EMAPHM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    EMAPHM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  emaphm_set_warnings(${target})
+  # Test code is GoogleTest scaffolding around calls into the optimised libraries. In Release
+  # it is compiled at -O1 (about a third less compile time than -O3 per test file, CI builds
+  # ~95); under the sanitizers at -O0 (the libraries keep -O1): 19.6 -> 8.4 s CPU for
+  # core's yaml_test, BENCHMARKS.md "Build and CI time". No result changes: ISO C++ mode keeps
+  # floating-point contraction off at every level.
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>
+                         $<$<BOOL:${EMAPHM_SANITIZE}>:-O0>)
+endfunction()
+
+# EMAPHM_TEST_PCH: the test executables share one precompiled header of GoogleTest, Eigen,
+# nlohmann/json, fmt and the standard headers (tests/support/test_pch.h). scripts/test.sh turns
+# it on for its one full build; an incremental developer build keeps it off, because ccache
+# does not cache a compile that uses a precompiled header without extra sloppiness settings.
+function(emaphm_test_pch target)
+  if(NOT EMAPHM_TEST_PCH)
+    return()
+  endif()
+  if(NOT TARGET emaphm_test_pch)
+    add_library(emaphm_test_pch OBJECT ${PROJECT_SOURCE_DIR}/tests/support/test_pch.cc)
+    emaphm_test_options(emaphm_test_pch)
+    target_precompile_headers(emaphm_test_pch PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/test_pch.h)
+  endif()
+  target_precompile_headers(${target} REUSE_FROM emaphm_test_pch)
+endfunction()
+
 # emaphm_add_test(NAME <name> SOURCES <files> LIBS <libs> [INCLUDES <dirs>])
 function(emaphm_add_test)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;INCLUDES" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_include_directories(${ARG_NAME} PRIVATE ${ARG_INCLUDES})
-  target_compile_definitions(${ARG_NAME} PRIVATE
-    EMAPHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    EMAPHM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-    EMAPHM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  emaphm_set_warnings(${ARG_NAME})
-  # Test code is compiled at -O1 in Release: it is GoogleTest scaffolding around calls into the
-  # -O3 libraries, and -O1 takes about a third less compile time per test file (CI builds ~80).
-  # No result changes: ISO C++ mode keeps floating-point contraction off at every level.
-  target_compile_options(${ARG_NAME} PRIVATE $<$<CONFIG:Release>:-O1>)
+  emaphm_test_options(${ARG_NAME})
+  emaphm_test_pch(${ARG_NAME})
   gtest_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()

@@ -15,11 +15,9 @@ if [[ "${1:-}" == "--asan" ]]; then
   export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 fi
 bash scripts/install-deps.sh
-# The Release build compiles each library's sources in unity batches (EMAPHM_UNITY_BUILD,
-# docs/architecture.md "Build time"): one full build parses the shared headers once per batch.
-# The sanitizer build still compiles file by file (unity under ASan is not yet verified).
-unity=ON
-[[ "$preset" == asan ]] && unity=OFF
-cmake --preset "$preset" -B "$dir" -DEMAPHM_UNITY_BUILD=$unity >/dev/null
+# A full build compiles each library's sources in unity batches (EMAPHM_UNITY_BUILD) and the
+# test executables against one precompiled header (EMAPHM_TEST_PCH): docs/architecture.md
+# "Build time". Developers' incremental builds keep both off.
+cmake --preset "$preset" -B "$dir" -DEMAPHM_UNITY_BUILD=ON -DEMAPHM_TEST_PCH=ON >/dev/null
 cmake --build "$dir" -j"$(nproc)"
 ctest --test-dir "$dir" -j"$(nproc)" --output-on-failure --timeout 900
