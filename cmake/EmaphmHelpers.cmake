@@ -59,7 +59,14 @@ function(emaphm_add_library)
       if(support)
         set(support_dir ${PROJECT_SOURCE_DIR}/tests/support)
       endif()
-      emaphm_add_test(NAME ${ARG_NAME}_${stem} SOURCES ${t}
+      # The allocation-counting tests replace the global operator new; with the precompiled
+      # header GCC 12 then sees std::string's inlined copies through it and reports a false
+      # -Warray-bounds in libstdc++, so they compile without the header.
+      set(no_pch "")
+      if(support)
+        set(no_pch NO_PCH)
+      endif()
+      emaphm_add_test(NAME ${ARG_NAME}_${stem} SOURCES ${t} ${no_pch}
                       LIBS ${target} ${ARG_TEST_DEPS} INCLUDES ${dir}/src ${support_dir})
     endforeach()
   endif()
@@ -92,21 +99,27 @@ function(emaphm_test_pch target)
     return()
   endif()
   if(NOT TARGET emaphm_test_pch)
-    add_library(emaphm_test_pch OBJECT ${PROJECT_SOURCE_DIR}/tests/support/test_pch.cc)
+    # An executable like the tests (not a test), so it gets their flags by construction: with
+    # the Python module on, libraries are compiled -fPIC and executables not
+    # (cmake/EmaphmPython.cmake), and GCC refuses a header built as position-independent code.
+    add_executable(emaphm_test_pch ${PROJECT_SOURCE_DIR}/tests/support/test_pch.cc)
+    target_link_libraries(emaphm_test_pch PRIVATE GTest::gtest_main)
     emaphm_test_options(emaphm_test_pch)
     target_precompile_headers(emaphm_test_pch PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/test_pch.h)
   endif()
   target_precompile_headers(${target} REUSE_FROM emaphm_test_pch)
 endfunction()
 
-# emaphm_add_test(NAME <name> SOURCES <files> LIBS <libs> [INCLUDES <dirs>])
+# emaphm_add_test(NAME <name> SOURCES <files> LIBS <libs> [INCLUDES <dirs>] [NO_PCH])
 function(emaphm_add_test)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;INCLUDES" ${ARGN})
+  cmake_parse_arguments(ARG "NO_PCH" "NAME" "SOURCES;LIBS;INCLUDES" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_include_directories(${ARG_NAME} PRIVATE ${ARG_INCLUDES})
   emaphm_test_options(${ARG_NAME})
-  emaphm_test_pch(${ARG_NAME})
+  if(NOT ARG_NO_PCH)
+    emaphm_test_pch(${ARG_NAME})
+  endif()
   gtest_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()
