@@ -59,14 +59,7 @@ function(emaphm_add_library)
       if(support)
         set(support_dir ${PROJECT_SOURCE_DIR}/tests/support)
       endif()
-      # The allocation-counting tests replace the global operator new; with the precompiled
-      # header GCC 12 then sees std::string's inlined copies through it and reports a false
-      # -Warray-bounds in libstdc++, so they compile without the header.
-      set(no_pch "")
-      if(support)
-        set(no_pch NO_PCH)
-      endif()
-      emaphm_add_test(NAME ${ARG_NAME}_${stem} SOURCES ${t} ${no_pch}
+      emaphm_add_test(NAME ${ARG_NAME}_${stem} SOURCES ${t}
                       LIBS ${target} ${ARG_TEST_DEPS} INCLUDES ${dir}/src ${support_dir})
     endforeach()
   endif()
@@ -92,8 +85,10 @@ endfunction()
 
 # EMAPHM_TEST_PCH: the test executables share one precompiled header of GoogleTest, Eigen,
 # nlohmann/json, fmt and the standard headers (tests/support/test_pch.h). scripts/test.sh turns
-# it on for its one full build; an incremental developer build keeps it off, because ccache
-# does not cache a compile that uses a precompiled header without extra sloppiness settings.
+# it on for the sanitizer pass, where test code is compiled at -O0. With optimised test code
+# (Release, -O1) GCC 12 reports false -Warray-bounds inside libstdc++'s std::string through the
+# header in six test files, so the Release pass does without it. Incremental developer builds
+# keep it off: ccache does not cache a compile that uses a precompiled header.
 function(emaphm_test_pch target)
   if(NOT EMAPHM_TEST_PCH)
     return()
@@ -110,16 +105,14 @@ function(emaphm_test_pch target)
   target_precompile_headers(${target} REUSE_FROM emaphm_test_pch)
 endfunction()
 
-# emaphm_add_test(NAME <name> SOURCES <files> LIBS <libs> [INCLUDES <dirs>] [NO_PCH])
+# emaphm_add_test(NAME <name> SOURCES <files> LIBS <libs> [INCLUDES <dirs>])
 function(emaphm_add_test)
-  cmake_parse_arguments(ARG "NO_PCH" "NAME" "SOURCES;LIBS;INCLUDES" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;INCLUDES" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_include_directories(${ARG_NAME} PRIVATE ${ARG_INCLUDES})
   emaphm_test_options(${ARG_NAME})
-  if(NOT ARG_NO_PCH)
-    emaphm_test_pch(${ARG_NAME})
-  endif()
+  emaphm_test_pch(${ARG_NAME})
   gtest_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()

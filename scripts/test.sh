@@ -15,9 +15,12 @@ if [[ "${1:-}" == "--asan" ]]; then
   export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 fi
 bash scripts/install-deps.sh
-# A full build compiles each library's sources in unity batches (EMAPHM_UNITY_BUILD) and the
-# test executables against one precompiled header (EMAPHM_TEST_PCH): docs/architecture.md
-# "Build time". Developers' incremental builds keep both off.
-cmake --preset "$preset" -B "$dir" -DEMAPHM_UNITY_BUILD=ON -DEMAPHM_TEST_PCH=ON >/dev/null
+# A full build compiles each library's sources in unity batches (EMAPHM_UNITY_BUILD); the
+# sanitizer pass also compiles the test executables against one precompiled header
+# (EMAPHM_TEST_PCH): docs/architecture.md "Build time". Developers' incremental builds keep
+# both off.
+pch=OFF
+[[ "$preset" == asan ]] && pch=ON
+cmake --preset "$preset" -B "$dir" -DEMAPHM_UNITY_BUILD=ON -DEMAPHM_TEST_PCH=$pch >/dev/null
 cmake --build "$dir" -j"$(nproc)"
 ctest --test-dir "$dir" -j"$(nproc)" --output-on-failure --timeout 900
