@@ -16,7 +16,7 @@ option(EMAPHM_BUILD_TESTS "Build the unit and integration tests" ON)
 option(EMAPHM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(EMAPHM_UNITY_BUILD "Compile each library's sources in unity batches (full builds, CI)" OFF)
 set(EMAPHM_UNITY_BATCH_SIZE 8 CACHE STRING "Sources per unity batch when EMAPHM_UNITY_BUILD is ON")
-option(EMAPHM_TEST_PCH "One precompiled header for all test executables (full builds, CI)" OFF)
+option(EMAPHM_TEST_PCH "One precompiled header for all test executables (sanitizer builds, CI)" OFF)
 # The Python module (python/, docs/python.md): on when Debian's pybind11 and numpy are found, off
 # under the sanitizers (the interpreter is not instrumented).
 include(cmake/EmaphmPython.cmake)
