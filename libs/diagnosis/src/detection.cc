@@ -134,16 +134,17 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
     const double v = out.indicators.value[i];
     const double sw = out.indicators.sigma[i];
     const bool tested = th_.z_window[i] > 0.0 && std::isfinite(sw) && sw > 0.0;
-    resolved[i] = std::isfinite(v) && !(tested && th_.z_window[i] * sw > th_.h[i]);
+    // A window whose detection limit z sigma exceeds h (a light load for the winding) cannot
+    // show d < h; it still shows an exceedance significant at z sigma in its own window (d > z
+    // sigma > h). Otherwise it holds the state and the persistence counts. Only a window at the
+    // common level resolves the mode's severity.
+    const bool own_level = tested && th_.z_window[i] * sw > th_.h[i];
+    resolved[i] = std::isfinite(v) && !own_level;
     if (!std::isfinite(v)) {
       out.alarm[i] = alarm_[i];
       continue;
     }
     const double d = IndicatorTwoSided(i) ? std::abs(v - th_.mean[i]) : v - th_.mean[i];
-    // A window whose detection limit z sigma exceeds h (a light load for the winding) cannot
-    // show d < h; it still shows an exceedance significant at z sigma in its own window (d > z
-    // sigma > h). Otherwise it holds the state and the persistence counts.
-    const bool own_level = tested && th_.z_window[i] * sw > th_.h[i];
     const double level = own_level ? th_.z_window[i] * sw : th_.h[i];
     if (own_level) {
       out.exceed[i] = d > level;
