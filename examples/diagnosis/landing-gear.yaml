@@ -54,6 +54,9 @@ estimator:
   prior_efficiency_drive: 0.0  # relative sigma of eta_d around calibration while not tracked (0 = fixed)
   min_sigma_efficiency_drive: 0.002 # relative floor of the tracked eta_d prior's sigma
   covariance_lag: 10         # bins, Bartlett bandwidth of the autocorrelation-consistent covariance
+  leverage_correction: true  # each sigma at least the leave-one-out (HC3) sandwich's: a light-load
+                             # kappa resting on two or three bins is not taken as known better
+                             # than those bins allow (docs/diagnosis.md §3, §11 sixth round)
 efficiency_tracking:         # eta_d from the ratio of back-driven to driving load slopes (kappa-free)
   time_constant: 60.0        # s, exponential weighting of the past bins (0 = off: eta_d fixed)
   min_speed: 5.0             # rad/s

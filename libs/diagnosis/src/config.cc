@@ -93,7 +93,7 @@ void ParseEstimator(const yaml::Node& n, WindowEstimatorOptions* e) {
                "min_speed", "min_moving_fraction", "min_valid_fraction", "min_position_range",
                "max_kappa_sigma", "min_direction_fraction", "prior_resistance", "prior_viscous",
                "prior_inertia", "power_weight", "prior_efficiency_drive",
-               "min_sigma_efficiency_drive", "covariance_lag"});
+               "min_sigma_efficiency_drive", "covariance_lag", "leverage_correction"});
   if (auto l = n.Optional("loss")) e->loss = l->AsEnum<LossKind>();
   Positive(n, "loss_scale", &e->loss_scale);
   AtLeast(n, "max_iterations", 1, &e->max_iterations);
@@ -112,6 +112,7 @@ void ParseEstimator(const yaml::Node& n, WindowEstimatorOptions* e) {
   NonNegative(n, "prior_efficiency_drive", &e->prior_efficiency_drive);
   Positive(n, "min_sigma_efficiency_drive", &e->min_sigma_efficiency_drive);
   AtLeast(n, "covariance_lag", 0, &e->covariance_lag);
+  e->leverage_correction = n.Get<bool>("leverage_correction", e->leverage_correction);
 }
 
 void ParseTracking(const yaml::Node& n, EfficiencyTrackerOptions* t) {

@@ -36,6 +36,10 @@ constexpr std::array<ParamInfo, kNumParams> kParams = {{
 
 enum class Equation { kTorque, kPower, kPosition };
 
+// Leverage cap of the HC3 floor: a residual that alone determines a parameter (h -> 1) raises
+// its sigma a hundredfold, which the max_kappa_sigma rule then reports as not identifiable.
+constexpr double kMaxLeverage = 0.99;
+
 // The unknowns p (ParamIndex order) as a model state.
 ModelState ToState(const double* p) {
   ModelState s;
@@ -409,6 +413,11 @@ void Covariance(const ReducedModelParams& model, const ResidualScales& scales,
   const std::array<double, 3> curv = EquationCurvature(model, scales, options, w);
   // Cross-curvature with a held eta_d: the estimate moves by -H^-1 c per unit of eta_d.
   Eigen::VectorXd cross_eta = Eigen::VectorXd::Zero(nf);
+  // Per residual: gradient (free parameters), psi and curvature, for the leverage correction.
+  const bool leverage = options.leverage_correction;
+  const auto n_res = static_cast<Eigen::Index>(w.eqs.size());
+  Eigen::MatrixXd grads(leverage ? nf : 0, leverage ? n_res : 0);
+  Eigen::VectorXd psis(leverage ? n_res : 0), curvs(leverage ? n_res : 0);
   for (std::size_t k = 0; k < w.eqs.size(); ++k) {
     const double r = Residual(w.eqs[k], model, scales, *w.eq_bins[k], w.p, g);
     const double s = r * r;
@@ -424,6 +433,12 @@ void Covariance(const ReducedModelParams& model, const ResidualScales& scales,
       cross_eta(a) += c_e * g[free_idx[a]] * g[kEfficiencyDrive];
       score(a, j) += psi * g[free_idx[a]];
       for (int c = 0; c < nf; ++c) hess(a, c) += c_e * g[free_idx[a]] * g[free_idx[c]];
+    }
+    if (leverage) {
+      const auto kk = static_cast<Eigen::Index>(k);
+      for (int a = 0; a < nf; ++a) grads(a, kk) = g[free_idx[a]];
+      psis(kk) = psi;
+      curvs(kk) = c_e;
     }
   }
   est->rms_torque = cnt[0] > 0 ? std::sqrt(ss[0] / cnt[0]) : kNaN;
@@ -458,6 +473,32 @@ void Covariance(const ReducedModelParams& model, const ResidualScales& scales,
   const Eigen::MatrixXd hinv =
       eig.eigenvectors() * inv_ev.asDiagonal() * eig.eigenvectors().transpose();
   Eigen::MatrixXd cov = hinv * meat * hinv;
+  if (leverage) {
+    // Leverage floor (HC3, the linearised leave-one-residual-out jackknife): where a few bins
+    // carry a parameter's information, the fit draws its residuals there towards zero, by
+    // (1 - h_k), and the kernel's cross terms of neighbouring high-leverage bins cancel (the
+    // normal equations make the scores sum to zero), so the sandwich above falls below the
+    // scatter. Each score is rescaled by 1 / (1 - h_k), h_k = c_e g_k^T H^-1 g_k, summed per bin
+    // (white), and a parameter's sigma is the larger of the two (header).
+    Eigen::MatrixXd score_hc = Eigen::MatrixXd::Zero(nf, nb);
+    for (Eigen::Index k = 0; k < n_res; ++k) {
+      const Eigen::VectorXd gk = grads.col(k);
+      const double h = std::min(curvs(k) * gk.dot(hinv * gk), kMaxLeverage);
+      const auto j = static_cast<Eigen::Index>(w.eq_bins[static_cast<std::size_t>(k)] - bins.data());
+      score_hc.col(j) += (psis(k) / (1.0 - h)) * gk;
+    }
+    Eigen::MatrixXd meat_hc = score_hc * score_hc.transpose();
+    for (int a = 0; a < nf; ++a) {
+      const double sig = PriorSigma(model, options, eta, free_idx[a]);
+      if (sig > 0.0) meat_hc(a, a) += 1.0 / (sig * sig);
+    }
+    const Eigen::MatrixXd cov_hc = hinv * meat_hc * hinv;
+    Eigen::VectorXd scale = Eigen::VectorXd::Ones(nf);
+    for (int a = 0; a < nf; ++a) {
+      if (cov_hc(a, a) > cov(a, a) && cov(a, a) > 0.0) scale(a) = std::sqrt(cov_hc(a, a) / cov(a, a));
+    }
+    cov = scale.asDiagonal() * cov * scale.asDiagonal();
+  }
   if (eta.held_sigma > 0.0) {
     const Eigen::VectorXd sens = hinv * cross_eta;
     cov += eta.held_sigma * eta.held_sigma * sens * sens.transpose();

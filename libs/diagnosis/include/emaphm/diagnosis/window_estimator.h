@@ -27,6 +27,9 @@
 // u_j = sum_{k in bin j} psi(r_k) g_k the score of bin j, P the prior information and
 // L = `covariance_lag` bins: the bin residuals are correlated over tens of ms (model error
 // follows the motion), which the white-noise s^2 (J^T J)^-1 ignored (it was optimistic by ~2x).
+// With `leverage_correction` each sigma is at least the HC3 (leave-one-out) sandwich's: a
+// parameter resting on a few high-leverage bins is not reported as better known than those
+// bins allow (WindowEstimatorOptions::leverage_correction).
 
 #include <array>
 #include <cstdint>
@@ -84,6 +87,14 @@ struct WindowEstimatorOptions {
   double min_sigma_efficiency_drive = 0.002;
   /// Bartlett bandwidth L [bins] of the autocorrelation-consistent covariance (0 = white).
   int covariance_lag = 10;
+  /// Leverage floor of the covariance (config estimator.leverage_correction): each parameter's
+  /// sigma is at least that of the HC3 sandwich, whose bin scores are the residual scores
+  /// psi_k g_k rescaled by 1 / (1 - h_k), h_k = c_e g_k^T H^-1 g_k the residual's leverage (the
+  /// linearised leave-one-out jackknife). On a light load a window's kappa can rest on two or
+  /// three bins (the load-cell transients after a reversal); there the fitted residuals are
+  /// shrunk by (1 - h) and the Bartlett cross terms of the neighbouring bins cancel, and the
+  /// autocorrelation-consistent sigma alone was a third of the scatter (docs/diagnosis.md §3).
+  bool leverage_correction = false;
   /// Weight of the power equation relative to its healthy residual scale (its model error
   /// grows with the fault: the bus power also carries inverter and ripple effects that the
   /// averaged model omits, so by default it informs R_ref more than kappa).
