@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "emaphm/core/random.h"
+#include "emaphm/core/waveforms.h"
 #include "emaphm/diagnosis/synthetic_plant.h"
 
 namespace emaphm::diagnosis {
@@ -173,6 +175,77 @@ TEST(WindowEstimator, StandstillWindowIsFlaggedNotIdentifiable) {
   EXPECT_TRUE(std::isnan(e.value[kKappa]));
   EXPECT_TRUE(e.flags & kFlagPositionLowExcitation);
   EXPECT_TRUE(std::isnan(e.value[kBias]));
+}
+
+// A light-load window whose kappa rests on a few bins (issue 13, sixth round; healthy envelope
+// units 996221 and 980186): 100 bins at +-90 rad/s against 100 N, where kappa k_t i = tau_c sgn(w)
+// + b w + s F eta is scaled alike in every term and only the load's known coefficient fixes kappa,
+// and `loaded` bins in the back-driven half at 4 kN (the load-cell transient after a reversal).
+// Bins are built from the reduced model's equations with white current noise of 0.06 A
+// (0.03 N m, the simulator's bin scatter, equal to the residual scale), so the scatter of kappa
+// over noise seeds is the truth the sigma must match.
+std::vector<Bin> LightLoadBins(const ReducedModelParams& m, int loaded, uint64_t seed) {
+  RandomStream noise(seed, "current");
+  std::vector<Bin> bins;
+  double theta = 0.0;
+  for (int j = 0; j < 100; ++j) {
+    Bin b;
+    b.t = 0.005 + 0.01 * j;
+    b.w = j < 50 ? 90.0 : -90.0;
+    b.force = j >= 60 && j < 60 + loaded ? 4000.0 : 100.0;
+    b.temperature = m.temp_ref;
+    theta += b.w * 0.01;
+    b.theta = theta;
+    b.x_meas = m.Scale() * theta + m.position_offset;
+    const double tau = m.coulomb * SmoothSign(b.w / m.friction_smoothing_speed) +
+                       m.viscous * b.w + ReflectedLoadTorque(m, b.force, b.w);
+    b.i_eq = tau / m.torque_constant + 0.06 * noise.Normal();
+    b.sum_i2 = 2.0 * b.i_eq * b.i_eq;
+    b.power = m.resistance_ref * b.sum_i2 + m.torque_constant * b.i_eq * b.w + m.bus_power_offset;
+    bins.push_back(b);
+  }
+  return bins;
+}
+
+// Scatter of kappa over noise seeds divided by the mean reported sigma (identifiable windows).
+double KappaScatterOverSigma(int loaded, bool leverage_correction) {
+  const ReducedModelParams m;
+  ResidualScales sc;
+  sc.torque = 0.03;
+  sc.power = 3.0;
+  sc.position = 1e-5;
+  WindowEstimatorOptions opt;
+  opt.leverage_correction = leverage_correction;
+  double sum = 0.0, sum2 = 0.0, sig = 0.0;
+  int n = 0;
+  for (uint64_t seed = 1000; seed < 1100; ++seed) {
+    const WindowEstimate e = EstimateWindow(m, sc, opt, LightLoadBins(m, loaded, seed), 0.0);
+    if (!e.electrical_identifiable) continue;
+    sum += e.value[kKappa];
+    sum2 += e.value[kKappa] * e.value[kKappa];
+    sig += e.sigma[kKappa];
+    ++n;
+  }
+  EXPECT_GE(n, 80) << loaded << " loaded bins";
+  const double mean = sum / n;
+  return std::sqrt((sum2 - n * mean * mean) / (n - 1)) / (sig / n);
+}
+
+TEST(WindowEstimator, AKappaRestingOnTwoBinsIsNotReportedAsKnownBetterThanTheyAllow) {
+  // Two loaded bins: the fit draws their residuals towards zero (leverage ~0.5 each) and, being
+  // neighbours, their scores cancel in the Bartlett cross term, so the autocorrelation-consistent
+  // sigma alone is about a third of the scatter (2.8x measured). The leverage floor (HC3, the
+  // linearised leave-one-out jackknife) restores it (1.06).
+  EXPECT_GT(KappaScatterOverSigma(2, false), 2.0);
+  const double corrected = KappaScatterOverSigma(2, true);
+  EXPECT_GT(corrected, 0.75);
+  EXPECT_LT(corrected, 1.35);
+  // Half the bins loaded: the information is spread, both sigmas are about right and the floor
+  // changes little (1.22 / 1.03).
+  EXPECT_LT(KappaScatterOverSigma(50, false), 1.4);
+  const double spread = KappaScatterOverSigma(50, true);
+  EXPECT_GT(spread, 0.8);
+  EXPECT_LT(spread, 1.25);
 }
 
 // The commutation-ripple alias rule (MarkRippleAliasedBins), hand-worked: p = 4, f_s = 1 kHz,
