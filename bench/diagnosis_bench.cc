@@ -34,11 +34,14 @@ dx::ResidualScales Scales() {
 // One 1 s window (1000 samples -> 100 bins of 10 ms): binning + Ceres solve + covariance
 // (autocorrelation-consistent, with the tracked driving efficiency's variance propagated, as
 // in the pipeline once the tracker has identified eta_d).
+// Arg 1: with the leverage floor of the covariance (estimator.leverage_correction, on in the
+// bundled config).
 void BM_WindowEstimate1s1kHz(benchmark::State& state) {
   const auto o = Plant(2.0);
   const auto ts = dx::GenerateSyntheticRun(o);
   const auto d = dx::ExtractSamples(ts, dx::SignalNames{}, dx::ExtractOptions{});
-  const dx::WindowEstimatorOptions opt;
+  dx::WindowEstimatorOptions opt;
+  opt.leverage_correction = state.range(0) != 0;
   dx::EfficiencyEstimate eta;
   eta.identified = true;
   eta.value = o.model.efficiency_drive;
@@ -52,7 +55,7 @@ void BM_WindowEstimate1s1kHz(benchmark::State& state) {
   state.counters["windows_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_WindowEstimate1s1kHz)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WindowEstimate1s1kHz)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The driving-efficiency tracker, one 10 ms bin per item.
 void BM_EfficiencyTracker(benchmark::State& state) {
