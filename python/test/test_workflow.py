@@ -147,14 +147,18 @@ def test_campaign_run_and_summary_equal_the_cli(tmp_path):
 
 def test_campaign_ctrl_c_keeps_the_stored_runs_and_resumes(tmp_path):
     spec, store = "examples/campaigns/ema-generic.yaml", tmp_path / "c.sqlite"
+    # Ctrl-C is seen between runs (one thread): the runs stored before it stay, the rest are not
+    # run. How many were stored depends on the machine's speed (a run takes 0.2-0.5 s), so the
+    # test asserts the accounting, not a count.
     threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
-    with pytest.raises(KeyboardInterrupt):   # seen after the first stored run (one thread)
+    with pytest.raises(KeyboardInterrupt):
         emaphm.campaign.run(spec, store, threads=1)
     runs = emaphm.campaign.summary(store)["runs"]
-    assert runs["stored"] == 1 and runs["planned"] == 50
+    stored = runs["stored"]
+    assert 1 <= stored < 50 and runs["planned"] == 50
     s = emaphm.campaign.run(spec, store, threads=1, resume=True, max_runs=1)
-    assert (s["already_done"], s["ran"]) == (1, 1)
-    assert emaphm.campaign.summary(store)["runs"]["stored"] == 2
+    assert (s["already_done"], s["ran"]) == (stored, 1)
+    assert emaphm.campaign.summary(store)["runs"]["stored"] == stored + 1
 
 
 def test_prognose_evaluate_ctrl_c_stops_between_trajectories():
