@@ -170,6 +170,16 @@ void ParseIsolation(const yaml::Node& n, PhaseAsymmetryOptions* o) {
   if (n.Has("phase_agreement")) o->phase_agreement = n.RequireInRange("phase_agreement", 0.5, 1.0);
 }
 
+void ParseSeparation(const yaml::Node& n, SeparationOptions* o) {
+  n.CheckKeys({"backlash", "jam", "min_force", "min_flank_bins", "min_play", "jam_friction"});
+  o->backlash = n.Get<bool>("backlash", o->backlash);
+  o->jam = n.Get<bool>("jam", o->jam);
+  Positive(n, "min_force", &o->min_force);
+  AtLeast(n, "min_flank_bins", 3, &o->min_flank_bins);
+  Positive(n, "min_play", &o->min_play);
+  Positive(n, "jam_friction", &o->jam_friction);
+}
+
 void ParseEvaluation(const yaml::Node& n, EvaluationOptions* e) {
   n.CheckKeys(
       {"full_scale", "detect_level", "mild_fraction", "steady_tolerance", "detection_horizon"});
@@ -201,7 +211,7 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
   c.source = root.file();
   root.CheckKeys({"calibration", "model", "channel_map", "input", "window", "estimator",
                   "efficiency_tracking", "recursive", "detection", "isolation", "evaluation",
-                  "calibration_solver", "description"});
+                  "calibration_solver", "description", "separation"});
   if (auto n = root.Optional("calibration")) {
     const std::string p = n->As<std::string>();
     c.calibration_mark = n->mark();
@@ -218,6 +228,7 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
   if (auto n = root.Optional("recursive")) ParseRecursive(*n, &o);
   if (auto n = root.Optional("detection")) ParseDetection(*n, &o.detection);
   if (auto n = root.Optional("isolation")) ParseIsolation(*n, &o.isolation);
+  if (auto n = root.Optional("separation")) ParseSeparation(*n, &o.separation);
   if (auto n = root.Optional("evaluation")) ParseEvaluation(*n, &c.evaluation);
   if (auto n = root.Optional("calibration_solver")) ParseCalibrationSolver(*n, &o.calibration);
   std::string err;

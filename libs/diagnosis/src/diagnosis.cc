@@ -26,7 +26,7 @@ bool WindowOptions::IsValid(std::string* error) const {
 bool DiagnosisOptions::IsValid(std::string* error) const {
   return window.IsValid(error) && estimator.IsValid(error) && efficiency_tracking.IsValid(error) &&
          recursive.IsValid(error) && detection.IsValid(error) && isolation.IsValid(error) &&
-         calibration.IsValid(error);
+         separation.IsValid(error) && calibration.IsValid(error);
 }
 
 std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const ReducedModelParams& model,
@@ -82,6 +82,17 @@ std::vector<PhaseAsymmetry> EstimateWindowAsymmetries(const SampleData& data,
   return out;
 }
 
+std::vector<FlankPlay> EstimateWindowPlays(const SampleData& data, const ReducedModelParams& model,
+                                           const DiagnosisOptions& options) {
+  const Layout l = MakeLayout(data, options.window);
+  const std::vector<Bin> bins = MakeBins(data, 0, data.size(), l.bin_samples, l.guard_samples);
+  std::vector<FlankPlay> out;
+  for (std::size_t j0 = 0; j0 + l.window_bins <= bins.size(); j0 += l.step_bins) {
+    out.push_back(EstimateFlankPlay(bins.data() + j0, l.window_bins, model, options.separation));
+  }
+  return out;
+}
+
 DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
                          const DiagnosisOptions& options) {
   Calibration cal = calibration;
@@ -100,6 +111,10 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
   WindingIsolator isolator(cal.asymmetry, options.detection.persistence,
                            options.window.length / options.window.step,
                            options.isolation.phase_agreement);
+  const std::vector<FlankPlay> plays = options.separation.backlash || options.separation.jam
+                                           ? EstimateWindowPlays(data, cal.model, options)
+                                           : std::vector<FlankPlay>();
+  ModeSeparator separator(cal.thresholds, options.separation, options.detection);
   RecursiveEstimator rls(cal.model, cal.scales, options.recursive);
   std::size_t k_rls = 0;
   std::array<int, kNumModes> open_event;
@@ -115,6 +130,8 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
       rec.asymmetry = asym[w];
       isolator.Apply(asym[w], &rec.diagnosis);
     }
+    if (w < plays.size()) rec.play = plays[w];
+    separator.Apply(rec.play, &rec.diagnosis);
     if (options.run_recursive) {
       while (k_rls < data.size() && data.t[k_rls] <= e.t_end) rls.Update(data, k_rls++);
       rec.recursive = rls.theta();
@@ -127,7 +144,8 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
     // Episode bookkeeping per mode.
     const std::array<bool, kNumModes> exceed = {wd.exceed[kIndWinding], wd.exceed[kIndFriction],
                                                 wd.exceed[kIndBias] || wd.exceed[kIndGain],
-                                                wd.exceed[kIndResidual], wd.exceed[kIndWinding]};
+                                                wd.exceed[kIndResidual], wd.exceed[kIndWinding],
+                                                wd.play_exceed, wd.exceed[kIndFriction]};
     for (int m = 0; m < kNumModes; ++m) {
       if (open_event[m] < 0) {
         if (exceed[m] && !std::isfinite(first_exceed[m])) first_exceed[m] = e.t_end;

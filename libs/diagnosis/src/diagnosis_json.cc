@@ -76,7 +76,9 @@ nlohmann::json SummaryToJson(const DiagnosisResult& r, const Calibration& cal) {
   j["severity_units"] = {{"winding_short", "1 - turns fraction of the shorted phase"},
                          {"bearing_wear", "extra friction torque / torque capacity"},
                          {"position_sensor", "bias [m]"},
-                         {"demagnetization", "fraction of the magnet flux lost (1 - kappa)"}};
+                         {"demagnetization", "fraction of the magnet flux lost (1 - kappa)"},
+                         {"backlash", "total drivetrain free play [m]"},
+                         {"jam", "extra friction torque / torque capacity"}};
   return j;
 }
 
@@ -314,6 +316,8 @@ nlohmann::json EvaluationToJson(const EvaluationTotals& t, const EvaluationOptio
   }
   j["false_alarms"]["unknown"] = {{"count", t.false_alarms[kModeUnknown]}};
   j["false_alarms"]["demagnetization"] = {{"count", t.false_alarms[kModeDemagnetization]}};
+  j["false_alarms"]["backlash"] = {{"count", t.false_alarms[kModeBacklash]}};
+  j["false_alarms"]["jam"] = {{"count", t.false_alarms[kModeJam]}};
   for (int m = 0; m < kNumModes; ++m) {  // per run: any isolation of the mode, and at the end
     nlohmann::json r = {{"runs", t.runs_with_mode[m]}, {"runs_at_end", t.runs_final_mode[m]}};
     std::vector<double> first = t.first_isolated[m];

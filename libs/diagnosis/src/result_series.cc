@@ -40,7 +40,7 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
     add(fmt::format("diag.alarm.{}", IndicatorName(i)), "1", "confirmed alarm (persistence)",
         [i](const WindowRecord& w) { return w.diagnosis.alarm[i] ? 1.0 : 0.0; });
   }
-  static const char* const kSevUnit[kNumModes] = {"1", "1", "m", "1", "1"};
+  static const char* const kSevUnit[kNumModes] = {"1", "1", "m", "1", "1", "m", "1"};
   for (int m = 0; m < kNumModes; ++m) {
     add(fmt::format("diag.mode.{}", ModeName(m)), "1", "mode isolated (1) or not (0)",
         [m](const WindowRecord& w) { return w.diagnosis.mode_active[m] ? 1.0 : 0.0; });
@@ -65,9 +65,13 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
       [](const WindowRecord& w) { return w.asymmetry.statistic; });
   add("diag.asymmetry.sigma", "1", "one standard deviation",
       [](const WindowRecord& w) { return w.asymmetry.statistic_sigma; });
+  add("diag.play", "m", "drivetrain play from the flank offsets (NaN: load not reversing)",
+      [](const WindowRecord& w) { return w.play.play; });
+  add("diag.play.sigma", "m", "one standard deviation",
+      [](const WindowRecord& w) { return w.play.sigma; });
   add("diag.modes", "1",
       "bit mask of isolated modes (1 winding, 2 bearing, 4 sensor, 8 unknown, 16 "
-      "demagnetization)",
+      "demagnetization, 32 backlash, 64 jam)",
       [](const WindowRecord& w) { return static_cast<double>(w.diagnosis.mode_mask); });
   add("diag.flags", "1",
       "bit mask: 1 current-limited, 2 low excitation, 4 position low excitation, 8 not "

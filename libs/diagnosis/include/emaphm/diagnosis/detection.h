@@ -51,13 +51,17 @@ enum Mode : int {
   kModeUnknown,
   /// Set only by the phase-asymmetry isolation of a winding alarm (phase_asymmetry.h).
   kModeDemagnetization,
+  /// Set only by the mode separation (mode_separation.h): the play indicator, and a jam.
+  kModeBacklash,
+  kModeJam,
   kNumModes
 };
 constexpr auto EnumNames(Mode) {
   return std::array{
       EnumEntry{kModeWindingShort, "winding_short"}, EnumEntry{kModeBearingWear, "bearing_wear"},
       EnumEntry{kModePositionSensor, "position_sensor"}, EnumEntry{kModeUnknown, "unknown"},
-      EnumEntry{kModeDemagnetization, "demagnetization"}};
+      EnumEntry{kModeDemagnetization, "demagnetization"}, EnumEntry{kModeBacklash, "backlash"},
+      EnumEntry{kModeJam, "jam"}};
 }
 
 /// EnumName of indicator i ("winding", "friction", ...).
@@ -153,6 +157,7 @@ struct WindowDiagnosis {
   std::array<bool, kNumModes> severity_resolved{};
   int mode_mask = 0;       ///< bit m set if mode m active
   int shorted_phase = -1;  ///< 0 a, 1 b, 2 c; -1 none or not identifiable (phase_asymmetry.h)
+  bool play_exceed = false;  ///< the play indicator exceeds its threshold (mode_separation.h)
 };
 
 /// Persistence state machine over the sequence of windows.

@@ -10,6 +10,7 @@
 #include "emaphm/core/enum_names.h"
 #include "emaphm/core/time_series.h"
 #include "emaphm/diagnosis/detection.h"
+#include "emaphm/diagnosis/mode_separation.h"
 #include "emaphm/diagnosis/phase_asymmetry.h"
 #include "emaphm/diagnosis/recursive_estimator.h"
 #include "emaphm/diagnosis/reduced_model.h"
@@ -47,6 +48,9 @@ struct DiagnosisOptions {
   /// Phase-asymmetry isolation of winding alarms (config section `isolation`; off by default and
   /// on board).
   PhaseAsymmetryOptions isolation;
+  /// Backlash and jam told from the position sensor, bearing wear and winding short (config
+  /// section `separation`; off by default and on board; mode_separation.h).
+  SeparationOptions separation;
   CalibrationOptions calibration;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
@@ -110,6 +114,7 @@ struct WindowRecord {
   WindowEstimate estimate;
   WindowDiagnosis diagnosis;
   PhaseAsymmetry asymmetry;  ///< invalid (NaN statistic) when the isolation is off
+  FlankPlay play;            ///< the play indicator (NaN when off or not observable)
   std::array<double, kRlsNumParams> recursive{};  ///< RLS state at the window end
   std::array<double, kRlsNumParams> recursive_sigma{};
 };
@@ -148,6 +153,12 @@ struct DiagnosisResult {
 /// no phase currents).
 [[nodiscard]] std::vector<PhaseAsymmetry> EstimateWindowAsymmetries(
     const SampleData& data, const DiagnosisOptions& options);
+
+/// The flank play of each window of EstimateWindows (same windows), with `model` referenced on
+/// the run (mode_separation.h).
+[[nodiscard]] std::vector<FlankPlay> EstimateWindowPlays(const SampleData& data,
+                                                         const ReducedModelParams& model,
+                                                         const DiagnosisOptions& options);
 
 /// Per-window output as a time series (time = window end), channel names "diag.*" / "rls.*".
 [[nodiscard]] TimeSeries ResultToTimeSeries(const DiagnosisResult& result);

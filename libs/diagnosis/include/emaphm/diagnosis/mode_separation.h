@@ -1,0 +1,101 @@
+#pragma once
+// Separation of backlash and a partial jam from the modes whose indicators they move (issue 13,
+// sixth round; docs/diagnosis.md §4 "Backlash and jam"). Applied to each window's diagnosis after
+// the detector and the winding isolation, like WindingIsolator; it changes only the isolation
+// (which mode an alarm is reported as), never raises an alarm of its own except `backlash` from
+// the play indicator below.
+//
+// Backlash. With a total free play b in the drivetrain the nut rests on the flank the nut force
+// pushes it against (the simulator's dead zone, ema/blocks.h DrivetrainForce), so
+//   x_LVDT - (s theta + x_0 - c F) = bias + (g - 1) x_enc - (b / 2) sgn F      (|F| >= F_min)
+// (F the load-cell force, + = compression; the ram's inertia m a and the near-zero-load bins are
+// left out by F_min). Per window, least squares of y = x_LVDT - x_enc on [1, x_enc - mean,
+// -sgn(F) / 2] over the bins with |F| >= min_force gives the play b (FlankPlay) with its sigma; a
+// constant bias or a gain error gives b = 0 exactly. The play is observable only when the load
+// reverses within the window (both flanks loaded, >= min_flank_bins each): the lost-motion
+// check of libs/prognostics. Under a one-sided load the play is a constant offset -(b/2) sgn F,
+// the same signals as a position-sensor bias of that sign: a bias alarm whose sign is the one
+// lost motion on the loaded flank would give, in a window whose load does not reverse, is
+// reported as `unknown` (position sensor or backlash), one of the other sign stays
+// position_sensor (backlash cannot produce it).
+//
+// Jam. A seizure at the nut is a Coulomb force there, reflected to the motor as
+// s F_j / eta_d (driving) or s F_j eta_b (back-driven): the window fit's Coulomb torque rises by
+// 0.5-2 N m for 2-8 kN, beyond what bearing wear is taken to reach (`jam_friction`, a fraction
+// of the torque capacity, above the bearing-wear range the diagnosis sizes). While the friction
+// alarm of such an episode holds, the episode is `jam`: its bearing_wear, and the winding_short /
+// demagnetization / unknown alarms the jam's quadrant-dependent torque and the current limit it
+// drives produce, are not reported as those modes.
+
+#include <cstddef>
+#include <limits>
+#include <string>
+
+#include "emaphm/diagnosis/detection.h"
+#include "emaphm/diagnosis/reduced_model.h"
+
+namespace emaphm::diagnosis {
+
+struct SeparationOptions {
+  bool backlash = false;  ///< config separation.backlash: the play indicator and the sign rule
+  bool jam = false;       ///< config separation.jam
+  double min_force = 500.0;  ///< [N] bins with |F| below it are left out of the play fit
+  int min_flank_bins = 10;   ///< bins needed on each flank for the play to be observable
+  /// [m] floor of the play threshold (engineering resolution, as detection.min_threshold).
+  double min_play = 1e-4;
+  /// [1] of the torque capacity: a friction episode whose indicator exceeds this is a jam.
+  double jam_friction = 0.12;
+  [[nodiscard]] bool IsValid(std::string* error) const;
+};
+
+/// The window's play estimate (NaN when not observable) and which flank its loaded bins are on.
+struct FlankPlay {
+  double play = std::numeric_limits<double>::quiet_NaN();   ///< [m] b
+  double sigma = std::numeric_limits<double>::quiet_NaN();  ///< [m]
+  int bins_compression = 0, bins_tension = 0;  ///< bins with F >= F_min, F <= -F_min
+  /// [m] mean of x_LVDT - x_enc over the window's last kEndBins bins: the offset the window ends
+  /// with (a window straddling a step fits a bias and gain between the two levels).
+  double end_offset = std::numeric_limits<double>::quiet_NaN();
+  static constexpr int kEndBins = 10;
+  /// +1: at least `min_bins` bins in compression and fewer in tension (a few bins of the other
+  /// sign are transients: impacts, the load actuator's response to a step), -1 the other way
+  /// round, 0: both flanks loaded, or neither.
+  [[nodiscard]] int LoadedFlank(int min_bins) const {
+    if (bins_compression >= min_bins && bins_tension < min_bins) return 1;
+    if (bins_tension >= min_bins && bins_compression < min_bins) return -1;
+    return 0;
+  }
+};
+
+/// Fits the flank model above to `n` bins of one window. The play is observable when each flank
+/// holds at least options.min_flank_bins bins; sigma from the residual variance with an AR(1)
+/// effective sample size (bin residuals are correlated along the motion).
+[[nodiscard]] FlankPlay EstimateFlankPlay(const Bin* bins, std::size_t n,
+                                          const ReducedModelParams& model,
+                                          const SeparationOptions& options);
+
+/// Per-run state of the separation rules (persistence like the detector's).
+class ModeSeparator {
+ public:
+  /// `thresholds`: the detector's (the bias mean and z are taken from it).
+  ModeSeparator(const Thresholds& thresholds, const SeparationOptions& options,
+                const DetectionOptions& detection);
+  /// Rewrites d's modes (mode_active, mode_mask, confidence and severity of backlash and jam).
+  void Apply(const FlankPlay& play, WindowDiagnosis* d);
+  [[nodiscard]] double play_threshold() const { return h_play_; }
+
+ private:
+  void ApplyBacklash(const FlankPlay& play, WindowDiagnosis* d);
+  void ApplyJam(WindowDiagnosis* d);
+  void ApplyPositionMisfit(const FlankPlay& play, WindowDiagnosis* d);
+  Thresholds th_;
+  SeparationOptions opt_;
+  DetectionOptions det_;
+  double h_play_ = 0.0;
+  int play_above_ = 0, play_below_ = 0;
+  bool backlash_ = false, jam_ = false;
+  bool ambiguous_ = false;   ///< this position-sensor episode is lost motion or a bias
+  bool kappa_high_ = false;  ///< this winding episode read kappa significantly above 1
+};
+
+}  // namespace emaphm::diagnosis

@@ -1,0 +1,262 @@
+#include "emaphm/diagnosis/mode_separation.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "emaphm/core/numbers.h"
+
+namespace emaphm::diagnosis {
+
+bool SeparationOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (!(min_force > 0.0)) return fail("separation.min_force must be > 0");
+  if (min_flank_bins < 3) return fail("separation.min_flank_bins must be >= 3");
+  if (!(min_play > 0.0)) return fail("separation.min_play must be > 0");
+  if (!(jam_friction > 0.0)) return fail("separation.jam_friction must be > 0");
+  return true;
+}
+
+namespace {
+
+// Solves the symmetric system A p = r of size n (2 or 3) by Gaussian elimination with partial
+// pivoting; returns false when singular. inv receives A^-1 (row-major, n x n).
+bool SolveFlankSystem(int n, std::array<double, 9> a, std::array<double, 3> r,
+                      std::array<double, 3>* p, std::array<double, 9>* inv) {
+  std::array<double, 9> e{};
+  for (int i = 0; i < n; ++i) e[static_cast<std::size_t>(i * 3 + i)] = 1.0;
+  for (int c = 0; c < n; ++c) {
+    int piv = c;
+    for (int i = c + 1; i < n; ++i) {
+      if (std::abs(a[static_cast<std::size_t>(i * 3 + c)]) >
+          std::abs(a[static_cast<std::size_t>(piv * 3 + c)]))
+        piv = i;
+    }
+    const double pv = a[static_cast<std::size_t>(piv * 3 + c)];
+    if (!(std::abs(pv) > 1e-300)) return false;
+    for (int k = 0; k < 3; ++k) {
+      std::swap(a[static_cast<std::size_t>(c * 3 + k)], a[static_cast<std::size_t>(piv * 3 + k)]);
+      std::swap(e[static_cast<std::size_t>(c * 3 + k)], e[static_cast<std::size_t>(piv * 3 + k)]);
+    }
+    std::swap(r[static_cast<std::size_t>(c)], r[static_cast<std::size_t>(piv)]);
+    for (int i = 0; i < n; ++i) {
+      if (i == c) continue;
+      const double f = a[static_cast<std::size_t>(i * 3 + c)] / a[static_cast<std::size_t>(c * 3 + c)];
+      for (int k = 0; k < 3; ++k) {
+        a[static_cast<std::size_t>(i * 3 + k)] -= f * a[static_cast<std::size_t>(c * 3 + k)];
+        e[static_cast<std::size_t>(i * 3 + k)] -= f * e[static_cast<std::size_t>(c * 3 + k)];
+      }
+      r[static_cast<std::size_t>(i)] -= f * r[static_cast<std::size_t>(c)];
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const double d = a[static_cast<std::size_t>(i * 3 + i)];
+    (*p)[static_cast<std::size_t>(i)] = r[static_cast<std::size_t>(i)] / d;
+    for (int k = 0; k < n; ++k)
+      (*inv)[static_cast<std::size_t>(i * 3 + k)] = e[static_cast<std::size_t>(i * 3 + k)] / d;
+  }
+  return true;
+}
+
+}  // namespace
+
+FlankPlay EstimateFlankPlay(const Bin* bins, std::size_t n, const ReducedModelParams& model,
+                            const SeparationOptions& options) {
+  FlankPlay out;
+  // Rows: bins with |F| >= F_min, not within 5 bins after a change of the loaded flank (the
+  // play being crossed, the impact).
+  constexpr int kSettleBins = 5;
+  std::vector<std::array<double, 4>> rows;  // x_enc, -sgn(F)/2, y, (unused)
+  rows.reserve(n);
+  const std::size_t n_end = std::min<std::size_t>(n, FlankPlay::kEndBins);
+  double end = 0.0;
+  for (std::size_t j = n - n_end; j < n; ++j) {
+    end += (bins[j].x_meas - model.EncoderPosition(bins[j].theta, bins[j].force)) /
+           static_cast<double>(n_end);
+  }
+  if (n_end > 0) out.end_offset = end;
+  int flank = 0, since_change = kSettleBins;
+  for (std::size_t j = 0; j < n; ++j) {
+    const Bin& b = bins[j];
+    const int f = b.force >= options.min_force ? 1 : b.force <= -options.min_force ? -1 : 0;
+    if (f == 0) continue;
+    if (flank != 0 && f != flank) since_change = 0;
+    flank = f;
+    if (since_change++ < kSettleBins) continue;
+    const double xe = model.EncoderPosition(b.theta, b.force);
+    rows.push_back({xe, -0.5 * f, b.x_meas - xe, 0.0});
+    if (f > 0) {
+      ++out.bins_compression;
+    } else {
+      ++out.bins_tension;
+    }
+  }
+  if (out.bins_compression < options.min_flank_bins ||
+      out.bins_tension < options.min_flank_bins)
+    return out;
+  const double m = static_cast<double>(rows.size());
+  double xm = 0.0;
+  for (const auto& r : rows) xm += r[0] / m;
+  double xvar = 0.0;
+  for (const auto& r : rows) xvar += (r[0] - xm) * (r[0] - xm) / m;
+  // Columns: 1, flank term, and the gain term (x_enc - mean) where the window moves enough to
+  // determine it (1 mm rms).
+  const int k = xvar > 1e-6 ? 3 : 2;
+  std::array<double, 9> a{};
+  std::array<double, 3> rhs{};
+  auto col = [&](const std::array<double, 4>& r, int c) {
+    return c == 0 ? 1.0 : c == 1 ? r[1] : r[0] - xm;
+  };
+  for (const auto& r : rows) {
+    for (int i = 0; i < k; ++i) {
+      rhs[static_cast<std::size_t>(i)] += col(r, i) * r[2];
+      for (int c = 0; c < k; ++c) a[static_cast<std::size_t>(i * 3 + c)] += col(r, i) * col(r, c);
+    }
+  }
+  std::array<double, 3> p{};
+  std::array<double, 9> inv{};
+  if (!SolveFlankSystem(k, a, rhs, &p, &inv)) return out;
+  double rss = 0.0, lag = 0.0, prev = 0.0;
+  for (std::size_t j = 0; j < rows.size(); ++j) {
+    double fit = 0.0;
+    for (int c = 0; c < k; ++c) fit += p[static_cast<std::size_t>(c)] * col(rows[j], c);
+    const double e = rows[j][2] - fit;
+    rss += e * e;
+    if (j > 0) lag += e * prev;
+    prev = e;
+  }
+  const double dof = m - static_cast<double>(k);
+  if (!(dof > 0.0)) return out;
+  const double s2 = rss / dof;
+  const double rho = rss > 0.0 ? std::clamp(lag / rss, 0.0, 0.95) : 0.0;
+  out.play = p[1];
+  out.sigma = std::sqrt(std::max(s2 * inv[4] * (1.0 + rho) / (1.0 - rho), 0.0));
+  return out;
+}
+
+ModeSeparator::ModeSeparator(const Thresholds& thresholds, const SeparationOptions& options,
+                             const DetectionOptions& detection)
+    : th_(thresholds), opt_(options), det_(detection), h_play_(options.min_play) {}
+
+void ModeSeparator::ApplyBacklash(const FlankPlay& play, WindowDiagnosis* d) {
+  const double v = play.play;
+  d->severity[kModeBacklash] = v;
+  d->severity_sigma[kModeBacklash] = play.sigma;
+  d->confidence[kModeBacklash] = kNaN;
+  const double z = th_.z;
+  if (std::isfinite(v) && std::isfinite(play.sigma)) {
+    // Decides against h where the window resolves it, otherwise only a play significant in
+    // its own window (the detector's per-window rule).
+    const double level = std::max(h_play_, z * play.sigma);
+    d->severity_resolved[kModeBacklash] = z * play.sigma <= h_play_;
+    d->play_exceed = v > level;
+    play_above_ = d->play_exceed ? play_above_ + 1 : 0;
+    play_below_ = v < det_.clear_ratio * h_play_ ? play_below_ + 1 : 0;
+    if (!backlash_ && play_above_ >= det_.persistence) backlash_ = true;
+    if (backlash_ && play_below_ >= det_.persistence) backlash_ = false;
+    const double s = play.sigma > 0.0 ? play.sigma : h_play_;
+    const double zc = (v - h_play_) / s;
+    d->confidence[kModeBacklash] = zc < kConfidenceFloorZ ? 0.0 : NormalCdf(zc);
+  }
+  if (backlash_) {
+    d->mode_active[kModeBacklash] = true;
+    d->mode_active[kModePositionSensor] = false;  // the offset is the play's
+    return;
+  }
+  // One-sided load: lost motion on the loaded flank moves x_LVDT - x_enc by -(b/2) sgn F, the
+  // signals of a bias of that sign. Such an offset cannot be told from backlash. The offset is
+  // the one the window ends with (a window straddling the step fits bias and gain between the
+  // two levels); a gain alarm counts only with the residual alarm (a step in the window), so a
+  // gain error stays position_sensor.
+  const int flank = play.LoadedFlank(opt_.min_flank_bins);
+  const double off = play.end_offset - th_.mean[kIndBias];
+  const bool sensor_alarm = d->alarm[kIndBias] || d->alarm[kIndGain];
+  if (!sensor_alarm) ambiguous_ = false;  // the episode ended
+  if (d->mode_active[kModePositionSensor] && (d->alarm[kIndBias] || d->alarm[kIndResidual]) &&
+      flank != 0 && std::abs(off) > det_.clear_ratio * th_.h[kIndBias] &&
+      (off > 0.0 ? 1 : -1) == -flank) {
+    ambiguous_ = true;  // for the rest of the episode
+  }
+  if (ambiguous_ && d->mode_active[kModePositionSensor]) {
+    d->mode_active[kModePositionSensor] = false;
+    d->mode_active[kModeUnknown] = true;
+  }
+}
+
+void ModeSeparator::ApplyPositionMisfit(const FlankPlay& play, WindowDiagnosis* d) {
+  // A bias or gain fitted to a window that the position equation does not fit (residual alarm)
+  // and that ends without an offset is the misfit of a transient (a jam's stick at a reversal,
+  // lost motion crossed), not a sensor fault: unknown. A sensor step leaves the offset.
+  if (!d->mode_active[kModePositionSensor] || !d->alarm[kIndResidual]) return;
+  const double off = play.end_offset - th_.mean[kIndBias];
+  if (std::isfinite(off) && std::abs(off) < th_.h[kIndBias]) {
+    d->mode_active[kModePositionSensor] = false;
+    d->mode_active[kModeUnknown] = true;
+  }
+}
+
+void ModeSeparator::ApplyJam(WindowDiagnosis* d) {
+  const double f = d->indicators.value[kIndFriction] - th_.mean[kIndFriction];
+  // A winding episode in which a deciding window reads kappa significantly above 1 (d_w < -h_w)
+  // is no loss of torque constant: within a window moving mostly one way, a force at the nut
+  // reads as a kappa change whose sign follows the direction. Reported as unknown.
+  if (!d->alarm[kIndWinding]) {
+    kappa_high_ = false;
+  } else {
+    const double w = d->indicators.value[kIndWinding] - th_.mean[kIndWinding];
+    const double sw = d->indicators.sigma[kIndWinding];
+    const bool decides = std::isfinite(w) && std::isfinite(sw) &&
+                         th_.z_window[kIndWinding] * sw <= th_.h[kIndWinding];
+    if (decides && w < -th_.h[kIndWinding]) kappa_high_ = true;
+  }
+  // An episode is a jam from its first window beyond what bearing wear reaches, and stays one
+  // while the friction or the winding alarm it produces holds.
+  if (!d->alarm[kIndFriction] && !d->alarm[kIndWinding]) {
+    jam_ = false;
+  } else if (d->alarm[kIndFriction] && std::isfinite(f) && f > opt_.jam_friction) {
+    jam_ = true;
+  }
+  d->severity[kModeJam] = d->severity[kModeBearingWear];
+  d->severity_sigma[kModeJam] = d->severity_sigma[kModeBearingWear];
+  d->severity_resolved[kModeJam] = d->severity_resolved[kModeBearingWear];
+  d->confidence[kModeJam] = kNaN;
+  if (std::isfinite(f)) {
+    const double sw = d->indicators.sigma[kIndFriction];
+    const double s = std::sqrt((std::isfinite(sw) ? sw * sw : 0.0) +
+                               th_.stddev[kIndFriction] * th_.stddev[kIndFriction]);
+    const double zc = s > 0.0 ? (f - opt_.jam_friction) / s : (f > opt_.jam_friction ? 1e9 : -1e9);
+    d->confidence[kModeJam] = zc < kConfidenceFloorZ ? 0.0 : NormalCdf(zc);
+  }
+  if (!jam_) {
+    if (kappa_high_ && (d->mode_active[kModeWindingShort] || d->mode_active[kModeDemagnetization])) {
+      d->mode_active[kModeWindingShort] = d->mode_active[kModeDemagnetization] = false;
+      d->mode_active[kModeUnknown] = true;
+      d->shorted_phase = -1;
+    }
+    return;
+  }
+  d->mode_active[kModeJam] = true;
+  // The jam's own alarms: its Coulomb torque (bearing_wear), the kappa its quadrant-dependent
+  // torque and the current limit bias (winding_short / demagnetization), its misfit (unknown).
+  for (int m : {kModeBearingWear, kModeWindingShort, kModeDemagnetization, kModeUnknown}) {
+    d->mode_active[m] = false;
+  }
+  d->shorted_phase = -1;
+}
+
+void ModeSeparator::Apply(const FlankPlay& play, WindowDiagnosis* d) {
+  if (opt_.backlash || opt_.jam) ApplyPositionMisfit(play, d);
+  if (opt_.backlash) ApplyBacklash(play, d);
+  if (opt_.jam) ApplyJam(d);
+  d->mode_mask = 0;
+  for (int m = 0; m < kNumModes; ++m) {
+    if (d->mode_active[m]) d->mode_mask |= 1 << m;
+  }
+}
+
+}  // namespace emaphm::diagnosis
