@@ -88,6 +88,14 @@ isolation:                   # winding alarms only: short (and its phase) or dem
   min_threshold: 0.02        # smallest asymmetry that names a short (healthy units 0.002-0.005)
   z: 3.09                    # quantile of the short / demagnetisation decisions (1e-3 each)
   phase_agreement: 0.8       # name the phase only if this fraction of significant windows agree
+separation:                  # backlash and jam told from the modes they move (docs/diagnosis.md §4)
+  backlash: true             # play from the flank offsets; a one-sided-load offset of lost motion's sign -> unknown
+  jam: true                  # friction beyond bearing wear -> jam; kappa > 1 episodes -> unknown
+  min_force: 500             # N: bins with |F| below it are left out of the play fit
+  min_flank_bins: 10         # bins on each flank for the play to be observable
+  min_play: 1.0e-4           # m: floor of the play threshold
+  jam_friction: 0.12         # of torque capacity: above the bearing wear the diagnosis sizes (2-6 %)
+  kappa_memory: 5.0          # s: winding alarms this soon after a kappa significantly above 1 -> unknown
 evaluation:
   full_scale: {winding_short: 1.0, bearing_wear: 0.2, position_sensor: 0.005}
   detect_level: {winding_short: 0.05, bearing_wear: 0.01, position_sensor: 0.0005}

@@ -114,7 +114,8 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
   const std::vector<FlankPlay> plays = options.separation.backlash || options.separation.jam
                                            ? EstimateWindowPlays(data, cal.model, options)
                                            : std::vector<FlankPlay>();
-  ModeSeparator separator(cal.thresholds, options.separation, options.detection);
+  ModeSeparator separator(cal.thresholds, options.separation, options.detection,
+                          options.window.step);
   RecursiveEstimator rls(cal.model, cal.scales, options.recursive);
   std::size_t k_rls = 0;
   std::array<int, kNumModes> open_event;

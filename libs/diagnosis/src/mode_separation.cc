@@ -19,6 +19,7 @@ bool SeparationOptions::IsValid(std::string* error) const {
   if (min_flank_bins < 3) return fail("separation.min_flank_bins must be >= 3");
   if (!(min_play > 0.0)) return fail("separation.min_play must be > 0");
   if (!(jam_friction > 0.0)) return fail("separation.jam_friction must be > 0");
+  if (!(kappa_memory >= 0.0)) return fail("separation.kappa_memory must be >= 0");
   return true;
 }
 
@@ -140,8 +141,12 @@ FlankPlay EstimateFlankPlay(const Bin* bins, std::size_t n, const ReducedModelPa
 }
 
 ModeSeparator::ModeSeparator(const Thresholds& thresholds, const SeparationOptions& options,
-                             const DetectionOptions& detection)
-    : th_(thresholds), opt_(options), det_(detection), h_play_(options.min_play) {}
+                             const DetectionOptions& detection, double window_step)
+    : th_(thresholds),
+      opt_(options),
+      det_(detection),
+      h_play_(options.min_play),
+      window_step_(window_step > 0.0 ? window_step : 1.0) {}
 
 void ModeSeparator::ApplyBacklash(const FlankPlay& play, WindowDiagnosis* d) {
   const double v = play.play;
@@ -205,14 +210,18 @@ void ModeSeparator::ApplyJam(WindowDiagnosis* d) {
   // A winding episode in which a deciding window reads kappa significantly above 1 (d_w < -h_w)
   // is no loss of torque constant: within a window moving mostly one way, a force at the nut
   // reads as a kappa change whose sign follows the direction. Reported as unknown.
-  if (!d->alarm[kIndWinding]) {
-    kappa_high_ = false;
-  } else {
+  {
     const double w = d->indicators.value[kIndWinding] - th_.mean[kIndWinding];
     const double sw = d->indicators.sigma[kIndWinding];
     const bool decides = std::isfinite(w) && std::isfinite(sw) &&
                          th_.z_window[kIndWinding] * sw <= th_.h[kIndWinding];
-    if (decides && w < -th_.h[kIndWinding]) kappa_high_ = true;
+    since_kappa_high_ = decides && w < -th_.h[kIndWinding] ? 0 : since_kappa_high_ + 1;
+    const double memory = opt_.kappa_memory / window_step_;
+    if (!d->alarm[kIndWinding]) {
+      kappa_high_ = false;
+    } else if (static_cast<double>(since_kappa_high_) <= memory) {
+      kappa_high_ = true;
+    }
   }
   // An episode is a jam from its first window beyond what bearing wear reaches, and stays one
   // while the friction or the winding alarm it produces holds.

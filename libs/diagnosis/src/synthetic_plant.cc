@@ -31,7 +31,9 @@ TimeSeries GenerateSyntheticRun(const SyntheticPlantOptions& o) {
     const double a = -o.amplitude * w0 * w0 * std::sin(w0 * tk);
     const double square = std::sin(2.0 * pi * o.load_frequency * tk) >= 0.0 ? 1.0 : -1.0;
     const double f_true = o.load_mean + o.load_step * square;
-    const double theta = (x - m.position_offset + m.compliance * f_true) / s;
+    // Lost motion: the nut rests on the flank the load pushes it against, b/2 behind the screw.
+    const double play = 0.5 * o.backlash(tk) * (f_true >= 0.0 ? 1.0 : -1.0);
+    const double theta = (x - m.position_offset + m.compliance * f_true + play) / s;
     const double w = v / s, dw = a / s;
     const double kappa = o.kappa(tk);
     const double fr = o.friction_fraction(tk);

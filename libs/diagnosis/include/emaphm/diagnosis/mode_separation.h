@@ -45,6 +45,10 @@ struct SeparationOptions {
   double min_play = 1e-4;
   /// [1] of the torque capacity: a friction episode whose indicator exceeds this is a jam.
   double jam_friction = 0.12;
+  /// [s] a winding alarm raised within this of a deciding window that read kappa significantly
+  /// above 1 (d_w < -h_w) is not a winding fault (unknown): a force at the nut read by windows
+  /// moving mostly one way changes kappa with the sign of the direction.
+  double kappa_memory = 5.0;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -79,7 +83,7 @@ class ModeSeparator {
  public:
   /// `thresholds`: the detector's (the bias mean and z are taken from it).
   ModeSeparator(const Thresholds& thresholds, const SeparationOptions& options,
-                const DetectionOptions& detection);
+                const DetectionOptions& detection, double window_step);
   /// Rewrites d's modes (mode_active, mode_mask, confidence and severity of backlash and jam).
   void Apply(const FlankPlay& play, WindowDiagnosis* d);
   [[nodiscard]] double play_threshold() const { return h_play_; }
@@ -92,6 +96,8 @@ class ModeSeparator {
   SeparationOptions opt_;
   DetectionOptions det_;
   double h_play_ = 0.0;
+  double window_step_ = 1.0;     ///< [s]
+  int since_kappa_high_ = 1 << 30;  ///< windows since the last kappa significantly above 1
   int play_above_ = 0, play_below_ = 0;
   bool backlash_ = false, jam_ = false;
   bool ambiguous_ = false;   ///< this position-sensor episode is lost motion or a bias

@@ -5,7 +5,8 @@
 // known parameters and to benchmark them without running the full simulator.
 //
 // Motion: x(t) = x_mid + A sin(2 pi f t); load: F(t) = F0 + F1 * square(2 pi f_L t); motor angle
-// theta = (x - x_0 + c F) / s (model.compliance c; the load steps are not smoothed: w from x).
+// theta = (x - x_0 + c F + (b/2) sgn F) / s (model.compliance c, free play b; the load steps are
+// not smoothed: w from x).
 // The drive delivers i_eq = tau_required / (kappa k_t), clipped at the current limit (flagged);
 // phase currents follow 120-degree block commutation on theta_e = pole_pairs * theta.
 
@@ -40,6 +41,9 @@ struct SyntheticPlantOptions {
   std::function<double(double)> friction_fraction = [](double) { return 0.0; };
   std::function<double(double)> sensor_bias = [](double) { return 0.0; };
   std::function<double(double)> sensor_gain = [](double) { return 1.0; };
+  /// Total drivetrain free play [m]: the ram lags the screw by b/2 on the loaded flank,
+  /// theta = (x - x_0 + c F + (b/2) sgn F) / s (no truth channel).
+  std::function<double(double)> backlash = [](double) { return 0.0; };
 };
 
 /// Generates the channels of the signal-name contract (plus fault truth channels
