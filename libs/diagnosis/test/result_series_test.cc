@@ -28,7 +28,7 @@ TEST(Names, EveryTableRoundTripsAndCoversItsEnum) {
   const char* const indicators[] = {"winding", "friction", "bias", "gain", "residual"};
   for (int i = 0; i < kNumIndicators; ++i) EXPECT_STREQ(IndicatorName(i), indicators[i]);
   const char* const modes[] = {"winding_short", "bearing_wear", "position_sensor", "unknown",
-                               "demagnetization"};
+                               "demagnetization", "backlash", "jam"};
   for (int m = 0; m < kNumModes; ++m) EXPECT_STREQ(ModeName(m), modes[m]);
 }
 
