@@ -8,9 +8,9 @@
 #    HEALTHY_CHUNKS chunks of 100 runs (1.67 h per chunk; default 3 + 3 = 10 h);
 # 3. FAULT_RUNS held-out units per fault (default 50): winding short 15-40 %, bearing wear
 #    2-6 % of capacity, LVDT bias 0.5-2 mm, each from 20 s (one third of the run);
-# 4. the failure modes without an indicator of their own (docs/diagnosis.md §11, third round),
-#    FAULT_RUNS held-out units each: demagnetisation 5-20 % flux, phase-a current-sensor bias
-#    0.5-2 A, backlash 0.2-1 mm, partial jam 2-8 kN.
+# 4. the further failure modes (docs/diagnosis.md §11, third and sixth rounds), FAULT_RUNS
+#    held-out units each: demagnetisation 5-20 % flux, phase-a current-sensor bias 0.5-2 A,
+#    backlash 0.2-1 mm, partial jam 2-8 kN (backlash and jam: the `separation` rules, §4).
 # Development draws were looked at while the diagnosis was changed; held-out draws were not.
 set -eu
 build=${1:-build}

@@ -7,9 +7,13 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
+#include "emaphm/core/error.h"
 #include "emaphm/core/random.h"
+#include "emaphm/core/yaml.h"
+#include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/synthetic_plant.h"
 
@@ -232,6 +236,24 @@ TEST(ModeSeparation, AWindingAlarmSoonAfterKappaAboveOneIsUnknown) {
   v.mode_active[kModeBearingWear] = false;
   plain.Apply(FlankPlay{}, &v);
   EXPECT_EQ(v.mode_mask, 1 << kModeWindingShort);
+}
+
+TEST(ModeSeparation, ConfigSectionIsCheckedAndOffWhenAbsent) {
+  const DiagnosisConfig none = ParseDiagnosisConfig(yaml::Node::LoadString("window: {}\n"), ".");
+  EXPECT_FALSE(none.options.separation.backlash);
+  EXPECT_FALSE(none.options.separation.jam);
+  const DiagnosisConfig c = ParseDiagnosisConfig(
+      yaml::Node::LoadString("separation: {backlash: true, jam: true, jam_friction: 0.2}\n"), ".");
+  EXPECT_TRUE(c.options.separation.backlash);
+  EXPECT_DOUBLE_EQ(c.options.separation.jam_friction, 0.2);
+  try {
+    (void)ParseDiagnosisConfig(
+        yaml::Node::LoadString("separation:\n  jam: true\n  jam_frictin: 0.2\n", "d.yaml"), ".");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("d.yaml:3:3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("jam_frictin"), std::string::npos) << e.what();
+  }
 }
 
 // The pipeline on the synthetic plant: calibrated on healthy runs (one-sided load), then a run
