@@ -8,8 +8,8 @@
 // Backlash. With a total free play b in the drivetrain the nut rests on the flank the nut force
 // pushes it against (the simulator's dead zone, ema/blocks.h DrivetrainForce), so
 //   x_LVDT - (s theta + x_0 - c F) = bias + (g - 1) x_enc - (b / 2) sgn F      (|F| >= F_min)
-// (F the load-cell force, + = compression; the ram's inertia m a and the near-zero-load bins are
-// left out by F_min). Per window, least squares of y = x_LVDT - x_enc on [1, x_enc - mean,
+// (F the load-cell force, + = compression; bins below F_min are left out, and at a light load the
+// ram's inertia m a can still put the nut on the other flank: docs/diagnosis.md §11 sixth round). Per window, least squares of y = x_LVDT - x_enc on [1, x_enc - mean,
 // -sgn(F) / 2] over the bins with |F| >= min_force gives the play b (FlankPlay) with its sigma; a
 // constant bias or a gain error gives b = 0 exactly. The play is observable only when the load
 // reverses within the window (both flanks loaded, >= min_flank_bins each): the lost-motion
