@@ -72,7 +72,7 @@ FlankPlay EstimateFlankPlay(const Bin* bins, std::size_t n, const ReducedModelPa
   // Rows: bins with |F| >= F_min, not within 5 bins after a change of the loaded flank (the
   // play being crossed, the impact).
   constexpr int kSettleBins = 5;
-  std::vector<std::array<double, 4>> rows;  // x_enc, -sgn(F)/2, y, (unused)
+  std::vector<std::array<double, 3>> rows;  // x_enc, -sgn(F)/2, y = x_LVDT - x_enc
   rows.reserve(n);
   const std::size_t n_end = std::min<std::size_t>(n, FlankPlay::kEndBins);
   double end = 0.0;
@@ -90,7 +90,7 @@ FlankPlay EstimateFlankPlay(const Bin* bins, std::size_t n, const ReducedModelPa
     flank = f;
     if (since_change++ < kSettleBins) continue;
     const double xe = model.EncoderPosition(b.theta, b.force);
-    rows.push_back({xe, -0.5 * f, b.x_meas - xe, 0.0});
+    rows.push_back({xe, -0.5 * f, b.x_meas - xe});
     if (f > 0) {
       ++out.bins_compression;
     } else {
@@ -110,7 +110,7 @@ FlankPlay EstimateFlankPlay(const Bin* bins, std::size_t n, const ReducedModelPa
   const int k = xvar > 1e-6 ? 3 : 2;
   std::array<double, 9> a{};
   std::array<double, 3> rhs{};
-  auto col = [&](const std::array<double, 4>& r, int c) {
+  auto col = [&](const std::array<double, 3>& r, int c) {
     return c == 0 ? 1.0 : c == 1 ? r[1] : r[0] - xm;
   };
   for (const auto& r : rows) {
