@@ -187,9 +187,12 @@ void ModeSeparator::ApplyBacklash(const FlankPlay& play, WindowDiagnosis* d) {
       (off > 0.0 ? 1 : -1) == -flank) {
     ambiguous_ = true;  // for the rest of the episode
   }
+  // Reported as the ambiguity group {position_sensor, backlash}: both modes active (the
+  // maintenance action checks both), the position-sensor bias still detected and sized, the
+  // backlash sized from the offset, b = 2 |offset|.
   if (ambiguous_ && d->mode_active[kModePositionSensor]) {
-    d->mode_active[kModePositionSensor] = false;
-    d->mode_active[kModeUnknown] = true;
+    d->mode_active[kModeBacklash] = true;
+    if (std::isfinite(off)) d->severity[kModeBacklash] = 2.0 * std::abs(off);
   }
 }
 

@@ -106,7 +106,7 @@ WindowDiagnosis SensorAlarm(double bias) {
   return d;
 }
 
-TEST(ModeSeparation, AnOffsetOfLostMotionsSignUnderAOneSidedLoadIsUnknown) {
+TEST(ModeSeparation, AnOffsetOfLostMotionsSignUnderAOneSidedLoadIsTheGroupSensorOrBacklash) {
   SeparationOptions o;
   o.backlash = true;
   FlankPlay one_sided;
@@ -117,9 +117,12 @@ TEST(ModeSeparation, AnOffsetOfLostMotionsSignUnderAOneSidedLoadIsUnknown) {
     WindowDiagnosis d = SensorAlarm(-4e-4);
     one_sided.end_offset = -4e-4;
     s.Apply(one_sided, &d);
-    EXPECT_FALSE(d.mode_active[kModePositionSensor]);
-    EXPECT_TRUE(d.mode_active[kModeUnknown]);
-    EXPECT_EQ(d.mode_mask, 1 << kModeUnknown);
+    // Both named: the bias is still detected, the play sized from the offset, b = 2 |offset|.
+    EXPECT_TRUE(d.mode_active[kModePositionSensor]);
+    EXPECT_TRUE(d.mode_active[kModeBacklash]);
+    EXPECT_FALSE(d.mode_active[kModeUnknown]);
+    EXPECT_EQ(d.mode_mask, (1 << kModePositionSensor) | (1 << kModeBacklash));
+    EXPECT_DOUBLE_EQ(d.severity[kModeBacklash], 8e-4);
   }
   // A positive one cannot be lost motion on that flank: position_sensor.
   {
@@ -129,6 +132,7 @@ TEST(ModeSeparation, AnOffsetOfLostMotionsSignUnderAOneSidedLoadIsUnknown) {
     s.Apply(one_sided, &d);
     EXPECT_TRUE(d.mode_active[kModePositionSensor]);
     EXPECT_FALSE(d.mode_active[kModeUnknown]);
+    EXPECT_FALSE(d.mode_active[kModeBacklash]);
   }
   // A reversing load that shows no play: a bias, position_sensor whatever its sign.
   {

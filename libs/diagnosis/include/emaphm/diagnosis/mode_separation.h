@@ -16,8 +16,8 @@
 // check of libs/prognostics. Under a one-sided load the play is a constant offset -(b/2) sgn F,
 // the same signals as a position-sensor bias of that sign: a bias alarm whose sign is the one
 // lost motion on the loaded flank would give, in a window whose load does not reverse, is
-// reported as `unknown` (position sensor or backlash), one of the other sign stays
-// position_sensor (backlash cannot produce it).
+// reported as the ambiguity group {position_sensor, backlash} (both modes active), one of the
+// other sign stays position_sensor alone (backlash cannot produce it).
 //
 // Jam. A seizure at the nut is a Coulomb force there, reflected to the motor as
 // s F_j / eta_d (driving) or s F_j eta_b (back-driven): the window fit's Coulomb torque rises by
