@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include "emaphm/core/numbers.h"
 
 namespace emaphm::diagnosis {
@@ -25,44 +27,9 @@ bool SeparationOptions::IsValid(std::string* error) const {
 
 namespace {
 
-// Solves the symmetric system A p = r of size n (2 or 3) by Gaussian elimination with partial
-// pivoting; returns false when singular. inv receives A^-1 (row-major, n x n).
-bool SolveFlankSystem(int n, std::array<double, 9> a, std::array<double, 3> r,
-                      std::array<double, 3>* p, std::array<double, 9>* inv) {
-  std::array<double, 9> e{};
-  for (int i = 0; i < n; ++i) e[static_cast<std::size_t>(i * 3 + i)] = 1.0;
-  for (int c = 0; c < n; ++c) {
-    int piv = c;
-    for (int i = c + 1; i < n; ++i) {
-      if (std::abs(a[static_cast<std::size_t>(i * 3 + c)]) >
-          std::abs(a[static_cast<std::size_t>(piv * 3 + c)]))
-        piv = i;
-    }
-    const double pv = a[static_cast<std::size_t>(piv * 3 + c)];
-    if (!(std::abs(pv) > 1e-300)) return false;
-    for (int k = 0; k < 3; ++k) {
-      std::swap(a[static_cast<std::size_t>(c * 3 + k)], a[static_cast<std::size_t>(piv * 3 + k)]);
-      std::swap(e[static_cast<std::size_t>(c * 3 + k)], e[static_cast<std::size_t>(piv * 3 + k)]);
-    }
-    std::swap(r[static_cast<std::size_t>(c)], r[static_cast<std::size_t>(piv)]);
-    for (int i = 0; i < n; ++i) {
-      if (i == c) continue;
-      const double f = a[static_cast<std::size_t>(i * 3 + c)] / a[static_cast<std::size_t>(c * 3 + c)];
-      for (int k = 0; k < 3; ++k) {
-        a[static_cast<std::size_t>(i * 3 + k)] -= f * a[static_cast<std::size_t>(c * 3 + k)];
-        e[static_cast<std::size_t>(i * 3 + k)] -= f * e[static_cast<std::size_t>(c * 3 + k)];
-      }
-      r[static_cast<std::size_t>(i)] -= f * r[static_cast<std::size_t>(c)];
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    const double d = a[static_cast<std::size_t>(i * 3 + i)];
-    (*p)[static_cast<std::size_t>(i)] = r[static_cast<std::size_t>(i)] / d;
-    for (int k = 0; k < n; ++k)
-      (*inv)[static_cast<std::size_t>(i * 3 + k)] = e[static_cast<std::size_t>(i * 3 + k)] / d;
-  }
-  return true;
-}
+// The flank fit's normal equations: at most 3 unknowns, on the stack.
+using FlankMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+using FlankVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
 
 }  // namespace
 
@@ -108,24 +75,25 @@ FlankPlay EstimateFlankPlay(const Bin* bins, std::size_t n, const ReducedModelPa
   // Columns: 1, flank term, and the gain term (x_enc - mean) where the window moves enough to
   // determine it (1 mm rms).
   const int k = xvar > 1e-6 ? 3 : 2;
-  std::array<double, 9> a{};
-  std::array<double, 3> rhs{};
+  FlankMatrix a = FlankMatrix::Zero(k, k);
+  FlankVector rhs = FlankVector::Zero(k);
   auto col = [&](const std::array<double, 3>& r, int c) {
     return c == 0 ? 1.0 : c == 1 ? r[1] : r[0] - xm;
   };
   for (const auto& r : rows) {
     for (int i = 0; i < k; ++i) {
-      rhs[static_cast<std::size_t>(i)] += col(r, i) * r[2];
-      for (int c = 0; c < k; ++c) a[static_cast<std::size_t>(i * 3 + c)] += col(r, i) * col(r, c);
+      rhs(i) += col(r, i) * r[2];
+      for (int c = 0; c < k; ++c) a(i, c) += col(r, i) * col(r, c);
     }
   }
-  std::array<double, 3> p{};
-  std::array<double, 9> inv{};
-  if (!SolveFlankSystem(k, a, rhs, &p, &inv)) return out;
+  const Eigen::FullPivLU<FlankMatrix> lu(a);
+  if (!lu.isInvertible()) return out;
+  const FlankVector p = lu.solve(rhs);
+  const FlankMatrix inv = lu.inverse();
   double rss = 0.0, lag = 0.0, prev = 0.0;
   for (std::size_t j = 0; j < rows.size(); ++j) {
     double fit = 0.0;
-    for (int c = 0; c < k; ++c) fit += p[static_cast<std::size_t>(c)] * col(rows[j], c);
+    for (int c = 0; c < k; ++c) fit += p(c) * col(rows[j], c);
     const double e = rows[j][2] - fit;
     rss += e * e;
     if (j > 0) lag += e * prev;
@@ -135,8 +103,8 @@ FlankPlay EstimateFlankPlay(const Bin* bins, std::size_t n, const ReducedModelPa
   if (!(dof > 0.0)) return out;
   const double s2 = rss / dof;
   const double rho = rss > 0.0 ? std::clamp(lag / rss, 0.0, 0.95) : 0.0;
-  out.play = p[1];
-  out.sigma = std::sqrt(std::max(s2 * inv[4] * (1.0 + rho) / (1.0 - rho), 0.0));
+  out.play = p(1);
+  out.sigma = std::sqrt(std::max(s2 * inv(1, 1) * (1.0 + rho) / (1.0 - rho), 0.0));
   return out;
 }
 
