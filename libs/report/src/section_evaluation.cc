@@ -5,7 +5,10 @@
 // with the exact 95 % Poisson upper bound; the detection delay of every run per mode.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "section.h"
 #include "stats.h"
@@ -18,8 +21,11 @@ namespace emaphm::report {
 namespace evaluation_section {
 
 constexpr const char* kTruth[] = {"healthy", "winding_short", "bearing_wear", "position_sensor"};
-constexpr const char* kPredicted[] = {"healthy",         "winding_short", "bearing_wear",
-                                      "position_sensor", "unknown",       "multiple"};
+// Every class `diagnose evaluate` can isolate, in its order (diagnosis_json.cc); a column is
+// drawn when the evaluation has it (older evaluations lack the later modes).
+constexpr const char* kPredicted[] = {"healthy",         "winding_short",   "bearing_wear",
+                                      "position_sensor", "unknown",         "demagnetization",
+                                      "backlash",        "jam",             "multiple"};
 constexpr const char* kModes[] = {"winding_short", "bearing_wear", "position_sensor"};
 
 Role Recognise(const Input& in) {
@@ -31,12 +37,23 @@ Role Recognise(const Input& in) {
 }
 
 Figure ConfusionFigure(const nlohmann::json& cm) {
+  std::vector<std::string> predicted;
+  for (const char* p : kPredicted) {
+    bool present = false;
+    for (const char* t : kTruth) {
+      const nlohmann::json& row = Child(cm, t);
+      present = present || (row.is_object() && row.contains(p));
+    }
+    if (present) predicted.emplace_back(p);
+  }
   nlohmann::json rows = nlohmann::json::array();
   for (const char* t : kTruth) {
     double total = 0.0;
-    for (const char* p : kPredicted) total += std::max(0.0, NumberAt(Child(cm, t), p));
-    for (const char* p : kPredicted) {
-      const double n = NumberAt(Child(cm, t), p);
+    for (const std::string& p : predicted) {
+      total += std::max(0.0, NumberAt(Child(cm, t), p.c_str()));
+    }
+    for (const std::string& p : predicted) {
+      const double n = NumberAt(Child(cm, t), p.c_str());
       rows.push_back({{"truth", t},
                       {"predicted", p},
                       {"count", Number(n)},
@@ -45,7 +62,7 @@ Figure ConfusionFigure(const nlohmann::json& cm) {
   }
   const nlohmann::json x = {{"field", "predicted"},
                             {"type", "nominal"},
-                            {"sort", kPredicted},
+                            {"sort", predicted},
                             {"title", "isolated class"},
                             {"axis", {{"orient", "top"}, {"labelAngle", 0}}}};
   const nlohmann::json y = {

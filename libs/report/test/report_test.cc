@@ -114,6 +114,36 @@ TEST_F(ReportTest, CampaignSectionPlotsDetectionAgainstSeverityAndTheConfusion) 
   EXPECT_EQ(conf[2]["fraction"], 1.0);   // healthy: both runs without alarm
 }
 
+// `diagnose evaluate`'s confusion matrix: the columns the evaluation has, in its order, and the
+// row shares over all of them (a window isolated as jam counts in its row's total).
+TEST_F(ReportTest, EvaluationConfusionHasEveryIsolatedClassOfTheEvaluation) {
+  const std::string cm = R"("confusion_matrix": {
+    "healthy": {"healthy": 8, "winding_short": 0, "bearing_wear": 0, "position_sensor": 0,
+                "unknown": 0, "demagnetization": 0, "backlash": 0, "jam": 2, "multiple": 0},
+    "winding_short": {"healthy": 1, "winding_short": 3, "bearing_wear": 0, "position_sensor": 0,
+                      "unknown": 0, "demagnetization": 0, "backlash": 0, "jam": 0, "multiple": 0},
+    "bearing_wear": {"healthy": 0, "winding_short": 0, "bearing_wear": 1, "position_sensor": 0,
+                     "unknown": 0, "demagnetization": 0, "backlash": 0, "jam": 3, "multiple": 0},
+    "position_sensor": {"healthy": 0, "winding_short": 0, "bearing_wear": 0, "position_sensor": 2,
+                        "unknown": 0, "demagnetization": 0, "backlash": 2, "jam": 0, "multiple": 0}},
+    "false_alarms": {}, "detection_delay": {})";
+  const Report r = BuildReport({Write("eval.json", "{" + cm + "}")}, {});
+  const auto conf = Spec(r, "confusion")["data"]["values"];
+  ASSERT_EQ(conf.size(), 4u * 9u);
+  EXPECT_EQ(conf[7]["predicted"], "jam");
+  EXPECT_EQ(conf[7]["fraction"], 0.2);       // healthy: 2 of 10 windows isolated as jam
+  EXPECT_EQ(conf[2 * 9 + 7]["fraction"], 0.75);  // bearing wear: 3 of 4 as jam
+  EXPECT_EQ(conf[3 * 9 + 6]["predicted"], "backlash");
+  // An older evaluation without the later modes: only its own columns.
+  const std::string old_cm = R"({"confusion_matrix": {
+    "healthy": {"healthy": 4, "winding_short": 0, "bearing_wear": 0, "position_sensor": 0,
+                "unknown": 0, "multiple": 0}}, "false_alarms": {}, "detection_delay": {}})";
+  const Report o = BuildReport({Write("old.json", old_cm)}, {});
+  const auto oc = Spec(o, "confusion")["data"]["values"];
+  ASSERT_EQ(oc.size(), 4u * 6u);
+  EXPECT_EQ(oc[5]["predicted"], "multiple");
+}
+
 TEST_F(ReportTest, SameInputsGiveTheSameBytes) {
   const std::string p = Write("rig.json", kRig);
   const Report a = BuildReport({p}, {});
