@@ -89,7 +89,9 @@ void RegisterCampaign(CLI::App& app, int& exit_code) {
   run->add_option("--threads", ra->threads, "Worker threads per process (default: the hardware's; 1 per rank under mpirun)")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--resume", ra->resume, "Complete an interrupted campaign of the same spec");
-  run->add_option("--max-runs", ra->max_runs, "Stop after this many runs (for tests)")
+  run->add_option("--max-runs", ra->max_runs,
+                  "Run only the first N runs of the plan still to do, then stop as if "
+                  "interrupted (for tests)")
       ->check(CLI::NonNegativeNumber);
   run->callback([ra, &exit_code] { exit_code = RunCampaignRun(*ra); });
 

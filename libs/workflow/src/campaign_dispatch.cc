@@ -43,6 +43,10 @@ CampaignDispatcher::CampaignDispatcher(const CampaignSpec& spec, const std::stri
 std::optional<std::size_t> CampaignDispatcher::Next() {
   const std::lock_guard lock(mutex_);
   if (stopped_ || next_ >= todo_.size()) return std::nullopt;
+  // max_runs hands out exactly the first max_runs runs of the plan still to do: stopping only
+  // once max_runs are stored would keep whichever finished first (with two threads run 2 can
+  // finish before run 1), and the stored runs would depend on the timing.
+  if (options_.max_runs > 0 && static_cast<int64_t>(next_) >= options_.max_runs) return std::nullopt;
   return todo_[next_++];
 }
 

@@ -7,10 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/random.h"
@@ -115,6 +117,26 @@ TEST_F(CampaignRun, ThreadsAndInterruptionsGiveTheSameTables) {
   EXPECT_EQ(runs[0].isolated_output, "winding_short");
   EXPECT_NEAR(runs[0].estimated_severity, 1.0 - 0.84, 0.05);
   EXPECT_EQ(runs[3].false_alarms, 0);
+}
+
+// max_runs keeps the first runs of the plan, whichever thread finishes first: run 1 is slow, so
+// the other thread finishes runs 0 and 2 before it (a stop counted on stored runs kept 0 and 2).
+TEST_F(CampaignRun, MaxRunsKeepsTheFirstRunsOfThePlanWhateverFinishesFirst) {
+  const CampaignSpec spec = LoadCampaignSpec(Write("c.yaml", SpecText()));
+  CampaignRunOptions o;
+  o.threads = 2;
+  o.max_runs = 2;
+  o.simulate = [](const PlannedRun& run, const ema::RunSetup&, const ema::ScenarioRunner&,
+                  const std::function<void(double)>&) {
+    if (run.id == 1) std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ema::RunResult r;
+    r.summary.sim.termination = sim::Termination::kNonFinite;
+    r.summary.sim.message = "stub";
+    return r;
+  };
+  EXPECT_EQ(RunFaultCampaign(spec, Path("m.sqlite"), o).ran, 2);
+  EXPECT_EQ(CampaignStore::OpenReadOnly(Path("m.sqlite")).CompletedRuns(),
+            (std::vector<int64_t>{0, 1}));
 }
 
 TEST_F(CampaignRun, FailingRunsAreRecordedAndTheCampaignGoesOn) {

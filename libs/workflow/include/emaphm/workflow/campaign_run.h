@@ -86,7 +86,8 @@ struct CampaignProgress {
 struct CampaignRunOptions {
   int threads = 1;
   bool resume = false;  ///< complete an existing store (same spec hash) instead of a new one
-  /// Stop (as if killed) after this many runs of this session have been stored; 0 = no limit.
+  /// Run only the first max_runs runs of the plan still to do, then stop (as if killed); 0 = no
+  /// limit. The same runs whatever the thread count.
   /// For tests of interruption and resume.
   int64_t max_runs = 0;
   std::function<void(const CampaignProgress&)> progress;  ///< after each stored run
