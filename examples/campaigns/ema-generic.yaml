@@ -45,4 +45,11 @@ diagnosis_outputs:          # diagnosis output -> FMECA failure modes and algori
   position_sensor:
     failure_modes: [lvdt.bias]
     algorithm: diag.position_crosscheck
+  demagnetization:          # a winding alarm whose phases stay symmetric (docs/diagnosis.md §4)
+    failure_modes: [motor.demagnetization]
+  backlash:                 # the play indicator; or the group {position_sensor, backlash}
+    failure_modes: [ballscrew.track_wear]
+    algorithm: prog.backlash_trend
+  jam:                      # a friction beyond what bearing wear reaches
+    failure_modes: [ballscrew.jam]
   unknown: {}               # detects, isolates nothing

@@ -92,12 +92,14 @@ isolation:                   # winding alarms only: short (and its phase) or dem
   z: 3.09                    # quantile of the short / demagnetisation decisions (1e-3 each)
   phase_agreement: 0.8       # name the phase only if this fraction of significant windows agree
 separation:                  # backlash and jam told from the modes they move (docs/diagnosis.md §4)
-  backlash: true             # play from the flank offsets; a one-sided-load offset of lost motion's sign -> unknown
+  backlash: true             # play from the flank offsets; a one-sided-load offset of lost motion's sign -> {position_sensor, backlash}
   jam: true                  # friction beyond bearing wear -> jam; kappa > 1 episodes -> unknown
   min_force: 500             # N: bins with |F| below it are left out of the play fit
   min_flank_bins: 10         # bins on each flank for the play to be observable
   min_play: 1.0e-4           # m: floor of the play threshold
   jam_friction: 0.12         # of torque capacity: above the bearing wear the diagnosis sizes (2-6 %)
+  bearing_wear_max: 0.3      # of torque capacity: the design model's largest bearing wear; a jam episode
+                             # whose friction stays at or below it -> {bearing_wear, jam}, beyond -> jam
   kappa_memory: 5.0          # s: winding alarms this soon after a kappa significantly above 1 -> unknown
 evaluation:
   full_scale: {winding_short: 1.0, bearing_wear: 0.2, position_sensor: 0.005}

@@ -173,13 +173,14 @@ void ParseIsolation(const yaml::Node& n, PhaseAsymmetryOptions* o) {
 
 void ParseSeparation(const yaml::Node& n, SeparationOptions* o) {
   n.CheckKeys({"backlash", "jam", "min_force", "min_flank_bins", "min_play", "jam_friction",
-               "kappa_memory"});
+               "bearing_wear_max", "kappa_memory"});
   o->backlash = n.Get<bool>("backlash", o->backlash);
   o->jam = n.Get<bool>("jam", o->jam);
   Positive(n, "min_force", &o->min_force);
   AtLeast(n, "min_flank_bins", 3, &o->min_flank_bins);
   Positive(n, "min_play", &o->min_play);
   Positive(n, "jam_friction", &o->jam_friction);
+  Positive(n, "bearing_wear_max", &o->bearing_wear_max);
   NonNegative(n, "kappa_memory", &o->kappa_memory);
 }
 

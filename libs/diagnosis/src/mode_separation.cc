@@ -21,6 +21,8 @@ bool SeparationOptions::IsValid(std::string* error) const {
   if (min_flank_bins < 3) return fail("separation.min_flank_bins must be >= 3");
   if (!(min_play > 0.0)) return fail("separation.min_play must be > 0");
   if (!(jam_friction > 0.0)) return fail("separation.jam_friction must be > 0");
+  if (!(bearing_wear_max >= jam_friction))
+    return fail("separation.bearing_wear_max must be >= separation.jam_friction");
   if (!(kappa_memory >= 0.0)) return fail("separation.kappa_memory must be >= 0");
   return true;
 }
@@ -198,8 +200,16 @@ void ModeSeparator::ApplyJam(WindowDiagnosis* d) {
   // while the friction or the winding alarm it produces holds.
   if (!d->alarm[kIndFriction] && !d->alarm[kIndWinding]) {
     jam_ = false;
+    jam_peak_ = 0.0;
   } else if (d->alarm[kIndFriction] && std::isfinite(f) && f > opt_.jam_friction) {
     jam_ = true;
+  }
+  // The episode's friction beyond bearing wear only where it is significantly so: its lower
+  // bound f - z sigma (z the detector's window level), against the design model's largest wear.
+  if (jam_ && std::isfinite(f)) {
+    const double sf = d->indicators.sigma[kIndFriction];
+    const double zf = th_.z_window[kIndFriction] > 0.0 ? th_.z_window[kIndFriction] : th_.z;
+    jam_peak_ = std::max(jam_peak_, f - (std::isfinite(sf) ? zf * sf : 0.0));
   }
   d->severity[kModeJam] = d->severity[kModeBearingWear];
   d->severity_sigma[kModeJam] = d->severity_sigma[kModeBearingWear];
@@ -221,11 +231,16 @@ void ModeSeparator::ApplyJam(WindowDiagnosis* d) {
     return;
   }
   d->mode_active[kModeJam] = true;
-  // The jam's own alarms: its Coulomb torque (bearing_wear), the kappa its quadrant-dependent
-  // torque and the current limit bias (winding_short / demagnetization), its misfit (unknown).
+  // The jam's own alarms: the kappa its quadrant-dependent torque and the current limit bias
+  // (winding_short / demagnetization), its misfit (unknown), and its Coulomb torque
+  // (bearing_wear) unless the friction is one a worn bearing can also reach: then the group
+  // {bearing_wear, jam}.
+  const bool group = jam_peak_ <= opt_.bearing_wear_max;
   for (int m : {kModeBearingWear, kModeWindingShort, kModeDemagnetization, kModeUnknown}) {
+    if (m == kModeBearingWear && group) continue;
     d->mode_active[m] = false;
   }
+  if (group) d->mode_active[kModeBearingWear] = d->alarm[kIndFriction];
   d->shorted_phase = -1;
 }
 

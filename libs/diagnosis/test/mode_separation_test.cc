@@ -199,7 +199,15 @@ TEST(ModeSeparation, AFrictionBeyondBearingWearIsAJamAndCarriesItsWindingAlarm) 
   s.Apply(FlankPlay{}, &wear);
   EXPECT_TRUE(wear.mode_active[kModeBearingWear]);
   EXPECT_FALSE(wear.mode_active[kModeJam]);
-  WindowDiagnosis jam = FrictionAlarm(0.3, true);
+  // Beyond jam_friction but within the bearing wear the design model declares (0.3): the
+  // group {bearing_wear, jam}, the winding alarm the jam causes not reported.
+  {
+    ModeSeparator g(SensorThresholds(), o, DetectionOptions{}, 0.25);
+    WindowDiagnosis both = FrictionAlarm(0.2, true);
+    g.Apply(FlankPlay{}, &both);
+    EXPECT_EQ(both.mode_mask, (1 << kModeBearingWear) | (1 << kModeJam));
+  }
+  WindowDiagnosis jam = FrictionAlarm(0.4, true);
   s.Apply(FlankPlay{}, &jam);
   EXPECT_TRUE(jam.mode_active[kModeJam]);
   EXPECT_FALSE(jam.mode_active[kModeBearingWear]);
@@ -342,10 +350,16 @@ TEST_F(SeparationPipeline, ABiasUnderAReversingLoadStaysPositionSensor) {
 TEST_F(SeparationPipeline, AFrictionBeyondBearingWearIsAJam) {
   SyntheticPlantOptions p = Plant(13);
   p.duration = 10.0;
-  p.friction_fraction = [](double t) { return t >= 4.0 ? 0.3 : 0.0; };
+  // Beyond the largest bearing wear the design model declares (0.3 of capacity): jam alone.
+  p.friction_fraction = [](double t) { return t >= 4.0 ? 0.5 : 0.0; };
   const std::array<int, kNumModes> jam = WindowsPerMode(p);
   EXPECT_GT(jam[kModeJam], 15);
   EXPECT_EQ(jam[kModeBearingWear], 0);
+  // Beyond jam_friction (0.12) but a wear a bearing can reach: the group, in the same windows.
+  p.friction_fraction = [](double t) { return t >= 4.0 ? 0.2 : 0.0; };
+  const std::array<int, kNumModes> group = WindowsPerMode(p);
+  EXPECT_GT(group[kModeJam], 15);
+  EXPECT_EQ(group[kModeBearingWear], group[kModeJam]);
   p.friction_fraction = [](double t) { return t >= 4.0 ? 0.05 : 0.0; };
   const std::array<int, kNumModes> wear = WindowsPerMode(p);
   EXPECT_GT(wear[kModeBearingWear], 15);

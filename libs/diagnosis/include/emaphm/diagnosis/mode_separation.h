@@ -45,6 +45,12 @@ struct SeparationOptions {
   double min_play = 1e-4;
   /// [1] of the torque capacity: a friction episode whose indicator exceeds this is a jam.
   double jam_friction = 0.12;
+  /// [1] of the torque capacity: the largest bearing wear the design model declares
+  /// (ema-generic.yaml, motor.bearing_wear severity_range [0.02, 0.3]). A jam episode whose
+  /// friction is never significantly above it (f - z sigma <= bearing_wear_max in every window)
+  /// is reported as the group {bearing_wear, jam}: by the friction's size alone the two cannot
+  /// be told apart there; beyond it, jam alone.
+  double bearing_wear_max = 0.3;
   /// [s] a winding alarm raised within this of a deciding window that read kappa significantly
   /// above 1 (d_w < -h_w) is not a winding fault (unknown): a force at the nut read by windows
   /// moving mostly one way changes kappa with the sign of the direction.
@@ -100,6 +106,7 @@ class ModeSeparator {
   int since_kappa_high_ = 1 << 30;  ///< windows since the last kappa significantly above 1
   int play_above_ = 0, play_below_ = 0;
   bool backlash_ = false, jam_ = false;
+  double jam_peak_ = 0.0;  ///< largest lower bound f - z sigma of the current jam episode
   bool ambiguous_ = false;   ///< this position-sensor episode is lost motion or a bias
   bool kappa_high_ = false;  ///< this winding episode read kappa significantly above 1
 };
