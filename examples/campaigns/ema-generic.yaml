@@ -47,6 +47,7 @@ diagnosis_outputs:          # diagnosis output -> FMECA failure modes and algori
     algorithm: diag.position_crosscheck
   demagnetization:          # a winding alarm whose phases stay symmetric (docs/diagnosis.md §4)
     failure_modes: [motor.demagnetization]
+    severity: {scale: -1, offset: 1}          # flux fraction inserted, the flux lost diagnosed
   backlash:                 # the play indicator; or the group {position_sensor, backlash}
     failure_modes: [ballscrew.track_wear]
     algorithm: prog.backlash_trend
