@@ -230,20 +230,22 @@ void PrintEvaluation(const nlohmann::json& j) {
   const auto& fa = j["false_alarms"];
   std::printf("evaluated %d run(s): %.3g h of operation, %.3g h of it fault-free\n",
               j.value("runs", 0), j.value("simulated_hours", 0.0), j.value("healthy_hours", 0.0));
-  std::printf("  %-16s %14s %10s %14s %22s\n", "mode", "false alarms/h", "detected", "mean delay s",
-              "severity RMSE % FS");
-  std::printf("  %-16s %14s %10s %14s %22s\n", "", "(fault-free)", "onsets", "",
-              "mild / moderate-severe");
+  std::printf("  %-16s %14s %10s %14s %22s %22s\n", "mode", "false alarms/h", "detected",
+              "mean delay s", "severity RMSE % FS", "tracked severity");
+  std::printf("  %-16s %14s %10s %14s %22s %22s\n", "", "(fault-free)", "onsets", "",
+              "mild / moderate-severe", "mild / moderate-severe");
   for (const char* m : {"winding_short", "bearing_wear", "position_sensor"}) {
     const auto& dd = j["detection_delay"][m];
     const auto& sv = j["severity"][m];
     const int onsets = dd.value("onsets", 0), missed = dd.value("missed", 0);
-    std::printf("  %-16s %14s %10s %14s %22s\n", m, Num(fa[m]["per_hour"], "{:.3g}").c_str(),
+    auto pair = [&sv](const char* mild, const char* severe) {
+      return fmt::format("{} / {}", Num(sv[mild], "{:.1f}"), Num(sv[severe], "{:.1f}"));
+    };
+    std::printf("  %-16s %14s %10s %14s %22s %22s\n", m, Num(fa[m]["per_hour"], "{:.3g}").c_str(),
                 fmt::format("{}/{}", onsets - missed, onsets).c_str(),
                 Num(dd["all"]["mean_s"], "{:.2f}").c_str(),
-                fmt::format("{} / {}", Num(sv["rmse_mild_pct_fs"], "{:.1f}"),
-                            Num(sv["rmse_moderate_severe_pct_fs"], "{:.1f}"))
-                    .c_str());
+                pair("rmse_mild_pct_fs", "rmse_moderate_severe_pct_fs").c_str(),
+                pair("rmse_mild_tracked_pct_fs", "rmse_moderate_severe_tracked_pct_fs").c_str());
   }
   const auto& any = fa["any_mode_in_healthy_time"];
   std::printf("  any mode in fault-free time: %d false alarm(s) in %.3g h (%s per hour)\n",

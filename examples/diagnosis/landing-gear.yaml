@@ -101,6 +101,14 @@ separation:                  # backlash and jam told from the modes they move (d
   bearing_wear_max: 0.3      # of torque capacity: the design model's largest bearing wear; a jam episode
                              # whose friction stays at or below it -> {bearing_wear, jam}, beyond -> jam
   kappa_memory: 5.0          # s: winding alarms this soon after a kappa significantly above 1 -> unknown
+severity_tracking:           # the severity given every window so far (docs/diagnosis.md §4 "Tracked severity")
+  enabled: true
+  # per sqrt(s): the drift the tracker follows smoothly, 1 % of each mode's full scale (a step
+  # beyond the gate restarts it at once); modes left out report their window's severity
+  rate_sigma: {winding_short: 0.01, bearing_wear: 0.002, position_sensor: 5.0e-5,
+               demagnetization: 0.0033, jam: 0.002}
+  gate: 3.0                  # innovation gate, standard deviations of the innovation
+  reset_after: 1             # gated windows in a row that restart the track at the last one
 evaluation:
   full_scale: {winding_short: 1.0, bearing_wear: 0.2, position_sensor: 0.005}
   detect_level: {winding_short: 0.05, bearing_wear: 0.01, position_sensor: 0.0005}

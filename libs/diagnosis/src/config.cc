@@ -184,6 +184,19 @@ void ParseSeparation(const yaml::Node& n, SeparationOptions* o) {
   NonNegative(n, "kappa_memory", &o->kappa_memory);
 }
 
+void ParseSeverityTracking(const yaml::Node& n, SeverityTrackingOptions* o) {
+  n.CheckKeys({"enabled", "rate_sigma", "gate", "reset_after"});
+  o->enabled = n.Get<bool>("enabled", o->enabled);
+  if (auto r = n.Optional("rate_sigma")) {
+    std::vector<std::string> modes;
+    for (int m = 0; m < kNumModes; ++m) modes.emplace_back(ModeName(m));
+    r->CheckKeys(modes);
+    for (int m = 0; m < kNumModes; ++m) NonNegative(*r, ModeName(m), &o->rate_sigma[m]);
+  }
+  Positive(n, "gate", &o->gate);
+  AtLeast(n, "reset_after", 1, &o->reset_after);
+}
+
 void ParseEvaluation(const yaml::Node& n, EvaluationOptions* e) {
   n.CheckKeys(
       {"full_scale", "detect_level", "mild_fraction", "steady_tolerance", "detection_horizon"});
@@ -215,7 +228,8 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
   c.source = root.file();
   root.CheckKeys({"calibration", "model", "channel_map", "input", "window", "estimator",
                   "efficiency_tracking", "recursive", "detection", "isolation", "evaluation",
-                  "calibration_solver", "description", "separation"});
+                  "calibration_solver", "description", "separation",
+                  "severity_tracking"});
   if (auto n = root.Optional("calibration")) {
     const std::string p = n->As<std::string>();
     c.calibration_mark = n->mark();
@@ -233,6 +247,9 @@ DiagnosisConfig ParseDiagnosisConfig(const yaml::Node& root, const std::string& 
   if (auto n = root.Optional("detection")) ParseDetection(*n, &o.detection);
   if (auto n = root.Optional("isolation")) ParseIsolation(*n, &o.isolation);
   if (auto n = root.Optional("separation")) ParseSeparation(*n, &o.separation);
+  if (auto n = root.Optional("severity_tracking")) {
+    ParseSeverityTracking(*n, &o.severity_tracking);
+  }
   if (auto n = root.Optional("evaluation")) ParseEvaluation(*n, &c.evaluation);
   if (auto n = root.Optional("calibration_solver")) ParseCalibrationSolver(*n, &o.calibration);
   std::string err;

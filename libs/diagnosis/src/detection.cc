@@ -206,6 +206,8 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
   out.severity_sigma[kModeDemagnetization] = out.severity_sigma[kModeWindingShort] / 3.0;
   out.severity_resolved = {resolved[kIndWinding], resolved[kIndFriction], resolved[kIndBias],
                            resolved[kIndResidual], resolved[kIndWinding]};
+  out.severity_tracked = out.severity;
+  out.severity_tracked_sigma = out.severity_sigma;
   for (int m = 0; m < kNumModes; ++m) {
     if (out.mode_active[m]) out.mode_mask |= 1 << m;
   }

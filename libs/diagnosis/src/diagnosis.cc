@@ -26,7 +26,8 @@ bool WindowOptions::IsValid(std::string* error) const {
 bool DiagnosisOptions::IsValid(std::string* error) const {
   return window.IsValid(error) && estimator.IsValid(error) && efficiency_tracking.IsValid(error) &&
          recursive.IsValid(error) && detection.IsValid(error) && isolation.IsValid(error) &&
-         separation.IsValid(error) && calibration.IsValid(error);
+         separation.IsValid(error) && severity_tracking.IsValid(error) &&
+         calibration.IsValid(error);
 }
 
 std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const ReducedModelParams& model,
@@ -116,6 +117,8 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
                                            : std::vector<FlankPlay>();
   ModeSeparator separator(cal.thresholds, options.separation, options.detection,
                           options.window.step);
+  SeverityTracker severity_tracker(options.severity_tracking, options.window.step,
+                                   options.window.length / options.window.step);
   RecursiveEstimator rls(cal.model, cal.scales, options.recursive);
   std::size_t k_rls = 0;
   std::array<int, kNumModes> open_event;
@@ -133,6 +136,7 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
     }
     if (w < plays.size()) rec.play = plays[w];
     separator.Apply(rec.play, &rec.diagnosis);
+    severity_tracker.Apply(&rec.diagnosis);
     if (options.run_recursive) {
       while (k_rls < data.size() && data.t[k_rls] <= e.t_end) rls.Update(data, k_rls++);
       rec.recursive = rls.theta();
@@ -162,10 +166,10 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
       }
       if (open_event[m] >= 0) {
         DetectionEvent& ev = res.events[static_cast<std::size_t>(open_event[m])];
-        if (std::isfinite(wd.severity[m])) {
-          ev.max_severity = std::max(ev.max_severity, std::abs(wd.severity[m]));
-          ev.last_severity = wd.severity[m];
-          ev.last_severity_sigma = wd.severity_sigma[m];
+        if (std::isfinite(wd.severity_tracked[m])) {
+          ev.max_severity = std::max(ev.max_severity, std::abs(wd.severity_tracked[m]));
+          ev.last_severity = wd.severity_tracked[m];
+          ev.last_severity_sigma = wd.severity_tracked_sigma[m];
         }
         if (std::isfinite(wd.confidence[m])) {
           ev.max_confidence = std::max(ev.max_confidence, wd.confidence[m]);

@@ -54,6 +54,9 @@ nlohmann::json SummaryToJson(const DiagnosisResult& r, const Calibration& cal) {
       if (w.diagnosis.mode_active[m]) modes.push_back(ModeName(m));
       fin["severity"][ModeName(m)] = {{"value", JsonNumber(w.diagnosis.severity[m])},
                                       {"sigma", JsonNumber(w.diagnosis.severity_sigma[m])},
+                                      {"tracked", JsonNumber(w.diagnosis.severity_tracked[m])},
+                                      {"tracked_sigma",
+                                       JsonNumber(w.diagnosis.severity_tracked_sigma[m])},
                                       {"confidence", JsonNumber(w.diagnosis.confidence[m])}};
     }
     fin["time_s"] = w.estimate.t_end;
@@ -259,6 +262,12 @@ nlohmann::json SeverityJson(const EvaluationTotals& t, const EvaluationOptions& 
   s["rmse_mild_resolved_pct_fs"] =
       pct(t.sq_err_mild_resolved[m], t.n_mild_resolved[m], ev.full_scale[m]);
   s["windows_mild_resolved"] = t.n_mild_resolved[m];
+  // The tracked severity over the same windows as the first four figures.
+  s["rmse_moderate_severe_tracked_pct_fs"] =
+      pct(t.sq_err_severe_tracked[m], t.n_severe[m], ev.full_scale[m]);
+  s["max_abs_error_moderate_severe_tracked"] = t.max_err_severe_tracked[m];
+  s["rmse_mild_tracked_pct_fs"] = pct(t.sq_err_mild_tracked[m], t.n_mild[m], ev.full_scale[m]);
+  s["max_abs_error_mild_tracked"] = t.max_err_mild_tracked[m];
   s["rmse_nominal"] = rmse(t.sq_err_nominal[m], t.n_nominal[m]);
   s["rmse_nominal_pct_fs"] = pct(t.sq_err_nominal[m], t.n_nominal[m], ev.full_scale[m]);
   s["windows_nominal"] = t.n_nominal[m];

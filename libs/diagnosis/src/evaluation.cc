@@ -88,6 +88,10 @@ void EvaluationTotals::Merge(const EvaluationTotals& o) {
     sq_err_severe_resolved[m] += o.sq_err_severe_resolved[m];
     n_mild_resolved[m] += o.n_mild_resolved[m];
     n_severe_resolved[m] += o.n_severe_resolved[m];
+    sq_err_mild_tracked[m] += o.sq_err_mild_tracked[m];
+    sq_err_severe_tracked[m] += o.sq_err_severe_tracked[m];
+    max_err_mild_tracked[m] = std::max(max_err_mild_tracked[m], o.max_err_mild_tracked[m]);
+    max_err_severe_tracked[m] = std::max(max_err_severe_tracked[m], o.max_err_severe_tracked[m]);
     max_err_mild[m] = std::max(max_err_mild[m], o.max_err_mild[m]);
     max_err_severe[m] = std::max(max_err_severe[m], o.max_err_severe[m]);
     delays[m].insert(delays[m].end(), o.delays[m].begin(), o.delays[m].end());
@@ -174,6 +178,9 @@ void AddSeverityErrors(const WindowTruth& w, const WindowDiagnosis& d, const Eva
     const double err = est - w.mean[m];
     const double level = std::abs(w.mean[m]);
     const int resolved = d.severity_resolved[m] ? 1 : 0;
+    // The tracked severity over the same windows (finite wherever the window's is).
+    const double tracked = d.severity_tracked[m];
+    const double err_t = std::isfinite(tracked) ? tracked - w.mean[m] : err;
     if (!w.any_present[m]) {
       tot->sq_err_nominal[m] += err * err;
       ++tot->n_nominal[m];
@@ -184,6 +191,8 @@ void AddSeverityErrors(const WindowTruth& w, const WindowDiagnosis& d, const Eva
         tot->sq_err_mild_resolved[m] += resolved * err * err;
         tot->n_mild_resolved[m] += resolved;
         tot->max_err_mild[m] = std::max(tot->max_err_mild[m], std::abs(err));
+        tot->sq_err_mild_tracked[m] += err_t * err_t;
+        tot->max_err_mild_tracked[m] = std::max(tot->max_err_mild_tracked[m], std::abs(err_t));
       }
     } else {
       tot->sq_err_severe[m] += err * err;
@@ -191,6 +200,8 @@ void AddSeverityErrors(const WindowTruth& w, const WindowDiagnosis& d, const Eva
       tot->sq_err_severe_resolved[m] += resolved * err * err;
       tot->n_severe_resolved[m] += resolved;
       tot->max_err_severe[m] = std::max(tot->max_err_severe[m], std::abs(err));
+      tot->sq_err_severe_tracked[m] += err_t * err_t;
+      tot->max_err_severe_tracked[m] = std::max(tot->max_err_severe_tracked[m], std::abs(err_t));
     }
   }
 }

@@ -50,6 +50,12 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
         [m](const WindowRecord& w) { return w.diagnosis.severity[m]; });
     add(fmt::format("diag.severity.{}.sigma", ModeName(m)), kSevUnit[m], "one standard deviation",
         [m](const WindowRecord& w) { return w.diagnosis.severity_sigma[m]; });
+    add(fmt::format("diag.severity_tracked.{}", ModeName(m)), kSevUnit[m],
+        "severity given every window so far (severity_tracking)",
+        [m](const WindowRecord& w) { return w.diagnosis.severity_tracked[m]; });
+    add(fmt::format("diag.severity_tracked.{}.sigma", ModeName(m)), kSevUnit[m],
+        "one standard deviation",
+        [m](const WindowRecord& w) { return w.diagnosis.severity_tracked_sigma[m]; });
   }
   add("diag.severity_resolved", "1",
       "bit mask of the modes whose severity this window resolves (bits as diag.modes)",

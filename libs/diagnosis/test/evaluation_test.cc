@@ -36,6 +36,9 @@ DiagnosisResult Result() {
     // From t0 = 7.0 the windows do not resolve the severity, and their error is 0.1.
     w.diagnosis.severity_resolved.fill(t0 < 7.0 - 1e-9);
     if (t0 >= 7.0 - 1e-9) w.diagnosis.severity[0] = truth + 0.1;
+    // The tracked severity of the steady faulty windows is off by 0.01 (the others: the window's).
+    w.diagnosis.severity_tracked = w.diagnosis.severity;
+    if (t0 >= 4.0 - 1e-9) w.diagnosis.severity_tracked[0] = truth + 0.01;
     w.diagnosis.mode_active[kModeWindingShort] = w.estimate.t_end >= 5.0 - 1e-9;
     w.diagnosis.mode_active[kModeBearingWear] = std::abs(w.estimate.t_end - 2.0) < 1e-9;
     r.windows.push_back(w);
@@ -82,6 +85,11 @@ TEST(Evaluation, HandWorkedMetrics) {
       j["severity"]["winding_short"]["rmse_moderate_severe_resolved_pct_fs"].get<double>(), 2.0,
       1e-9);
   EXPECT_EQ(j["severity"]["winding_short"]["windows_moderate_severe_resolved"].get<int>(), 6);
+  // The tracked severity over the same 11 windows: error 0.01 in each, 1 % of full scale.
+  EXPECT_NEAR(j["severity"]["winding_short"]["rmse_moderate_severe_tracked_pct_fs"].get<double>(),
+              1.0, 1e-9);
+  EXPECT_NEAR(j["severity"]["winding_short"]["max_abs_error_moderate_severe_tracked"].get<double>(),
+              0.01, 1e-12);
 }
 
 }  // namespace

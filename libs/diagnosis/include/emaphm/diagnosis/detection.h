@@ -155,6 +155,10 @@ struct WindowDiagnosis {
   /// either (a light load, where kappa and the Coulomb torque trade off): its severity is
   /// reported with this flag clear and left out of the detection events' severities.
   std::array<bool, kNumModes> severity_resolved{};
+  /// The severity given every window so far (severity_tracker.h; the window's own severity
+  /// where tracking is off or the mode is not tracked).
+  std::array<double, kNumModes> severity_tracked{};
+  std::array<double, kNumModes> severity_tracked_sigma{};
   int mode_mask = 0;       ///< bit m set if mode m active
   int shorted_phase = -1;  ///< 0 a, 1 b, 2 c; -1 none or not identifiable (phase_asymmetry.h)
   bool play_exceed = false;  ///< the play indicator exceeds its threshold (mode_separation.h)

@@ -14,6 +14,7 @@
 #include "emaphm/diagnosis/phase_asymmetry.h"
 #include "emaphm/diagnosis/recursive_estimator.h"
 #include "emaphm/diagnosis/reduced_model.h"
+#include "emaphm/diagnosis/severity_tracker.h"
 #include "emaphm/diagnosis/window_estimator.h"
 
 namespace emaphm::diagnosis {
@@ -51,6 +52,9 @@ struct DiagnosisOptions {
   /// Backlash and jam told from the position sensor, bearing wear and winding short (config
   /// section `separation`; off by default and on board; mode_separation.h).
   SeparationOptions separation;
+  /// The severity tracked over the windows (config section `severity_tracking`; off by default
+  /// and on board; severity_tracker.h).
+  SeverityTrackingOptions severity_tracking;
   CalibrationOptions calibration;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };

@@ -42,6 +42,10 @@ struct EvaluationTotals {
   /// The same over the windows that resolve the severity (WindowDiagnosis::severity_resolved).
   std::array<double, 3> sq_err_mild_resolved{}, sq_err_severe_resolved{};
   std::array<int, 3> n_mild_resolved{}, n_severe_resolved{};
+  /// The same windows, with the tracked severity (WindowDiagnosis::severity_tracked; equal to the
+  /// window's where tracking is off).
+  std::array<double, 3> sq_err_mild_tracked{}, sq_err_severe_tracked{};
+  std::array<double, 3> max_err_mild_tracked{}, max_err_severe_tracked{};
   std::array<std::vector<double>, 3> delays;           ///< all detected onsets [s]
   std::array<std::vector<double>, 3> delays_moderate;  ///< onsets reaching mild_fraction FS
   std::array<int, 3> onsets{}, missed{};
