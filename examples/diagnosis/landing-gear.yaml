@@ -30,6 +30,9 @@ window:
   length: 1.0                # s
   step: 0.25                 # s (75% overlap)
   bin: 0.01                  # s, averaging bin of the reduced model
+  extend: 4                  # where no window has identified kappa for (k-1) lengths (slow moves with
+                             # long dwells), a k = 2, 4 times longer one ending there, on every k-th
+                             # step (docs/diagnosis.md §3 "Extended windows")
   limit_guard: 0.02          # s, samples this close to current limiting are excluded (5 ms left
                              # kappa errors of 0.025 in the bins after saturation: healthy
                              # envelope draws 1015, 900004, docs/diagnosis.md §11)

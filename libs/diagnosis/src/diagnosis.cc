@@ -20,6 +20,8 @@ bool WindowOptions::IsValid(std::string* error) const {
   if (!(bin * 4.0 <= length)) return fail("window.length must hold at least 4 bins");
   if (!(limit_guard >= 0.0)) return fail("window.limit_guard must be >= 0");
   if (ripple_harmonics < 0) return fail("window.ripple_harmonics must be >= 0");
+  if (extend < 1 || (extend & (extend - 1)) != 0)
+    return fail("window.extend must be 1, 2, 4, 8, ... (a power of two)");
   return true;
 }
 
@@ -43,6 +45,7 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const Reduce
   ModelState latest = NominalState(model);
   std::vector<WindowEstimate> out;
   std::vector<Bin> wbins;
+  std::size_t last_identified_end = 0;  // bin index: end of the last identifying regular window
   for (std::size_t j0 = 0; j0 + l.window_bins <= bins.size(); j0 += l.step_bins) {
     wbins.assign(bins.begin() + static_cast<std::ptrdiff_t>(j0),
                  bins.begin() + static_cast<std::ptrdiff_t>(j0 + l.window_bins));
@@ -56,6 +59,32 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const Reduce
     }
     const EfficiencyEstimate eta_end = tracker.Estimate();
     WindowEstimate e = EstimateWindow(model, scales, options.estimator, wbins, lf, &eta_end);
+    e.t_start = data.t[s0];
+    e.t_end = data.t[s1 - 1];
+    const std::size_t j_end = j0 + l.window_bins;
+    if (e.electrical_identifiable) {
+      last_identified_end = j_end;
+    } else {
+      // Blind for (k - 1) lengths: a k-times longer window ending here, on every k-th step.
+      const std::size_t step_index = j0 / l.step_bins;
+      for (std::size_t k = 2; k <= static_cast<std::size_t>(options.window.extend); k *= 2) {
+        const std::size_t span = k * l.window_bins;
+        if (span > j_end) break;
+        if (step_index % k != 0 || j_end - last_identified_end < span - l.window_bins) continue;
+        wbins.assign(bins.begin() + static_cast<std::ptrdiff_t>(j_end - span),
+                     bins.begin() + static_cast<std::ptrdiff_t>(j_end));
+        const std::size_t x0 = (j_end - span) * l.bin_samples;
+        const double lx =
+            static_cast<double>(lim_prefix[s1] - lim_prefix[x0]) / static_cast<double>(s1 - x0);
+        WindowEstimate x = EstimateWindow(model, scales, options.estimator, wbins, lx, &eta_end);
+        if (!x.electrical_identifiable) continue;
+        x.flags |= kFlagExtended;
+        x.t_start = data.t[x0];
+        x.t_end = data.t[s1 - 1];
+        e = x;
+        break;
+      }
+    }
     if (e.electrical_identifiable && std::isfinite(e.value[kKappa]) &&
         std::isfinite(e.value[kCoulomb]) && std::isfinite(e.value[kViscous]) &&
         std::isfinite(e.value[kInertia])) {
@@ -64,8 +93,6 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const Reduce
       latest.viscous = e.value[kViscous];
       latest.inertia = e.value[kInertia];
     }
-    e.t_start = data.t[s0];
-    e.t_end = data.t[s1 - 1];
     out.push_back(e);
   }
   return out;

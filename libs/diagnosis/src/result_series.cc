@@ -81,7 +81,8 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
       [](const WindowRecord& w) { return static_cast<double>(w.diagnosis.mode_mask); });
   add("diag.flags", "1",
       "bit mask: 1 current-limited, 2 low excitation, 4 position low excitation, 8 not "
-      "converged, 16 insufficient data, 32 commutation ripple aliased (bins excluded)",
+      "converged, 16 insufficient data, 32 commutation ripple aliased (bins excluded), 64 "
+      "extended window (window.extend)",
       [](const WindowRecord& w) { return static_cast<double>(w.estimate.flags); });
   add("diag.limited_fraction", "1", "fraction of samples current-limited (excluded)",
       [](const WindowRecord& w) { return w.estimate.limited_fraction; });

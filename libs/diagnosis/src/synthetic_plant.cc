@@ -26,9 +26,26 @@ TimeSeries GenerateSyntheticRun(const SyntheticPlantOptions& o) {
   for (std::size_t k = 0; k < n; ++k) {
     const double tk = static_cast<double>(k) / o.sample_rate;
     t[k] = tk;
-    const double x = o.x_mid + o.amplitude * std::sin(w0 * tk);
-    const double v = o.amplitude * w0 * std::cos(w0 * tk);
-    const double a = -o.amplitude * w0 * w0 * std::sin(w0 * tk);
+    double x = o.x_mid + o.amplitude * std::sin(w0 * tk);
+    double v = o.amplitude * w0 * std::cos(w0 * tk);
+    double a = -o.amplitude * w0 * w0 * std::sin(w0 * tk);
+    if (o.dwell > 0.0) {
+      // Half cycles of 1 / (2 f): a cosine move between the ends over (1 - dwell) of each, then
+      // at rest at the end reached (from x_mid - A at t = 0).
+      const double half = 0.5 / o.frequency, move = half * (1.0 - o.dwell);
+      const double in_cycle = std::fmod(tk, 2.0 * half);
+      const double dir = in_cycle < half ? 1.0 : -1.0;
+      const double tau = in_cycle < half ? in_cycle : in_cycle - half;
+      const double rate = pi / move;
+      if (tau < move) {
+        x = o.x_mid - dir * o.amplitude * std::cos(rate * tau);
+        v = dir * o.amplitude * rate * std::sin(rate * tau);
+        a = dir * o.amplitude * rate * rate * std::cos(rate * tau);
+      } else {
+        x = o.x_mid + dir * o.amplitude;
+        v = a = 0.0;
+      }
+    }
     const double square = std::sin(2.0 * pi * o.load_frequency * tk) >= 0.0 ? 1.0 : -1.0;
     const double f_true = o.load_mean + o.load_step * square;
     // Lost motion: the nut rests on the flank the load pushes it against, b/2 behind the screw.

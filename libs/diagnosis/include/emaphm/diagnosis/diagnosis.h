@@ -27,6 +27,12 @@ struct WindowOptions {
   /// Commutation-ripple harmonics 6k, k = 1..this, whose aliases exclude a bin from the torque
   /// and power equations (MarkRippleAliasedBins; 0 = off).
   int ripple_harmonics = 0;
+  /// Longest extended window, in window lengths (1 = off; 2 or 4). Where no window of `length`
+  /// has identified the motor parameters for the last (k - 1) lengths (a slow move with long
+  /// dwells: no 1 s window holds both directions of motion), a window of k lengths ending at
+  /// the same time, k = 2, 4, ... up to this, is estimated instead, on every k-th step only, so
+  /// the extended windows overlap as much as the regular ones (docs/diagnosis.md §3).
+  int extend = 1;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 

@@ -4,7 +4,7 @@
 // encoder quantisation and a real current limit. Used to test that the estimators recover
 // known parameters and to benchmark them without running the full simulator.
 //
-// Motion: x(t) = x_mid + A sin(2 pi f t); load: F(t) = F0 + F1 * square(2 pi f_L t); motor angle
+// Motion: x(t) = x_mid + A sin(2 pi f t), or cosine moves with dwell (`dwell`); load: F(t) = F0 + F1 * square(2 pi f_L t); motor angle
 // theta = (x - x_0 + c F + (b/2) sgn F) / s (model.compliance c, free play b; the load steps are
 // not smoothed: w from x).
 // The drive delivers i_eq = tau_required / (kappa k_t), clipped at the current limit (flagged);
@@ -23,6 +23,10 @@ struct SyntheticPlantOptions {
   double duration = 10.0;                                               ///< [s]
   double sample_rate = 1000.0;                                          ///< [Hz]
   double x_mid = 0.05, amplitude = 0.03, frequency = 0.5;               ///< [m], [m], [Hz]
+  /// [1] of each half cycle at rest at the end of the stroke (0: the sine above). With dwell d
+  /// each half cycle 1 / (2 f) is a cosine move from one end to the other over (1 - d) of it,
+  /// x = x_mid - dir A cos(pi tau / T_m), then rest (a trapezoid-like move with dwell).
+  double dwell = 0.0;
   double load_mean = 3000.0, load_step = 1500.0, load_frequency = 0.2;  ///< [N], [N], [Hz]
   double temperature_start = 300.0, temperature_rate = 0.2;             ///< [K], [K/s]
   int pole_pairs = 4;

@@ -110,6 +110,9 @@ enum WindowFlag : uint32_t {
   kFlagNotConverged = 1u << 3,           ///< solver did not converge
   kFlagInsufficientData = 1u << 4,       ///< too few valid bins (e.g. mostly current-limited)
   kFlagRippleAliased = 1u << 5,          ///< some bins excluded: commutation ripple aliased (Bin)
+  /// The estimate is of an extended window (WindowOptions::extend): the window of `length`
+  /// ending here did not identify the motor parameters, a 2x or 4x longer one did.
+  kFlagExtended = 1u << 6,
 };
 
 /// Index of each unknown in the estimate vectors.
