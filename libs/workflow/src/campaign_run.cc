@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 
 #include "emaphm/core/error.h"
@@ -59,7 +60,11 @@ void ScoreRun(const CampaignSpec& spec, const std::vector<Detection>& detections
       r->truth_severity = l->severity(r->run.severity);
     }
   }
-  const Detection* best = nullptr;
+  // Isolation: the diagnosis's conclusion. The specific outputs (not unknown) whose post-onset
+  // episodes are still active at the end of the run; several form an ambiguity group ("a+b",
+  // names in order). With none active at the end, the last confirmed specific episode's output.
+  std::set<std::string> active_at_end;
+  const Detection* last_specific = nullptr;
   const Detection* correct_first = nullptr;
   const Detection* correct_last = nullptr;
   for (const Detection& d : detections) {
@@ -71,19 +76,31 @@ void ScoreRun(const CampaignSpec& spec, const std::vector<Detection>& detections
       r->detected = true;
       r->detection_delay_s = d.confirmed_s - t0;
     }
-    if (d.output != "unknown" && (best == nullptr || d.confidence > best->confidence)) best = &d;
+    if (d.output != "unknown") {
+      if (d.cleared_s < 0.0) active_at_end.insert(d.output);
+      if (last_specific == nullptr || d.confirmed_s >= last_specific->confirmed_s) {
+        last_specific = &d;
+      }
+    }
     if (!r->expected_output.empty() && d.output == r->expected_output) {
       if (correct_first == nullptr) correct_first = &d;
       correct_last = &d;
     }
   }
   if (healthy) return;
-  if (best != nullptr) {
-    r->isolated_output = best->output;
+  if (!active_at_end.empty()) {
+    r->isolated_output.clear();
+    for (const std::string& o : active_at_end) {
+      r->isolated_output += (r->isolated_output.empty() ? "" : "+") + o;
+    }
+  } else if (last_specific != nullptr) {
+    r->isolated_output = last_specific->output;
   } else if (r->detected) {
     r->isolated_output = "unknown";
   }
-  r->isolated_correct = !r->expected_output.empty() && r->isolated_output == r->expected_output;
+  r->isolated_correct = !r->expected_output.empty() &&
+                        (r->isolated_output == r->expected_output ||
+                         active_at_end.count(r->expected_output) > 0);
   if (correct_first != nullptr) r->isolation_delay_s = correct_first->confirmed_s - t0;
   if (correct_last != nullptr) {
     r->estimated_severity = correct_last->severity;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "emaphm/core/json.h"
 #include "emaphm/diagnosis/detection.h"
@@ -17,7 +18,7 @@ constexpr double kZ95 = 1.959963984540054;
 
 // Accumulates the runs of one group.
 struct Group {
-  int64_t runs = 0, scored = 0, detected = 0, isolated = 0;
+  int64_t runs = 0, scored = 0, detected = 0, isolated = 0, isolated_unique = 0;
   std::vector<double> delays, isolation_delays, errors;
   void Add(const RunRecord& r) {
     ++runs;
@@ -28,6 +29,7 @@ struct Group {
       delays.push_back(r.detection_delay_s);
     }
     if (r.isolated_correct) ++isolated;
+    if (r.isolated_correct && r.isolated_output == r.expected_output) ++isolated_unique;
     if (std::isfinite(r.isolation_delay_s)) isolation_delays.push_back(r.isolation_delay_s);
     if (std::isfinite(r.estimated_severity) && std::isfinite(r.truth_severity)) {
       errors.push_back(r.estimated_severity - r.truth_severity);
@@ -39,6 +41,9 @@ struct Group {
     f.scored = scored;
     f.detected = detected;
     f.isolated = isolated;
+    f.isolated_unique = isolated_unique;
+    f.unique_isolation_probability =
+        scored > 0 ? static_cast<double>(isolated_unique) / scored : std::nan("");
     f.detection_probability = scored > 0 ? static_cast<double>(detected) / scored : std::nan("");
     f.isolation_probability = scored > 0 ? static_cast<double>(isolated) / scored : std::nan("");
     f.detection_interval = WilsonInterval(detected, scored);
@@ -97,6 +102,7 @@ nlohmann::json FiguresJson(const DetectionFigures& f) {
           {"false_negative_rate", JsonNumber(1.0 - f.detection_probability)},
           {"isolation_probability", JsonNumber(f.isolation_probability)},
           {"isolation_interval", i},
+          {"unique_isolation_probability", JsonNumber(f.unique_isolation_probability)},
           {"median_delay_s", JsonNumber(f.median_delay_s)},
           {"p90_delay_s", JsonNumber(f.p90_delay_s)},
           {"median_time_to_isolate_s", JsonNumber(f.median_isolation_s)},
@@ -161,6 +167,12 @@ CampaignSummary SummarizeCampaign(const std::vector<RunRecord>& runs,
   std::map<std::string, HealthyGroup> healthy_env;
   s.confusion_columns = {"none"};
   for (const auto& e : EnumNames(diagnosis::Mode{})) s.confusion_columns.emplace_back(e.name);
+  // Ambiguity groups ("a+b") get their own columns after the single outputs, in name order.
+  std::set<std::string> groups;
+  for (const RunRecord& r : runs) {
+    if (r.isolated_output.find('+') != std::string::npos) groups.insert(r.isolated_output);
+  }
+  for (const std::string& g : groups) s.confusion_columns.push_back(g);
   std::map<std::string, std::vector<int64_t>> confusion;
   const auto column = [&](const std::string& out) {
     const auto it = std::find(s.confusion_columns.begin(), s.confusion_columns.end(), out);
@@ -282,15 +294,16 @@ std::string CampaignSummaryTable(const CampaignSummary& s) {
   std::string o = fmt::format("campaign {} ({} of {} runs stored", s.name, s.stored, s.planned);
   for (const auto& [status, n] : s.by_status) o += fmt::format(", {} {}", n, status);
   o += ")\n";
-  o += fmt::format("{:<28} {:>10} {:>5} {:>7} {:>15} {:>7} {:>8} {:>8} {:>9} {:>9}\n",
+  o += fmt::format("{:<28} {:>10} {:>5} {:>7} {:>15} {:>7} {:>7} {:>8} {:>8} {:>9} {:>9}\n",
                    "failure mode", "severity", "runs", "Pd %", "95% interval", "Piso %",
-                   "TTD med", "TTD p90", "sev RMSE", "sev bias");
+                   "alone %", "TTD med", "TTD p90", "sev RMSE", "sev bias");
   const auto line = [&o](const std::string& name, const std::string& sev, const DetectionFigures& f) {
-    o += fmt::format("{:<28} {:>10} {:>5} {:>7} {:>15} {:>7} {:>8} {:>8} {:>9} {:>9}\n", name, sev,
+    o += fmt::format("{:<28} {:>10} {:>5} {:>7} {:>15} {:>7} {:>7} {:>8} {:>8} {:>9} {:>9}\n", name, sev,
                      f.scored, Pct(f.detection_probability),
                      fmt::format("[{}, {}]", Pct(f.detection_interval[0]),
                                  Pct(f.detection_interval[1])),
-                     Pct(f.isolation_probability), Num(f.median_delay_s), Num(f.p90_delay_s),
+                     Pct(f.isolation_probability), Pct(f.unique_isolation_probability),
+                     Num(f.median_delay_s), Num(f.p90_delay_s),
                      Num(f.severity_rmse), Num(f.severity_bias));
   };
   for (const ModeSummary& m : s.modes) {

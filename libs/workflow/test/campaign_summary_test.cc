@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace emaphm::workflow {
@@ -89,6 +90,68 @@ TEST(CampaignScoring, ScoresOneRunAgainstTheInjectedTruth) {
   EXPECT_EQ(m.isolated_output, "unknown");
   EXPECT_FALSE(m.isolated_correct);
   EXPECT_TRUE(std::isnan(m.estimated_severity));
+}
+
+TEST(CampaignScoring, IsolationIsTheConclusionAndAnAmbiguityGroupIsReportedAsSuch) {
+  CampaignSpec spec = Spec();
+  for (const char* o : {"demagnetization", "backlash", "position_sensor"}) {
+    DiagnosisOutputLink l;
+    l.output = o;
+    l.failure_modes = {std::string("m.") + o};
+    l.algorithm = "a";
+    l.severity = {1.0, 0.0};
+    spec.outputs.push_back(l);
+  }
+  // Demagnetisation: a winding alarm of full confidence first (cleared), then the isolator's
+  // demagnetization, active at the end: the conclusion is demagnetization, though the first
+  // episode was as confident.
+  RunRecord d;
+  d.run.failure_mode = "m.demagnetization";
+  ScoreRun(spec,
+           {{"winding_short", 5.5, 6.0, 7.0, 1.0, 0.1, 0.01},
+            {"demagnetization", 6.5, 7.0, -1, 1.0, 0.05, 0.01}},
+           20.0, &d);
+  EXPECT_EQ(d.isolated_output, "demagnetization");
+  EXPECT_TRUE(d.isolated_correct);
+  EXPECT_DOUBLE_EQ(d.isolation_delay_s, 2.0);
+  // Nothing active at the end: the last confirmed specific episode.
+  RunRecord c;
+  c.run.failure_mode = "m.demagnetization";
+  ScoreRun(spec,
+           {{"demagnetization", 5.5, 6.0, 9.0, 0.9, 0.05, 0.01},
+            {"winding_short", 9.5, 10.0, 12.0, 0.7, 0.1, 0.01},
+            {"unknown", 13.0, 13.5, -1, 1.0, 0.0, 0.0}},
+           20.0, &c);
+  EXPECT_EQ(c.isolated_output, "winding_short");
+  EXPECT_FALSE(c.isolated_correct);
+  // Backlash under a one-sided load: the group {position_sensor, backlash} at the end.
+  RunRecord b;
+  b.run.failure_mode = "m.backlash";
+  ScoreRun(spec,
+           {{"position_sensor", 5.2, 5.5, -1, 1.0, 1e-4, 1e-6},
+            {"backlash", 5.2, 5.5, -1, 1.0, 2e-4, 2e-6}},
+           20.0, &b);
+  EXPECT_EQ(b.isolated_output, "backlash+position_sensor");
+  EXPECT_TRUE(b.isolated_correct);
+  // In the summary the group is isolation but not isolation alone, and has its own column.
+  b.status = d.status = c.status = RunStatus::kOk;
+  const CampaignSummary s = SummarizeCampaign({b, d, c}, spec.outputs);
+  ASSERT_EQ(s.modes.size(), 2u);
+  for (const ModeSummary& m : s.modes) {
+    if (m.id == "m.backlash") {
+      EXPECT_EQ(m.all.isolated, 1);
+      EXPECT_EQ(m.all.isolated_unique, 0);
+      EXPECT_DOUBLE_EQ(m.all.unique_isolation_probability, 0.0);
+    } else {
+      EXPECT_EQ(m.all.isolated, 1);
+      EXPECT_EQ(m.all.isolated_unique, 1);
+      EXPECT_DOUBLE_EQ(m.all.isolation_probability, 0.5);
+    }
+  }
+  const auto col = std::find(s.confusion_columns.begin(), s.confusion_columns.end(),
+                             "backlash+position_sensor");
+  ASSERT_NE(col, s.confusion_columns.end());
+  EXPECT_EQ(s.confusion[0][static_cast<std::size_t>(col - s.confusion_columns.begin())], 1);
 }
 
 RunRecord Fault(double severity, bool detected, double delay, double estimate, RunStatus st) {

@@ -12,9 +12,11 @@
 //   detection        first alarm episode confirmed at t >= t0 (any output); time to detect
 //                    = its confirmed time - t0
 //   false alarm      an episode confirmed before t0 (fault runs) or at any time (healthy runs)
-//   isolation        the post-onset episode of highest confidence among the specific outputs
-//                    (not `unknown`); correct if its output isolates the inserted mode; time to
-//                    isolate = first confirmed episode of the correct output - t0
+//   isolation        the conclusion: the specific outputs (not `unknown`) whose post-onset
+//                    episodes are active at the end ("a+b" for an ambiguity group), else the
+//                    last confirmed post-onset specific episode's output; correct if it contains
+//                    the output isolating the inserted mode; time to isolate = first confirmed
+//                    episode of the correct output - t0
 //   severity error   the correct output's last severity estimate - mapped truth (SeverityMap)
 
 #include <cstdint>
@@ -59,7 +61,8 @@ struct RunRecord {
   double simulated_s = 0.0;     ///< simulated time reached
   bool detected = false;
   double detection_delay_s = std::numeric_limits<double>::quiet_NaN();
-  std::string isolated_output;  ///< "none" (no post-onset alarm), "unknown" or a specific output
+  /// "none" (no post-onset alarm), "unknown", a specific output or a group "a+b"
+  std::string isolated_output;
   bool isolated_correct = false;
   double isolation_delay_s = std::numeric_limits<double>::quiet_NaN();
   double estimated_severity = std::numeric_limits<double>::quiet_NaN();

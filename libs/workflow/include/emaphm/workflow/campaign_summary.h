@@ -36,9 +36,12 @@ namespace emaphm::workflow {
 struct DetectionFigures {
   int64_t runs = 0;        ///< all stored runs of the group
   int64_t scored = 0;      ///< runs with status ok (the denominator)
-  int64_t detected = 0, isolated = 0;
+  /// isolated: the conclusion contains the mode's output (alone or in an ambiguity group);
+  /// isolated_unique: it is that output alone.
+  int64_t detected = 0, isolated = 0, isolated_unique = 0;
   std::array<double, 2> detection_interval{0, 1}, isolation_interval{0, 1};
   double detection_probability = 0.0, isolation_probability = 0.0;
+  double unique_isolation_probability = 0.0;
   double median_delay_s = 0.0, p90_delay_s = 0.0;  ///< NaN when nothing was detected
   double median_isolation_s = 0.0;
   double severity_rmse = 0.0, severity_bias = 0.0;  ///< NaN without estimates
