@@ -157,6 +157,7 @@ Figure SeverityFigure(const Run& r) {
                             {"title", "time [s]"},
                             {"scale", {{"domain", {Number(t0), Number(t1)}}, {"nice", false}}}};
   const bool truth = !r.truth.empty();
+  bool any_tracked = false;
   for (int m = 0; m < 3; ++m) {
     const auto* est = Values(r, fmt::format("diag.severity.{}", kModes[m]));
     const auto* sig = Values(r, fmt::format("diag.severity.{}.sigma", kModes[m]));
@@ -169,6 +170,13 @@ Figure SeverityFigure(const Run& r) {
     std::vector<std::pair<std::string, const std::vector<double>*>> cols = {
         {"x", &r.t}, {"est", est}, {"lo", &lo}, {"hi", &hi}};
     std::vector<std::string> fields = {"x", "est", "lo", "hi"};
+    // The tracked severity (docs/diagnosis.md §4), where the output has it.
+    const auto* tracked = Values(r, fmt::format("diag.severity_tracked.{}", kModes[m]));
+    if (tracked != nullptr) {
+      any_tracked = true;
+      cols.emplace_back("tracked", tracked);
+      fields.emplace_back("tracked");
+    }
     if (truth) {
       cols.emplace_back("truth", &r.truth[static_cast<std::size_t>(m)]);
       fields.emplace_back("truth");
@@ -178,8 +186,8 @@ Figure SeverityFigure(const Run& r) {
       const std::string u = StringAt(Child(*r.summary, "severity_units"), kModes[m]);
       if (!u.empty()) unit = u;
     }
-    const std::vector<std::string> domain = {"estimate", "±2σ", "truth"};
-    const auto colour = LegendColour(domain, {"#1f77b4", "#9ecae1", "#222222"});
+    const std::vector<std::string> domain = {"estimate", "±2σ", "tracked", "truth"};
+    const auto colour = LegendColour(domain, {"#1f77b4", "#9ecae1", "#d62728", "#222222"});
     nlohmann::json layers = nlohmann::json::array();
     layers.push_back({{"mark", {{"type", "area"}, {"opacity", 0.6}}},
                       {"encoding",
@@ -193,6 +201,13 @@ Figure SeverityFigure(const Run& r) {
         {{"mark", {{"type", "line"}, {"strokeWidth", 1.5}}},
          {"encoding",
           {{"x", x}, {"y", {{"field", "est"}, {"type", "quantitative"}}}, {"color", est_colour}}}});
+    if (tracked != nullptr) {
+      layers.push_back({{"mark", {{"type", "line"}, {"strokeWidth", 1.5}}},
+                        {"encoding",
+                         {{"x", x},
+                          {"y", {{"field", "tracked"}, {"type", "quantitative"}}},
+                          {"color", {{"datum", "tracked"}}}}}});
+    }
     if (truth) {
       layers.push_back({{"mark", {{"type", "line"}, {"strokeDash", {5, 3}}, {"strokeWidth", 1.5}}},
                         {"encoding",
@@ -213,8 +228,9 @@ Figure SeverityFigure(const Run& r) {
   f.title = "Severity estimates with ±2σ bands" + std::string(truth ? " against the truth" : "");
   f.caption = fmt::format(
       "Per-window severity estimate (window end times, {} windows) with its "
-      "±2σ band{}.",
-      r.t.size(), truth ? "; dashed: the injected fault in the same units" : "");
+      "±2σ band{}{}.",
+      r.t.size(), any_tracked ? "; red: the tracked severity (given every window so far)" : "",
+      truth ? "; dashed: the injected fault in the same units" : "");
   f.spec = TopLevel({{"vconcat", panels}});
   return f;
 }
