@@ -8,21 +8,12 @@
 
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/synthetic_plant.h"
+#include "test_plant.h"
 
 namespace emaphm::diagnosis {
 namespace {
 
-SyntheticPlantOptions Plant(uint64_t seed) {
-  SyntheticPlantOptions o;
-  o.duration = 8.0;
-  o.seed = seed;
-  o.model.coulomb = 0.05;
-  o.model.viscous = 2e-4;
-  o.model.inertia = 2e-4;
-  o.model.bus_power_offset = 4.0;
-  o.encoder_counts = 16384;
-  return o;
-}
+SyntheticPlantOptions Plant(uint64_t seed) { return test_support::CalibrationPlant(seed); }
 
 std::vector<SampleData> HealthyRuns() {
   std::vector<SampleData> runs;

@@ -16,6 +16,7 @@
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/synthetic_plant.h"
+#include "test_plant.h"
 
 namespace emaphm::diagnosis {
 namespace {
@@ -272,17 +273,7 @@ TEST(ModeSeparation, ConfigSectionIsCheckedAndOffWhenAbsent) {
 // whose load reverses (+-3 kN) with a fault from 4 s.
 class SeparationPipeline : public ::testing::Test {
  protected:
-  static SyntheticPlantOptions Plant(uint64_t seed) {
-    SyntheticPlantOptions o;
-    o.duration = 8.0;
-    o.seed = seed;
-    o.model.coulomb = 0.05;
-    o.model.viscous = 2e-4;
-    o.model.inertia = 2e-4;
-    o.model.bus_power_offset = 4.0;
-    o.encoder_counts = 16384;
-    return o;
-  }
+  static SyntheticPlantOptions Plant(uint64_t seed) { return test_support::CalibrationPlant(seed); }
   static void SetUpTestSuite() {
     std::vector<SampleData> runs;
     for (uint64_t seed : {1, 2}) {
