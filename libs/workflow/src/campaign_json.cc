@@ -17,6 +17,8 @@ nlohmann::json EvaluationSummaryToJson(const EvaluationSummary& s,
       runs.back()["duty_cycle_sets"] = u.unit.duty_cycle.overrides;  // replay: simulate --set
       runs.back()["false_alarms"] = pr["false_alarms"];
       runs.back()["detection_delay"] = pr["detection_delay"];
+      runs.back()["severity"] = pr["severity"];  // which draws the severity errors come from
+      runs.back()["runs_isolated"] = pr["runs_isolated"];
     }
   }
   for (const RecordedResult& r : s.recorded) {

@@ -12,6 +12,7 @@
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/random.h"
+#include "emaphm/diagnosis/diagnosis_json.h"
 #include "emaphm/diagnosis/synthetic_plant.h"
 #include "emaphm/ema/parameters.h"
 #include "emaphm/ema/scenario.h"
@@ -116,6 +117,16 @@ TEST(Campaign, UsesTheGivenStepAndMergesRunsInOrder) {
   EXPECT_EQ(j["runs_detail"][1]["dispersion"]["test.motor.resistance"],
             s.units[1].unit.parameters[0].second);
   EXPECT_EQ(j["runs"], 4);
+  // A drawn duty cycle's run also carries its own severity errors and isolated modes (the
+  // per-run evaluation of its totals), beside what replays it.
+  EvaluationSummary drawn = s;
+  drawn.units[0].unit.duty_cycle.description = "sine 20 mm 0.5 Hz";
+  const nlohmann::json jd = EvaluationSummaryToJson(drawn, dx::EvaluationOptions{});
+  const nlohmann::json own = dx::EvaluationToJson(s.units[0].totals, dx::EvaluationOptions{});
+  EXPECT_EQ(jd["runs_detail"][0]["severity"], own["severity"]);
+  EXPECT_EQ(jd["runs_detail"][0]["runs_isolated"], own["runs_isolated"]);
+  EXPECT_EQ(jd["runs_detail"][0]["runs_isolated"]["winding_short"]["runs"], 1);
+  EXPECT_FALSE(jd["runs_detail"][1].contains("severity"));  // not drawn: seed and dispersion
 }
 
 TEST(Campaign, RecordedRunsFollowTheSimulatedOnes) {
