@@ -18,7 +18,7 @@ namespace emaphm::cli {
 namespace {
 
 struct FusionArgs {
-  std::string model_path, summary_path, json_path;
+  std::string model_path, summary_path, score_path, json_path;
   double smoothing = 0.5;
 };
 
@@ -34,7 +34,10 @@ int RunFusionPosterior(const FusionArgs& a) {
     }
     rates.push_back(model.mode_rate[std::size_t(found)]);
   }
-  const fusion::CampaignFusion f = fusion::FuseCampaign(c, rates, {.smoothing = a.smoothing});
+  fusion::CampaignConfusion score;
+  if (!a.score_path.empty()) score = fusion::ReadCampaignConfusion(a.score_path);
+  const fusion::CampaignFusion f = fusion::FuseCampaign(c, rates, {.smoothing = a.smoothing},
+                                                        a.score_path.empty() ? nullptr : &score);
   if (!a.json_path.empty()) WriteJsonAtomically(a.json_path, fusion::CampaignFusionToJson(f));
   if (a.json_path != "-") std::fputs(fusion::FormatCampaignFusion(f).c_str(), stdout);
   return 0;
@@ -53,6 +56,9 @@ void RegisterFusion(CLI::App& app, int& exit_code) {
   cmd->add_option("--model", a->model_path, "design model (FMECA) YAML")->required();
   cmd->add_option("--summary", a->summary_path, "campaign summary JSON (campaign summary --json)")
       ->required();
+  cmd->add_option("--score", a->score_path,
+                  "a second campaign summary (the same spec on other seeds) to score the rules on, "
+                  "held out");
   cmd->add_option("--json", a->json_path, "write the posterior as JSON ('-' = stdout)");
   cmd->add_option("--smoothing", a->smoothing,
                   "additive smoothing of the confusion counts (default 0.5)");

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
 
@@ -64,23 +66,69 @@ std::vector<int> LinkedOutputRule(const CampaignConfusion& c) {
 
 namespace emaphm::fusion {
 
+namespace {
+
+// `t` with its columns in the order of `outputs` (a column `t` lacks: zero counts) and its rows in
+// the order of `modes` (a row `t` lacks: zero counts).
+ConfusionTable Aligned(const ConfusionTable& t, const std::vector<std::string>& modes,
+                       const std::vector<std::string>& outputs) {
+  ConfusionTable a;
+  a.modes = modes;
+  a.outputs = outputs;
+  a.counts.assign(modes.size(), std::vector<double>(outputs.size(), 0.0));
+  for (std::size_t r = 0; r < t.modes.size(); ++r) {
+    const auto row = std::find(modes.begin(), modes.end(), t.modes[r]);
+    if (row == modes.end()) continue;
+    for (std::size_t y = 0; y < t.outputs.size(); ++y) {
+      const auto col = std::find(outputs.begin(), outputs.end(), t.outputs[y]);
+      a.counts[std::size_t(row - modes.begin())][std::size_t(col - outputs.begin())] =
+          t.counts[r][y];
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
 CampaignFusion FuseCampaign(const CampaignConfusion& c, const std::vector<double>& rates,
-                            const PosteriorOptions& options) {
-  const ModePosterior p(c.table, rates, options);
+                            const PosteriorOptions& options, const CampaignConfusion* score) {
+  std::vector<std::string> outputs = c.table.outputs;
+  if (score != nullptr) {
+    for (const std::string& m : score->table.modes) {
+      if (std::find(c.table.modes.begin(), c.table.modes.end(), m) == c.table.modes.end()) {
+        throw InputError(fmt::format(
+            "the scoring campaign inserts failure mode '{}', which the likelihood campaign does "
+            "not: both must be the same campaign on other seeds",
+            m));
+      }
+    }
+    for (const std::string& y : score->table.outputs) {
+      if (std::find(outputs.begin(), outputs.end(), y) == outputs.end()) outputs.push_back(y);
+    }
+  }
+  CampaignConfusion lc = c;
+  lc.table = Aligned(c.table, c.table.modes, outputs);
+  const ModePosterior p(lc.table, rates, options);
   CampaignFusion f;
-  f.modes = c.table.modes;
-  f.outputs = c.table.outputs;
+  f.modes = lc.table.modes;
+  f.outputs = outputs;
   f.rates = rates;
   f.prior = p.prior();
   for (int y = 0; y < p.outputs(); ++y) f.posterior.push_back(p.Posterior(y));
-  f.linked_rule = LinkedOutputRule(c);
+  f.linked_rule = LinkedOutputRule(lc);
   f.map_rule = p.MapRule();
   std::vector<int> map_detected = f.map_rule;
   for (std::size_t y = 0; y < f.outputs.size(); ++y) {
     if (f.outputs[y] == "none") map_detected[y] = -1;  // an undetected run is not isolated
   }
-  f.linked_accuracy = PriorWeightedAccuracy(c.table, f.prior, f.linked_rule);
-  f.map_accuracy = PriorWeightedAccuracy(c.table, f.prior, map_detected);
+  f.linked_accuracy = PriorWeightedAccuracy(lc.table, f.prior, f.linked_rule);
+  f.map_accuracy = PriorWeightedAccuracy(lc.table, f.prior, map_detected);
+  if (score != nullptr) {
+    const ConfusionTable st = Aligned(score->table, f.modes, outputs);
+    f.scored = true;
+    f.score_linked_accuracy = PriorWeightedAccuracy(st, f.prior, f.linked_rule);
+    f.score_map_accuracy = PriorWeightedAccuracy(st, f.prior, map_detected);
+  }
   return f;
 }
 
@@ -107,6 +155,12 @@ std::string FormatCampaignFusion(const CampaignFusion& f) {
       "Prior-weighted probability of detection and correct isolation: linked outputs {:.1f} %, "
       "MAP posterior {:.1f} %\n",
       100.0 * f.linked_accuracy, 100.0 * f.map_accuracy);
+  if (f.scored) {
+    out += fmt::format(
+        "The same rules on the scoring campaign (held out): linked outputs {:.1f} %, MAP posterior "
+        "{:.1f} %\n",
+        100.0 * f.score_linked_accuracy, 100.0 * f.score_map_accuracy);
+  }
   return out;
 }
 
@@ -125,11 +179,16 @@ nlohmann::json CampaignFusionToJson(const CampaignFusion& f) {
                              {"linked_mode", name(f.linked_rule[y])},
                              {"map_mode", name(f.map_rule[y])}};
   }
-  return {{"kind", "emaphm.fusion_posterior"},
-          {"modes", modes},
-          {"outputs", outputs},
-          {"linked_prior_weighted_accuracy", JsonNumber(f.linked_accuracy)},
-          {"map_prior_weighted_accuracy", JsonNumber(f.map_accuracy)}};
+  nlohmann::json j = {{"kind", "emaphm.fusion_posterior"},
+                      {"modes", modes},
+                      {"outputs", outputs},
+                      {"linked_prior_weighted_accuracy", JsonNumber(f.linked_accuracy)},
+                      {"map_prior_weighted_accuracy", JsonNumber(f.map_accuracy)}};
+  if (f.scored) {
+    j["held_out"] = {{"linked_prior_weighted_accuracy", JsonNumber(f.score_linked_accuracy)},
+                     {"map_prior_weighted_accuracy", JsonNumber(f.score_map_accuracy)}};
+  }
+  return j;
 }
 
 }  // namespace emaphm::fusion

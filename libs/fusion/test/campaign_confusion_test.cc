@@ -52,6 +52,38 @@ TEST(CampaignConfusion, ReadsLinksAndFusesByHand) {
   fs::remove(path);
 }
 
+// Held out: the rules chosen on the table above, scored on a second campaign with an output the
+// first never gave (z). Outputs none, x, y, unknown, z (K = 5): L = (n + 0.5) / 8.5, so
+//   x: A 0.2 * 6.5 = 1.3, B 0.6 * 3.5 = 2.1, C 0.1 -> B;  y -> C (1.1);  unknown -> B (1.5);
+//   z: A 0.1, B 0.3, C 0.1 -> B (the prior, through the smoothing).
+// Score counts A [0 4 0 0 2], B [0 2 1 1 0], C [1 0 3 0 0]: linked rule (only y -> C) gives
+// 0.2 * 3/4 = 0.15; the MAP rule B (2 + 1 + 0)/4 and C 3/4: 0.6 * 0.75 + 0.2 * 0.75 = 0.6.
+TEST(CampaignConfusion, TheRulesAreScoredOnAHeldOutCampaignByHand) {
+  CampaignConfusion c;
+  c.table.modes = {"A", "B", "C"};
+  c.table.outputs = {"none", "x", "y", "unknown"};
+  c.table.counts = {{0, 6, 0, 0}, {1, 3, 0, 2}, {0, 0, 5, 1}};
+  c.linked_output = {"x", "x", "y"};
+  CampaignConfusion h;
+  h.table.modes = {"C", "A", "B"};  // another order: aligned by name
+  h.table.outputs = {"none", "x", "y", "unknown", "z"};
+  h.table.counts = {{1, 0, 3, 0, 0}, {0, 4, 0, 0, 2}, {0, 2, 1, 1, 0}};
+  const CampaignFusion f = FuseCampaign(c, {1.0, 3.0, 1.0}, {}, &h);
+  EXPECT_EQ(f.outputs, (std::vector<std::string>{"none", "x", "y", "unknown", "z"}));
+  EXPECT_EQ(f.map_rule, (std::vector<int>{1, 1, 2, 1, 1}));
+  EXPECT_NEAR(f.posterior[4][1], 0.3 / 0.5, 1e-15);
+  ASSERT_TRUE(f.scored);
+  EXPECT_NEAR(f.score_linked_accuracy, 0.15, 1e-15);
+  EXPECT_NEAR(f.score_map_accuracy, 0.6, 1e-15);
+  EXPECT_NEAR(f.map_accuracy, 0.8 * 5.0 / 6.0, 1e-15);  // in-sample, as without the score
+  EXPECT_NE(FormatCampaignFusion(f).find("(held out): linked outputs 15.0 %, MAP posterior 60.0 %"),
+            std::string::npos);
+  EXPECT_NEAR(CampaignFusionToJson(f)["held_out"]["map_prior_weighted_accuracy"].get<double>(), 0.6,
+              1e-15);
+  h.table.modes[0] = "D";  // a mode the likelihood campaign never inserted
+  EXPECT_THROW((void)FuseCampaign(c, {1.0, 3.0, 1.0}, {}, &h), InputError);
+}
+
 TEST(CampaignConfusion, OtherFilesAreInputErrors) {
   const std::string path = WriteTemp("other.json", R"({"kind": "emaphm.validation.rig/1"})");
   try {

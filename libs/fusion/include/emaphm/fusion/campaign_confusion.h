@@ -36,12 +36,22 @@ struct CampaignFusion {
   /// "none" never counts), with the linked outputs and with the MAP rule, on the campaign's own
   /// counts (the MAP rule is chosen on them, so its figure is in-sample).
   double linked_accuracy = 0.0, map_accuracy = 0.0;
+  /// The same two figures on a second campaign's counts (`score`: other seeds), the rules
+  /// chosen on the first: the held-out measurement of what the knowledge level adds. NaN
+  /// without a second campaign.
+  bool scored = false;
+  double score_linked_accuracy = 0.0, score_map_accuracy = 0.0;
 };
 
-/// `rates`: the FMECA rate of every mode of `c` (same order).
+/// `rates`: the FMECA rate of every mode of `c` (same order). `score` (optional): a campaign of
+/// the same failure modes on other seeds; the outputs are the union of both campaigns' columns
+/// (an output one campaign never gave has zero counts there, so its MAP mode rests on the prior
+/// and the smoothing), and the likelihood, the posterior and both rules come from `c` alone.
+/// Throws InputError when `score` inserts a mode `c` does not.
 [[nodiscard]] CampaignFusion FuseCampaign(const CampaignConfusion& c,
                                           const std::vector<double>& rates,
-                                          const PosteriorOptions& options = {});
+                                          const PosteriorOptions& options = {},
+                                          const CampaignConfusion* score = nullptr);
 [[nodiscard]] std::string FormatCampaignFusion(const CampaignFusion& f);
 [[nodiscard]] nlohmann::json CampaignFusionToJson(const CampaignFusion& f);
 
