@@ -36,6 +36,9 @@ window:
   limit_guard: 0.02          # s, samples this close to current limiting are excluded (5 ms left
                              # kappa errors of 0.025 in the bins after saturation: healthy
                              # envelope draws 1015, 900004, docs/diagnosis.md §11)
+  residual_limit_guard: 0.04 # s, bins this close to current limiting are fitted but left out of the
+                             # residual RMS: the drive's recovery from the limit raised `unknown`
+                             # on fast, heavily loaded trapezoids (docs/diagnosis.md §11, seventh round)
   ripple_harmonics: 1        # the 1 kHz log aliases the commutation ripple 6 f_e: bins within
                              # 20 / (pi length) = 6.4 Hz of an alias are excluded from the torque and
                              # power equations, those within half the bin rate (50 Hz) from the

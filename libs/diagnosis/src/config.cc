@@ -78,11 +78,13 @@ void ParseInput(const yaml::Node& n, ExtractOptions* x) {
 }
 
 void ParseWindow(const yaml::Node& n, WindowOptions* w) {
-  n.CheckKeys({"length", "step", "bin", "limit_guard", "ripple_harmonics", "extend"});
+  n.CheckKeys({"length", "step", "bin", "limit_guard", "residual_limit_guard", "ripple_harmonics",
+               "extend"});
   Positive(n, "length", &w->length);
   Positive(n, "step", &w->step);
   Positive(n, "bin", &w->bin);
   NonNegative(n, "limit_guard", &w->limit_guard);
+  NonNegative(n, "residual_limit_guard", &w->residual_limit_guard);
   AtLeast(n, "ripple_harmonics", 0, &w->ripple_harmonics);
   AtLeast(n, "extend", 1, &w->extend);
   std::string err;

@@ -19,6 +19,7 @@ bool WindowOptions::IsValid(std::string* error) const {
   if (!(bin > 0.0)) return fail("window.bin must be > 0");
   if (!(bin * 4.0 <= length)) return fail("window.length must hold at least 4 bins");
   if (!(limit_guard >= 0.0)) return fail("window.limit_guard must be >= 0");
+  if (!(residual_limit_guard >= 0.0)) return fail("window.residual_limit_guard must be >= 0");
   if (ripple_harmonics < 0) return fail("window.ripple_harmonics must be >= 0");
   if (extend < 1 || (extend & (extend - 1)) != 0)
     return fail("window.extend must be 1, 2, 4, 8, ... (a power of two)");

@@ -422,8 +422,11 @@ void Covariance(const ReducedModelParams& model, const ResidualScales& scales,
     const double r = Residual(w.eqs[k], model, scales, *w.eq_bins[k], w.p, g);
     const double s = r * r;
     const int e = static_cast<int>(w.eqs[k]);
-    if (e == static_cast<int>(Equation::kPosition) || !w.eq_bins[k]->ripple_passband) {
-      ss[e] += s;  // the residual RMS leaves out the bins that pass the aliased ripple
+    if (e == static_cast<int>(Equation::kPosition) ||
+        !(w.eq_bins[k]->ripple_passband || w.eq_bins[k]->near_limit)) {
+      // the residual RMS leaves out the bins that pass the aliased ripple or still carry the
+      // drive's recovery from the current limit
+      ss[e] += s;
       ++cnt[e];
     }
     const double psi = LossWeight(options, s) * r;  // psi(r) = rho'(r^2) r

@@ -13,6 +13,7 @@
 #include "emaphm/core/random.h"
 #include "emaphm/core/waveforms.h"
 #include "emaphm/diagnosis/synthetic_plant.h"
+#include "layout.h"
 
 namespace emaphm::diagnosis {
 namespace {
@@ -321,6 +322,47 @@ TEST(RippleAlias, MarkedBinsAreExcludedAndFlagged) {
   const WindowEstimate pass = EstimateWindow(o.model, Scales(), {}, passed, 0.0);
   EXPECT_DOUBLE_EQ(pass.value[kKappa], bad.value[kKappa]);
   EXPECT_LT(pass.rms_torque, 0.8 * bad.rms_torque);
+}
+
+// The drive's recovery from the current limit: bins 20-40 ms after a limited sample still carry
+// a current transient the averaged model does not have (docs/diagnosis.md §3,
+// `window.residual_limit_guard`). Marked near_limit they stay in the fit and leave the residual
+// RMS, like the ripple passband; LayoutBins marks exactly the valid bins within the guard.
+TEST(WindowEstimator, BinsNearTheCurrentLimitStayInTheFitAndLeaveTheResidual) {
+  auto o = Plant();
+  const TimeSeries ts = GenerateSyntheticRun(o);
+  const SampleData d = ExtractSamples(ts, SignalNames{}, ExtractOptions{});
+  const std::vector<Bin> bins = MakeBins(d, 1000, 2000, 10, 5);
+  std::vector<Bin> disturbed = bins;
+  for (std::size_t j = 40; j < 44; ++j) disturbed[j].i_eq += 0.5;  // 40 ms of recovery transient
+  std::vector<Bin> marked = disturbed;
+  for (std::size_t j = 40; j < 44; ++j) marked[j].near_limit = true;
+  const WindowEstimate bad = EstimateWindow(o.model, Scales(), {}, disturbed, 0.0);
+  const WindowEstimate kept = EstimateWindow(o.model, Scales(), {}, marked, 0.0);
+  ASSERT_TRUE(bad.electrical_identifiable && kept.electrical_identifiable);
+  EXPECT_DOUBLE_EQ(kept.value[kKappa], bad.value[kKappa]);  // the same fit
+  EXPECT_LT(kept.rms_torque, 0.8 * bad.rms_torque);
+
+  // LayoutBins: samples 1000-1004 limited; limit_guard 20 ms, residual guard 40 ms at 1 kHz, 10 ms
+  // bins. Invalid: bins whose span +- 20 samples holds a limited sample (bins 98-102); near the
+  // limit: the valid ones within +- 40 samples (bins 96, 97 and 103, 104).
+  SampleData lim = d;
+  std::fill(lim.limited.begin(), lim.limited.end(), 0);
+  for (std::size_t k = 1000; k < 1005; ++k) lim.limited[k] = 1;
+  DiagnosisOptions opt;
+  opt.window.limit_guard = 0.02;
+  opt.window.residual_limit_guard = 0.04;
+  const Layout l = MakeLayout(lim, opt.window);
+  ASSERT_EQ(l.bin_samples, 10u);
+  const std::vector<Bin> lb = LayoutBins(lim, l, opt);
+  for (std::size_t j = 90; j < 110; ++j) {
+    const bool invalid = j >= 98 && j <= 102;
+    const bool near = !invalid && j >= 96 && j <= 104;
+    EXPECT_EQ(lb[j].electrical_valid, !invalid) << j;
+    EXPECT_EQ(lb[j].near_limit, near) << j;
+  }
+  opt.window.residual_limit_guard = 0.0;  // off: nothing marked
+  for (const Bin& b : LayoutBins(lim, l, opt)) EXPECT_FALSE(b.near_limit);
 }
 
 }  // namespace

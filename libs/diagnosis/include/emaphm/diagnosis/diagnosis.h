@@ -24,6 +24,9 @@ struct WindowOptions {
   double step = 0.25;          ///< [s] hop between window starts (overlap = length - step)
   double bin = 0.01;           ///< [s] averaging bin of the reduced model
   double limit_guard = 0.005;  ///< [s] samples this close to a current-limited one are excluded
+  /// [s] bins this close to a current-limited sample are fitted but left out of the residual
+  /// RMS (the `unknown` indicator); no effect at or below limit_guard (docs/diagnosis.md §3).
+  double residual_limit_guard = 0.0;
   /// Commutation-ripple harmonics 6k, k = 1..this, whose aliases exclude a bin from the torque
   /// and power equations (MarkRippleAliasedBins; 0 = off).
   int ripple_harmonics = 0;

@@ -181,6 +181,10 @@ struct Bin {
   /// true if the ripple's alias lies below the bins' Nyquist rate: the bin mean passes it as a
   /// zero-mean error, so the bin is fitted but left out of the residual RMS
   bool ripple_passband = false;
+  /// true if a current-limited sample lies within `window.residual_limit_guard` of the bin (but
+  /// beyond `limit_guard`): the drive's recovery from the limit is still in the current, so the
+  /// bin is fitted but left out of the residual RMS (LayoutBins)
+  bool near_limit = false;
 };
 
 /// Averages samples [begin, end) into bins of `bin_samples` samples. A bin whose span (with
