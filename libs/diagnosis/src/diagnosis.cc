@@ -46,23 +46,27 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const Reduce
   ModelState latest = NominalState(model);
   std::vector<WindowEstimate> out;
   std::vector<Bin> wbins;
-  std::size_t last_identified_end = 0;  // bin index: end of the last identifying regular window
-  for (std::size_t j0 = 0; j0 + l.window_bins <= bins.size(); j0 += l.step_bins) {
-    wbins.assign(bins.begin() + static_cast<std::ptrdiff_t>(j0),
-                 bins.begin() + static_cast<std::ptrdiff_t>(j0 + l.window_bins));
-    const std::size_t s0 = j0 * l.bin_samples, s1 = (j0 + l.window_bins) * l.bin_samples;
+  // The estimate of bins [b0, b1) with the driving-efficiency prior eta: its limited fraction
+  // and time span from the samples the bins cover.
+  const auto estimate_bins = [&](std::size_t b0, std::size_t b1, const EfficiencyEstimate& eta) {
+    wbins.assign(bins.begin() + static_cast<std::ptrdiff_t>(b0),
+                 bins.begin() + static_cast<std::ptrdiff_t>(b1));
+    const std::size_t s0 = b0 * l.bin_samples, s1 = b1 * l.bin_samples;
     const double lf =
         static_cast<double>(lim_prefix[s1] - lim_prefix[s0]) / static_cast<double>(s1 - s0);
-    // eta_d from the tracker state at the window end (causal), its bins corrected with the
-    // latest window's kappa, tau_c, b and J.
-    for (; tracked_bins < j0 + l.window_bins; ++tracked_bins) {
-      tracker.Add(bins[tracked_bins], bin_s, latest);
-    }
-    const EfficiencyEstimate eta_end = tracker.Estimate();
-    WindowEstimate e = EstimateWindow(model, scales, options.estimator, wbins, lf, &eta_end);
+    WindowEstimate e = EstimateWindow(model, scales, options.estimator, wbins, lf, &eta);
     e.t_start = data.t[s0];
     e.t_end = data.t[s1 - 1];
+    return e;
+  };
+  std::size_t last_identified_end = 0;  // bin index: end of the last identifying regular window
+  for (std::size_t j0 = 0; j0 + l.window_bins <= bins.size(); j0 += l.step_bins) {
     const std::size_t j_end = j0 + l.window_bins;
+    // eta_d from the tracker state at the window end (causal), its bins corrected with the
+    // latest window's kappa, tau_c, b and J.
+    for (; tracked_bins < j_end; ++tracked_bins) tracker.Add(bins[tracked_bins], bin_s, latest);
+    const EfficiencyEstimate eta_end = tracker.Estimate();
+    WindowEstimate e = estimate_bins(j0, j_end, eta_end);
     if (e.electrical_identifiable) {
       last_identified_end = j_end;
     } else {
@@ -72,16 +76,9 @@ std::vector<WindowEstimate> EstimateWindows(const SampleData& data, const Reduce
         const std::size_t span = k * l.window_bins;
         if (span > j_end) break;
         if (step_index % k != 0 || j_end - last_identified_end < span - l.window_bins) continue;
-        wbins.assign(bins.begin() + static_cast<std::ptrdiff_t>(j_end - span),
-                     bins.begin() + static_cast<std::ptrdiff_t>(j_end));
-        const std::size_t x0 = (j_end - span) * l.bin_samples;
-        const double lx =
-            static_cast<double>(lim_prefix[s1] - lim_prefix[x0]) / static_cast<double>(s1 - x0);
-        WindowEstimate x = EstimateWindow(model, scales, options.estimator, wbins, lx, &eta_end);
+        WindowEstimate x = estimate_bins(j_end - span, j_end, eta_end);
         if (!x.electrical_identifiable) continue;
         x.flags |= kFlagExtended;
-        x.t_start = data.t[x0];
-        x.t_end = data.t[s1 - 1];
         e = x;
         break;
       }
