@@ -28,23 +28,14 @@ Layout MakeLayout(const SampleData& d, const WindowOptions& w) {
       std::max<std::size_t>(4, static_cast<std::size_t>(std::llround(w.length / bin_s)));
   l.step_bins = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(w.step / bin_s)));
   l.guard_samples = static_cast<std::size_t>(std::ceil(w.limit_guard / l.dt - 1e-9));
+  l.residual_guard_samples =
+      static_cast<std::size_t>(std::ceil(w.residual_limit_guard / l.dt - 1e-9));
   return l;
 }
 
 std::vector<Bin> LayoutBins(const SampleData& d, const Layout& l, const DiagnosisOptions& options) {
-  std::vector<Bin> bins = MakeBins(d, 0, d.size(), l.bin_samples, l.guard_samples);
-  const auto residual_guard = static_cast<std::size_t>(
-      std::ceil(options.window.residual_limit_guard / l.dt - 1e-9));
-  if (residual_guard > l.guard_samples && !bins.empty()) {
-    std::vector<std::size_t> prefix(d.size() + 1, 0);
-    for (std::size_t k = 0; k < d.size(); ++k) prefix[k + 1] = prefix[k] + d.limited[k];
-    for (std::size_t j = 0; j < bins.size(); ++j) {
-      const std::size_t s0 = j * l.bin_samples, s1 = s0 + l.bin_samples;
-      const std::size_t g0 = s0 >= residual_guard ? s0 - residual_guard : 0;
-      const std::size_t g1 = std::min(d.size(), s1 + residual_guard);
-      bins[j].near_limit = bins[j].electrical_valid && prefix[g1] > prefix[g0];
-    }
-  }
+  std::vector<Bin> bins =
+      MakeBins(d, 0, d.size(), l.bin_samples, l.guard_samples, l.residual_guard_samples);
   (void)MarkRippleAliasedBins(&bins, 1.0 / l.dt, options.extract.pole_pairs, l.bin_seconds(),
                               static_cast<double>(l.window_bins) * l.bin_seconds(),
                               options.window.ripple_harmonics);

@@ -12,6 +12,7 @@ namespace emaphm::diagnosis {
 struct Layout {
   double dt = 0.0;  ///< [s] median sample step (of the first 20,001 samples)
   std::size_t bin_samples = 1, window_bins = 4, step_bins = 1, guard_samples = 0;
+  std::size_t residual_guard_samples = 0;  ///< window.residual_limit_guard (Bin::near_limit)
   [[nodiscard]] double bin_seconds() const { return static_cast<double>(bin_samples) * dt; }
 };
 

@@ -191,7 +191,8 @@ ReducedModelParams ReferencedModel(const SampleData& data, const ReducedModelPar
 }
 
 std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t end,
-                          std::size_t bin_samples, std::size_t guard_samples) {
+                          std::size_t bin_samples, std::size_t guard_samples,
+                          std::size_t residual_guard_samples) {
   std::vector<Bin> bins;
   end = std::min(end, data.size());
   if (bin_samples < 1 || end <= begin + 1) return bins;
@@ -221,13 +222,19 @@ std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t
     const std::size_t z = std::min(s1, data.size() - 1);
     b.w = (data.theta[z] - data.theta[a]) / (data.t[z] - data.t[a]);
     b.t = 0.5 * (data.t[s0] + data.t[s1 - 1]);
-    const std::size_t g0 = s0 >= guard_samples ? s0 - guard_samples : 0;
-    const std::size_t g1 = std::min(data.size(), s1 + guard_samples);
+    // A limited sample within guard_samples of the bin invalidates it; one only within
+    // residual_guard_samples leaves it valid but near the limit.
+    const std::size_t reach = std::max(guard_samples, residual_guard_samples);
+    const std::size_t g0 = s0 >= reach ? s0 - reach : 0;
+    const std::size_t g1 = std::min(data.size(), s1 + reach);
     for (std::size_t k = g0; k < g1; ++k) {
-      if (data.limited[k] != 0) {
+      if (data.limited[k] == 0) continue;
+      if (k + guard_samples >= s0 && k < s1 + guard_samples) {
         b.electrical_valid = false;
+        b.near_limit = false;
         break;
       }
+      b.near_limit = true;
     }
     bins.push_back(b);
   }

@@ -362,7 +362,9 @@ TEST(WindowEstimator, BinsNearTheCurrentLimitStayInTheFitAndLeaveTheResidual) {
     EXPECT_EQ(lb[j].near_limit, near) << j;
   }
   opt.window.residual_limit_guard = 0.0;  // off: nothing marked
-  for (const Bin& b : LayoutBins(lim, l, opt)) EXPECT_FALSE(b.near_limit);
+  const Layout off = MakeLayout(lim, opt.window);
+  EXPECT_EQ(off.residual_guard_samples, 0u);
+  for (const Bin& b : LayoutBins(lim, off, opt)) EXPECT_FALSE(b.near_limit);
 }
 
 }  // namespace

@@ -183,15 +183,17 @@ struct Bin {
   bool ripple_passband = false;
   /// true if a current-limited sample lies within `window.residual_limit_guard` of the bin (but
   /// beyond `limit_guard`): the drive's recovery from the limit is still in the current, so the
-  /// bin is fitted but left out of the residual RMS (LayoutBins)
+  /// bin is fitted but left out of the residual RMS (MakeBins)
   bool near_limit = false;
 };
 
 /// Averages samples [begin, end) into bins of `bin_samples` samples. A bin whose span (with
 /// `guard_samples` either side) contains a current-limited sample is marked invalid for the
-/// torque and power equations.
+/// torque and power equations; a valid one whose span with `residual_guard_samples` either side
+/// contains one is marked near_limit (no bin when residual_guard_samples <= guard_samples).
 [[nodiscard]] std::vector<Bin> MakeBins(const SampleData& data, std::size_t begin, std::size_t end,
-                                        std::size_t bin_samples, std::size_t guard_samples);
+                                        std::size_t bin_samples, std::size_t guard_samples,
+                                        std::size_t residual_guard_samples = 0);
 
 /// Marks the bins whose sampled currents cannot represent their mean because the logging rate
 /// aliases the commutation ripple (issue 13, fourth round). Six-step (and sinusoidal PWM)
