@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "emaphm/core/units.h"
 #include "emaphm/ema/parameters.h"
 #include "emaphm/ema/run.h"
 #include "emaphm/ema/scenario.h"
@@ -313,6 +314,81 @@ faults:
     }
     const double e_in = Last(ts, "test.energy.electrical");
     EXPECT_NEAR(residual(1.0) + e_in, e_in, 0.01 * e_in) << profile;
+  }
+}
+
+// A jam beyond the drive's torque stalls the actuator: 20 kN at the nut against r F = 5.3 N m
+// and the drive's capacity k_t I_max = 3.5 N m, on the single actuator under a prescribed 1 kN
+// (on the test bed the load EMA's velocity feed-forward drags a jammed ram along: jam.yaml). The
+// jam is a torque r F s(r omega / v_s) on the screw (docs/model.md "Jam"): at the stall the motor
+// is at its current limit, |s| <= (|tau| + r |F_ext| / eta_b) / (r F_jam), so its creep speed is
+// at most (v_s / r) u with u = s / sqrt(1 - s^2) (s(u) = u / sqrt(1 + u^2)); the ram follows the
+// screw (before, the jam acted on the ram's 8 kg, the explicit step was unstable there, the ram
+// velocity scattered by 20-30 mm/s about r omega and a 20 kN jam did not stall the envelope's
+// duty cycles); the tracking is lost; the energy audit holds with the jam's dissipation in
+// energy.friction; and rk4 at 0.1 ms agrees with the implicit CVODE integrator.
+TEST(SimFidelity, AJamBeyondTheDriveTorqueStallsTheActuator) {
+  const EmaParams p;
+  const double r = p.screw.lead / (2.0 * units::kPi * p.gearbox.ratio);
+  const double f_jam = 20000.0, f_ext = 1000.0;
+  const std::string yaml = R"(
+configuration: single-actuator
+duration: 3
+logging: {rate: 2000}
+solver: {method: rk4, step: 1.0e-4}
+profiles:
+  position: {type: sine, offset: 0.05, amplitude: 0.02, frequency: 0.5}
+  load: {type: constant, value: 1000}
+faults:
+  - {preset: jam, force: 20000, profile: {shape: step, start: 1.0}}
+)";
+  const RunResult res = RunYaml(yaml);
+  const auto& ts = res.series;
+  const auto& tt = ts.time();
+  const auto& w = ts.Get("test.motor.speed").values;
+  const auto& v = ts.Get("test.ram.velocity").values;
+  const auto& c = ts.Get("cmd.position").values;
+  const auto& x = ts.Get("test.ram.position").values;
+  double abs_speed = 0.0, chatter = 0.0, healthy = 0.0, lost = 0.0;
+  int n = 0, nh = 0;
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    if (tt[i] >= 0.2 && tt[i] < 1.0) {
+      healthy += std::fabs(w[i]);
+      ++nh;
+    }
+    if (tt[i] >= 1.5) {
+      abs_speed += std::fabs(w[i]);
+      chatter += (v[i] - r * w[i]) * (v[i] - r * w[i]);
+      lost = std::max(lost, std::fabs(c[i] - x[i]));
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 1000);
+  abs_speed /= n;
+  healthy /= nh;
+  chatter = std::sqrt(chatter / n);
+  const double tau = MaxAbs(ts, "test.motor.torque", 1.5, 3.0);
+  const double s = std::min(0.999, (tau + r * f_ext / p.screw.efficiency_backward) / (r * f_jam));
+  const double creep = p.ram.smoothing_velocity / r * s / std::sqrt(1.0 - s * s);
+  EXPECT_GT(healthy, 100.0);                // the sine moves the motor at ~150 rad/s mean
+  EXPECT_LT(abs_speed, creep);               // stalled: creep only
+  EXPECT_LT(chatter, 1.0e-3);                // m/s; before: 0.02-0.03
+  EXPECT_GT(Mean(ts, "test.drive.current_limited", 1.5, 3.0), 0.8);
+  EXPECT_GT(lost, 0.01);                     // m: tracking lost (healthy: micrometres)
+  const double e_in = Last(ts, "test.energy.electrical");
+  const double residual = e_in - Last(ts, "test.energy.copper") - Last(ts, "test.energy.friction") -
+                          Last(ts, "test.energy.output") -
+                          (Last(ts, "test.energy.stored") - First(ts, "test.energy.stored")) -
+                          Last(ts, "test.energy.inductance");
+  EXPECT_LT(std::fabs(residual), 0.01 * e_in);
+
+  // rk4 at 0.1 ms against CVODE (BDF, stiff-safe) over the onset and the first 0.6 s of stall.
+  const std::vector<std::string> shortrun = {"duration=1.6"};
+  const RunResult a = RunYaml(yaml, shortrun);
+  const RunResult b = RunYaml(yaml, {"duration=1.6", "solver.method=cvode"});
+  for (const char* ch : {"test.motor.speed", "test.ram.position", "test.motor.torque"}) {
+    const double ma = Mean(a.series, ch, 1.0, 1.6), mb = Mean(b.series, ch, 1.0, 1.6);
+    EXPECT_NEAR(ma, mb, 0.02 * std::fabs(mb) + 1e-4) << ch;
   }
 }
 

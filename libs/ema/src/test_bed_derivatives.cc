@@ -31,6 +31,18 @@ inline void SupplyDerivatives(const EmaParams& p, const EmaDerived& d, const Ema
   xd[kEChopper] = vbus * i_ch;
 }
 
+// A jam (a seized ball return) is friction at the screw-nut contact: a torque r F_jam on the
+// screw against its rotation relative to the nut, whose sliding speed is r omega. It acts on
+// the motor side, like the bearing: on the ram's 8 kg the regularised Coulomb slope F_jam / v_s
+// (2e7 N s/m at 20 kN) made the explicit step unstable, the ram chattered and a jam beyond the
+// drive's torque did not stall it (docs/model.md "Jam"). Reflected to the motor the slope is
+// r^2 F_jam / v_s, stable for F_jam h r^2 / (v_s J) < 2.5 (about 90 kN at h = 0.1 ms).
+inline double JamTorque(const ScrewParams& s, const EmaDerived& d, double omega) {
+  if (s.jam_force == 0.0) return 0.0;
+  const double r = d.tr.r;
+  return r * s.jam_force * SmoothSign(r * omega * d.inv_smoothing_velocity);
+}
+
 }  // namespace
 
 inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, const double* x,
@@ -63,8 +75,7 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
   const double tau_bearing = BearingTorque(d.bearing, omega);
   const double tau_rotor = p.motor.damping * omega;
   const double f_stop = EndStopForce(p.ram, xe[kX], v);
-  const double f_jam =
-      p.screw.jam_force != 0.0 ? p.screw.jam_force * SmoothSign(v * d.inv_smoothing_velocity) : 0.0;
+  const double tau_jam = JamTorque(p.screw, d, omega);
   const double pen = xe[kX] > p.ram.stroke_max ? xe[kX] - p.ram.stroke_max
                      : xe[kX] < p.ram.stroke_min ? xe[kX] - p.ram.stroke_min
                                                  : 0.0;
@@ -78,15 +89,16 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
   const double de = delta > half ? delta - half : (delta < -half ? delta + half : 0.0);
   const double p_trans_loss =
       (tau_trans - r * f_screw) * omega + (f_screw - p.screw.stiffness * de) * delta_rate;
-  xd[kOmega] = (me.torque - tau_bearing - tau_rotor - tau_trans) * d.inv_inertia;
-  xd[kV] = (f_screw - f_ext - f_stop - f_jam) * d.inv_mass;
+  xd[kOmega] = (me.torque - tau_bearing - tau_rotor - tau_trans - tau_jam) * d.inv_inertia;
+  xd[kV] = (f_screw - f_ext - f_stop) * d.inv_mass;
   xd[kX] = v;
   xd[kTheta] = omega;
   ThermalDerivatives(d.thermal, me.p_copper, xe[kTw], xe[kTs], c.params.ambient_temperature,
                      xd + kTw, xd + kTs);
   xd[kEElec] = me.p_input;
   xd[kECopper] = me.p_copper;
-  xd[kEFriction] = (tau_bearing + tau_rotor) * omega + p_trans_loss + f_jam * v + p_stop_loss;
+  xd[kEFriction] = (tau_bearing + tau_rotor) * omega + p_trans_loss + tau_jam * omega +
+                       p_stop_loss;
   xd[kEOutput] = f_ext * v;
   SupplyDerivatives(p, d, dd, vbus, vbus > 1e-6 ? me.p_input / vbus : 0.0, xd);
 }
@@ -112,18 +124,14 @@ inline void TestBed::EmaDerivatives(int e, const BedContext& c, double /*t*/, co
                               dd.v[0], dd.i_cmd, thermal, omega);
   const double torque = d.ke_path * dc;
   const double p_copper = d.r_path * thermal * dc * dc;
-  const double tau_loss = BearingTorque(d.bearing, omega) + p.motor.damping * omega;
+  const double tau_loss =
+      BearingTorque(d.bearing, omega) + p.motor.damping * omega + JamTorque(p.screw, d, omega);
   double f_q = f_ext, p_extra_loss = 0.0;
   if (pos > p.ram.stroke_max || pos < p.ram.stroke_min) [[unlikely]] {
     const double f_stop = EndStopForce(p.ram, pos, v);
     const double pen = pos > p.ram.stroke_max ? pos - p.ram.stroke_max : pos - p.ram.stroke_min;
     f_q += f_stop;
     p_extra_loss += (f_stop - p.ram.end_stop_stiffness * pen) * v;
-  }
-  if (p.screw.jam_force != 0.0) {
-    const double f_jam = p.screw.jam_force * SmoothSign(v * d.inv_smoothing_velocity);
-    f_q += f_jam;
-    p_extra_loss += f_jam * v;
   }
   const double r = d.tr.r;
   const double kk = TransmissionFactor(d.tr, f_q, omega);
