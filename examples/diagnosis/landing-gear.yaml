@@ -107,6 +107,9 @@ separation:                  # backlash and jam told from the modes they move (d
   bearing_wear_max: 0.3      # of torque capacity: the design model's largest bearing wear; a jam episode
                              # whose friction stays at or below it -> {bearing_wear, jam}, beyond -> jam
   kappa_memory: 5.0          # s: winding alarms this soon after a kappa significantly above 1 -> unknown
+  stall_fraction: 0.5        # a window this much current-limited with the motor still (< stall_speed),
+  stall_speed: 5.0           # rad/s, the load explaining < 1 - jam_friction of the capacity: a stalled jam
+  stall_residual_memory: 5.0 # s: a stall this soon after a residual alarm (a commutation fault) -> unknown
 severity_tracking:           # the severity given every window so far (docs/diagnosis.md §4 "Tracked severity")
   enabled: true
   # per sqrt(s): the drift the tracker follows smoothly, 1 % of each mode's full scale (a step

@@ -176,7 +176,8 @@ void ParseIsolation(const yaml::Node& n, PhaseAsymmetryOptions* o) {
 
 void ParseSeparation(const yaml::Node& n, SeparationOptions* o) {
   n.CheckKeys({"backlash", "jam", "min_force", "min_flank_bins", "min_play", "jam_friction",
-               "bearing_wear_max", "kappa_memory"});
+               "bearing_wear_max", "kappa_memory", "stall_fraction", "stall_speed",
+               "stall_residual_memory"});
   o->backlash = n.Get<bool>("backlash", o->backlash);
   o->jam = n.Get<bool>("jam", o->jam);
   Positive(n, "min_force", &o->min_force);
@@ -185,6 +186,9 @@ void ParseSeparation(const yaml::Node& n, SeparationOptions* o) {
   Positive(n, "jam_friction", &o->jam_friction);
   Positive(n, "bearing_wear_max", &o->bearing_wear_max);
   NonNegative(n, "kappa_memory", &o->kappa_memory);
+  if (n.Has("stall_fraction")) o->stall_fraction = n.RequireInRange("stall_fraction", 0.0, 1.0);
+  Positive(n, "stall_speed", &o->stall_speed);
+  NonNegative(n, "stall_residual_memory", &o->stall_residual_memory);
 }
 
 void ParseSeverityTracking(const yaml::Node& n, SeverityTrackingOptions* o) {

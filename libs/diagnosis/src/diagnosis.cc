@@ -114,7 +114,11 @@ std::vector<FlankPlay> EstimateWindowPlays(const SampleData& data, const Reduced
   const std::vector<Bin> bins = MakeBins(data, 0, data.size(), l.bin_samples, l.guard_samples);
   std::vector<FlankPlay> out;
   for (std::size_t j0 = 0; j0 + l.window_bins <= bins.size(); j0 += l.step_bins) {
-    out.push_back(EstimateFlankPlay(bins.data() + j0, l.window_bins, model, options.separation));
+    FlankPlay p = EstimateFlankPlay(bins.data() + j0, l.window_bins, model, options.separation);
+    if (options.separation.jam) {
+      EstimateStall(bins.data() + j0, l.window_bins, model, options.separation, &p);
+    }
+    out.push_back(p);
   }
   return out;
 }

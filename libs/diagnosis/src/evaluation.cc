@@ -10,14 +10,19 @@ namespace emaphm::diagnosis {
 namespace {
 
 // Truth severity per sample for the three modes (0 when the truth channel is absent).
+// `other`: 1 where a fault of any other target is active (a truth channel `fault.<target>.<kind>`
+// away from its neutral value: gain 1, everything else 0; docs/faults.md): that time is not
+// healthy, so a jam's or a demagnetisation's alarms are not counted as false alarms.
 std::array<std::vector<double>, 3> TruthSignals(const TimeSeries& ts,
                                                 std::vector<double>* sensor_gain_error,
-                                                std::vector<int>* shorted_phase) {
+                                                std::vector<int>* shorted_phase,
+                                                std::vector<char>* other) {
   const std::size_t n = ts.size();
   std::array<std::vector<double>, 3> out;
   for (auto& v : out) v.assign(n, 0.0);
   sensor_gain_error->assign(n, 0.0);
   shorted_phase->assign(n, -1);
+  other->assign(n, 0);
   // A name repeated by several faults on one target gets a ".<index>" suffix (simulator).
   auto matches = [](const std::string& name, const std::string& base) {
     return name == base ||
@@ -47,6 +52,12 @@ std::array<std::vector<double>, 3> TruthSignals(const TimeSeries& ts,
       for (std::size_t k = 0; k < n; ++k) out[2][k] += c.values[k];
     } else if (matches(c.name, "fault.test.sensor.ram_position.gain")) {
       for (std::size_t k = 0; k < n; ++k) (*sensor_gain_error)[k] += c.values[k] - 1.0;
+    } else if (c.name.rfind("fault.", 0) == 0 &&
+               c.name.find(".turns_fraction.") == std::string::npos) {
+      const bool gain = c.name.find(".gain") != std::string::npos;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (c.values[k] != (gain ? 1.0 : 0.0)) (*other)[k] = 1;
+      }
     }
   }
   return out;
@@ -127,6 +138,7 @@ struct Truth {
   std::array<std::vector<double>, 3> severity;
   std::vector<double> gain_error;
   std::vector<int> shorted_phase;  ///< phase of the largest winding short (-1: none)
+  std::vector<char> other;         ///< a fault of another target active (TruthSignals)
   const EvaluationOptions* ev = nullptr;
   // The fault of mode m counts as a fault (at or above its detect level) at sample k.
   [[nodiscard]] bool Active(int m, std::size_t k) const {
@@ -146,7 +158,10 @@ struct Truth {
 struct WindowTruth {
   std::array<double, 3> mean{}, lo{}, hi{};
   std::array<bool, 3> any_present{}, all_active{};
-  [[nodiscard]] bool AnyFault() const { return any_present[0] || any_present[1] || any_present[2]; }
+  bool any_other = false;  ///< a fault of another target (a jam, a demagnetisation, ...)
+  [[nodiscard]] bool AnyFault() const {
+    return any_present[0] || any_present[1] || any_present[2] || any_other;
+  }
 };
 
 WindowTruth TruthOver(const Truth& truth, std::size_t k0, std::size_t k1) {
@@ -165,6 +180,7 @@ WindowTruth TruthOver(const Truth& truth, std::size_t k0, std::size_t k1) {
     }
     w.mean[m] = s / static_cast<double>(k1 - k0);
   }
+  for (std::size_t k = k0; k < k1; ++k) w.any_other = w.any_other || truth.other[k] != 0;
   return w;
 }
 
@@ -214,6 +230,7 @@ void AddConfusion(const WindowTruth& w, const WindowDiagnosis& d, EvaluationTota
     n_active += w.all_active[m] ? 1 : 0;
     n_present += w.any_present[m] ? 1 : 0;
   }
+  if (w.any_other) return;  // a fault the confusion has no row for
   if (n_present == 0) {
     truth_class = 0;
   } else if (n_present == 1 && n_active == 1) {
@@ -273,7 +290,7 @@ EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
   tot.runs = 1;
   if (ts.size() < 2) return tot;
   Truth truth;
-  truth.severity = TruthSignals(ts, &truth.gain_error, &truth.shorted_phase);
+  truth.severity = TruthSignals(ts, &truth.gain_error, &truth.shorted_phase, &truth.other);
   truth.ev = &ev;
   const std::vector<double>& t = ts.time();
   tot.seconds = t.back() - t.front();
@@ -285,7 +302,7 @@ EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
       if (!truth.Present(m, k)) tot.fault_free_seconds[m] += dt;
       any = any || truth.Present(m, k);
     }
-    if (!any) tot.healthy_seconds += dt;
+    if (!any && truth.other[k] == 0) tot.healthy_seconds += dt;
   }
   // Per-window severity error, false alarms (rising edge of a mode while no fault of that mode
   // is in the window) and confusion.

@@ -24,6 +24,11 @@ bool SeparationOptions::IsValid(std::string* error) const {
   if (!(bearing_wear_max >= jam_friction))
     return fail("separation.bearing_wear_max must be >= separation.jam_friction");
   if (!(kappa_memory >= 0.0)) return fail("separation.kappa_memory must be >= 0");
+  if (!(stall_fraction >= 0.0 && stall_fraction <= 1.0))
+    return fail("separation.stall_fraction must be in [0, 1]");
+  if (!(stall_speed > 0.0)) return fail("separation.stall_speed must be > 0");
+  if (!(stall_residual_memory >= 0.0))
+    return fail("separation.stall_residual_memory must be >= 0");
   return true;
 }
 
@@ -34,6 +39,30 @@ using FlankMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 
 using FlankVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
 
 }  // namespace
+
+void EstimateStall(const Bin* bins, std::size_t n, const ReducedModelParams& model,
+                   const SeparationOptions& options, FlankPlay* play) {
+  const double capacity = model.torque_constant * model.current_limit;
+  const double r = model.Scale();
+  int stalled = 0;
+  double sum = 0.0, sum2 = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const Bin& b = bins[j];
+    if (b.electrical_valid || b.ripple_aliased || !(std::fabs(b.w) < options.stall_speed)) continue;
+    ++stalled;
+    const double e =
+        1.0 - (r * std::fabs(b.force) / model.efficiency_drive + model.coulomb) / capacity;
+    sum += e;
+    sum2 += e * e;
+  }
+  play->stall_fraction = n > 0 ? static_cast<double>(stalled) / static_cast<double>(n) : 0.0;
+  play->stall_excess = play->stall_excess_sigma = kNaN;
+  if (stalled > 0) {
+    const double m = sum / stalled;
+    play->stall_excess = m;
+    play->stall_excess_sigma = std::sqrt(std::max(sum2 / stalled - m * m, 0.0));
+  }
+}
 
 FlankPlay EstimateFlankPlay(const Bin* bins, std::size_t n, const ReducedModelParams& model,
                             const SeparationOptions& options) {
@@ -178,7 +207,7 @@ void ModeSeparator::ApplyPositionMisfit(const FlankPlay& play, WindowDiagnosis* 
   }
 }
 
-void ModeSeparator::ApplyJam(WindowDiagnosis* d) {
+void ModeSeparator::ApplyJam(const FlankPlay& play, WindowDiagnosis* d) {
   const double f = d->indicators.value[kIndFriction] - th_.mean[kIndFriction];
   // A winding episode in which a deciding window reads kappa significantly above 1 (d_w < -h_w)
   // is no loss of torque constant: within a window moving mostly one way, a force at the nut
@@ -198,11 +227,35 @@ void ModeSeparator::ApplyJam(WindowDiagnosis* d) {
   }
   // An episode is a jam from its first window beyond what bearing wear reaches, and stays one
   // while the friction or the winding alarm it produces holds.
-  if (!d->alarm[kIndFriction] && !d->alarm[kIndWinding]) {
+  // A stalled jam: the drive at its limit, the motor still, the load far from explaining it.
+  const bool stall_window = opt_.stall_fraction > 0.0 &&
+                            play.stall_fraction >= opt_.stall_fraction &&
+                            std::isfinite(play.stall_excess) &&
+                            play.stall_excess > opt_.jam_friction;
+  stall_above_ = stall_window ? stall_above_ + 1 : 0;
+  // It ends when the actuator moves freely again: windows that are no stall and identify the
+  // friction (a stalled actuator's windows identify nothing; its stall share dips where the
+  // command reverses or the load actuator presses the held ram).
+  stall_below_ = !stall_window && std::isfinite(f) ? stall_below_ + 1 : 0;
+  since_residual_ = d->alarm[kIndResidual] ? 0 : since_residual_ + 1;
+  if (!stall_ && stall_above_ >= det_.persistence) {
+    stall_ = true;
+    stall_unknown_ = static_cast<double>(since_residual_) * window_step_ <=
+                     opt_.stall_residual_memory + 1e-9;
+  }
+  if (stall_ && stall_below_ >= det_.persistence) stall_ = false;
+  if (!stall_ && stall_above_ == 0) stall_peak_ = 0.0;
+  if (stall_window) stall_peak_ = std::max(stall_peak_, play.stall_excess);
+  if (!d->alarm[kIndFriction] && !d->alarm[kIndWinding] && !stall_) {
     jam_ = false;
     jam_peak_ = 0.0;
-  } else if (d->alarm[kIndFriction] && std::isfinite(f) && f > opt_.jam_friction) {
+  } else if (stall_ ||
+             (d->alarm[kIndFriction] && std::isfinite(f) && f > opt_.jam_friction)) {
     jam_ = true;
+  }
+  if (stall_window) {
+    // Beyond the drive's torque: beyond any bearing wear; the severity is the lower bound.
+    jam_peak_ = std::max(jam_peak_, play.stall_excess);
   }
   // The episode's friction beyond bearing wear only where it is significantly so: its lower
   // bound f - z sigma (z the detector's window level), against the design model's largest wear.
@@ -222,12 +275,29 @@ void ModeSeparator::ApplyJam(WindowDiagnosis* d) {
     const double zc = s > 0.0 ? (f - opt_.jam_friction) / s : (f > opt_.jam_friction ? 1e9 : -1e9);
     d->confidence[kModeJam] = zc < kConfidenceFloorZ ? 0.0 : NormalCdf(zc);
   }
+  if (stall_ && !std::isfinite(f)) {
+    // No fit: the jam's friction is at least the episode's largest stall excess, a bound
+    // (sigma 0: the severity tracker takes it as it is), not an estimate.
+    d->severity[kModeJam] = stall_peak_;
+    d->severity_sigma[kModeJam] = 0.0;
+    d->severity_resolved[kModeJam] = false;
+    d->confidence[kModeJam] = 1.0;  // the drive at its limit and the motor still: no statistic
+  }
   if (!jam_) {
     if (kappa_high_ && (d->mode_active[kModeWindingShort] || d->mode_active[kModeDemagnetization])) {
       d->mode_active[kModeWindingShort] = d->mode_active[kModeDemagnetization] = false;
       d->mode_active[kModeUnknown] = true;
       d->shorted_phase = -1;
     }
+    return;
+  }
+  if (stall_ && stall_unknown_) {
+    // Stalled after an electrical misfit: the cause is not isolated.
+    for (int m : {kModeBearingWear, kModeWindingShort, kModeDemagnetization, kModeJam}) {
+      d->mode_active[m] = false;
+    }
+    d->mode_active[kModeUnknown] = true;
+    d->shorted_phase = -1;
     return;
   }
   d->mode_active[kModeJam] = true;
@@ -247,7 +317,7 @@ void ModeSeparator::ApplyJam(WindowDiagnosis* d) {
 void ModeSeparator::Apply(const FlankPlay& play, WindowDiagnosis* d) {
   if (opt_.backlash || opt_.jam) ApplyPositionMisfit(play, d);
   if (opt_.backlash) ApplyBacklash(play, d);
-  if (opt_.jam) ApplyJam(d);
+  if (opt_.jam) ApplyJam(play, d);
   d->mode_mask = 0;
   for (int m = 0; m < kNumModes; ++m) {
     if (d->mode_active[m]) d->mode_mask |= 1 << m;

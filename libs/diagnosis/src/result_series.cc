@@ -75,6 +75,12 @@ TimeSeries ResultToTimeSeries(const DiagnosisResult& r) {
       [](const WindowRecord& w) { return w.play.play; });
   add("diag.play.sigma", "m", "one standard deviation",
       [](const WindowRecord& w) { return w.play.sigma; });
+  add("diag.stall_fraction", "1",
+      "fraction of the window's bins current-limited with the motor below separation.stall_speed",
+      [](const WindowRecord& w) { return w.play.stall_fraction; });
+  add("diag.stall_excess", "1",
+      "mean share of the torque capacity the load and friction leave unexplained in those bins",
+      [](const WindowRecord& w) { return w.play.stall_excess; });
   add("diag.modes", "1",
       "bit mask of isolated modes (1 winding, 2 bearing, 4 sensor, 8 unknown, 16 "
       "demagnetization, 32 backlash, 64 jam)",

@@ -33,7 +33,9 @@ void SeverityTracker::Apply(WindowDiagnosis* d) {
     }
     Track& t = tracks_[m];
     if (t.started) t.p += q * q * step_;
-    if (std::isfinite(y) && std::isfinite(s) && s > 0.0) {
+    if (std::isfinite(y) && s == 0.0) {
+      t = Track{true, y, 0.0, 0, 0};  // a bound, not an estimate (a stalled jam's): as it is
+    } else if (std::isfinite(y) && std::isfinite(s) && s > 0.0) {
       const double r = s * s * overlap_;
       const double nu = y - t.x;
       const int sign = nu > 0.0 ? 1 : -1;

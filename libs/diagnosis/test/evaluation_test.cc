@@ -92,5 +92,41 @@ TEST(Evaluation, HandWorkedMetrics) {
               0.01, 1e-12);
 }
 
+// A fault the evaluation has no mode for (a jam: `fault.test.screw.jam_force.offset` from 6 s)
+// makes its time unhealthy: the jam alarm raised at the window ending at 7.0 s is not a false
+// alarm, the healthy time is 6 s (not 10), and its windows leave the confusion matrix. The
+// bearing alarm at 2.0 s, before the jam, still counts.
+TEST(Evaluation, AFaultOfAnotherTargetIsNotHealthyTime) {
+  TimeSeries ts;
+  std::vector<double> jam;
+  for (int k = 0; k <= 1000; ++k) {
+    ts.time().push_back(0.01 * k);
+    jam.push_back(0.01 * k >= 6.0 ? 20000.0 : 0.0);
+  }
+  ts.Add("fault.test.screw.jam_force.offset", "N", "", jam);
+  ts.Add("fault.test.sensor.motor_angle.gain", "1", "", std::vector<double>(1001, 1.0));  // neutral
+  DiagnosisResult r;
+  for (double t0 = 0.0; t0 + 1.0 <= 10.0 + 1e-9; t0 += 0.5) {
+    WindowRecord w;
+    w.estimate.t_start = t0;
+    w.estimate.t_end = t0 + 1.0;
+    w.diagnosis.mode_active[kModeJam] = w.estimate.t_end >= 7.0 - 1e-9;
+    w.diagnosis.mode_active[kModeBearingWear] = std::abs(w.estimate.t_end - 2.0) < 1e-9;
+    r.windows.push_back(w);
+  }
+  const EvaluationTotals t = EvaluateRun(r, ts, DiagnosisOptions{}, EvaluationOptions{});
+  EXPECT_EQ(t.false_alarms[kModeJam], 0);
+  EXPECT_EQ(t.false_alarms[kModeBearingWear], 1);
+  EXPECT_EQ(t.false_alarms_any, 1);
+  EXPECT_NEAR(t.healthy_seconds, 6.0, 0.02);
+  EXPECT_NEAR(t.fault_free_seconds[1], 10.0, 0.02);  // no bearing fault at all
+  // Windows wholly before 6 s ([0, 1] ... [5, 6]: 11, the last includes the sample at 6.0, so
+  // 10) form the healthy row; the others are left out.
+  int healthy_row = 0;
+  for (int j = 0; j < EvaluationTotals::kPredicted; ++j) healthy_row += t.confusion[0][j];
+  EXPECT_EQ(healthy_row, 10);
+  EXPECT_EQ(t.runs_with_mode[kModeJam], 1);
+}
+
 }  // namespace
 }  // namespace emaphm::diagnosis

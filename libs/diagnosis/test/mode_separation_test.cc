@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -225,6 +226,101 @@ TEST(ModeSeparation, AFrictionBeyondBearingWearIsAJamAndCarriesItsWindingAlarm) 
   WindowDiagnosis next = FrictionAlarm(0.05, false);
   s.Apply(FlankPlay{}, &next);
   EXPECT_EQ(next.mode_mask, 1 << kModeBearingWear);
+}
+
+// The stall evidence on hand-built bins. Model: k_t 0.5 N m/A, I_max 7 A (capacity 3.5 N m),
+// r = 2.6526e-4 m/rad, eta_d 0.855, tau_c 0.02 N m. Of 100 bins, 60 are current-limited with
+// |omega| < 5 rad/s under 3 kN: 1 - (r 3000 / 0.855 + 0.02) / 3.5 = 1 - (0.93074 + 0.02) / 3.5
+// = 0.72836; 20 more are limited but moving (20 rad/s: a reversal under load, not a stall) and
+// 20 valid. Fraction 0.6, excess 0.72836, its spread over the bins 0 (one load).
+TEST(ModeSeparation, TheStallEvidenceIsTheUnexplainedShareOfTheTorqueCapacity) {
+  ReducedModelParams m = PositionModel();
+  m.torque_constant = 0.5;
+  m.current_limit = 7.0;
+  m.efficiency_drive = 0.855;
+  m.coulomb = 0.02;
+  std::vector<Bin> bins(100);
+  for (std::size_t j = 0; j < bins.size(); ++j) {
+    bins[j].force = j % 2 == 0 ? 3000.0 : -3000.0;  // |F| enters: the load's sign is unknown
+    bins[j].electrical_valid = j >= 80;
+    bins[j].w = j < 60 ? (j % 3 == 0 ? -2.0 : 1.0) : 20.0;
+  }
+  FlankPlay p;
+  EstimateStall(bins.data(), bins.size(), m, SeparationOptions{}, &p);
+  EXPECT_DOUBLE_EQ(p.stall_fraction, 0.6);
+  EXPECT_NEAR(p.stall_excess, 1.0 - (2.6526e-4 * 3000.0 / 0.855 + 0.02) / 3.5, 1e-12);
+  EXPECT_NEAR(p.stall_excess, 0.72836, 1e-5);
+  EXPECT_NEAR(p.stall_excess_sigma, 0.0, 1e-7);
+  // A load the drive's capacity nearly matches (12 kN: 3.723 N m / 3.5) leaves nothing
+  // unexplained: an overload, not a jam.
+  for (Bin& b : bins) b.force = 12000.0;
+  EstimateStall(bins.data(), bins.size(), m, SeparationOptions{}, &p);
+  EXPECT_LT(p.stall_excess, 0.0);
+  for (Bin& b : bins) b.electrical_valid = true;  // nothing limited: no stall
+  EstimateStall(bins.data(), bins.size(), m, SeparationOptions{}, &p);
+  EXPECT_EQ(p.stall_fraction, 0.0);
+  EXPECT_TRUE(std::isnan(p.stall_excess));
+}
+
+// A stalled jam: no fit (every indicator NaN), the windows' stall evidence only. It confirms
+// after `persistence` stall windows, holds through windows whose stall share dips (a command
+// reversal) while nothing is identified, reports the episode's largest excess as its severity
+// (a bound: sigma 0), and clears after `persistence` windows that identify the friction again.
+// An overload (stall share high, excess below jam_friction) raises nothing.
+TEST(ModeSeparation, AStallAtTheCurrentLimitThatTheLoadDoesNotExplainIsAJam) {
+  SeparationOptions o;
+  o.jam = true;
+  DetectionOptions det;
+  det.persistence = 2;
+  ModeSeparator s(SensorThresholds(), o, det, 0.25);
+  auto blind = [] {
+    WindowDiagnosis d;
+    d.indicators.value.fill(std::numeric_limits<double>::quiet_NaN());
+    d.indicators.sigma.fill(std::numeric_limits<double>::quiet_NaN());
+    d.severity.fill(std::numeric_limits<double>::quiet_NaN());
+    return d;
+  };
+  auto stall = [](double fraction, double excess) {
+    FlankPlay p;
+    p.stall_fraction = fraction;
+    p.stall_excess = excess;
+    p.stall_excess_sigma = 0.1;
+    return p;
+  };
+  WindowDiagnosis a = blind();
+  s.Apply(stall(0.9, 0.5), &a);
+  EXPECT_EQ(a.mode_mask, 0);  // one window: not yet
+  WindowDiagnosis b = blind();
+  s.Apply(stall(0.95, 0.7), &b);
+  EXPECT_EQ(b.mode_mask, 1 << kModeJam);
+  EXPECT_DOUBLE_EQ(b.severity[kModeJam], 0.7);
+  EXPECT_EQ(b.severity_sigma[kModeJam], 0.0);
+  for (int k = 0; k < 3; ++k) {  // the stall share dips at a reversal: the episode holds
+    WindowDiagnosis c = blind();
+    s.Apply(stall(0.3, 0.6), &c);
+    EXPECT_EQ(c.mode_mask, 1 << kModeJam) << k;
+    EXPECT_DOUBLE_EQ(c.severity[kModeJam], 0.7) << k;  // the episode's bound
+  }
+  for (int k = 0; k < 2; ++k) {  // free motion again: identified, no alarm
+    WindowDiagnosis f;
+    f.indicators.value.fill(0.0);
+    f.indicators.sigma.fill(0.001);
+    s.Apply(FlankPlay{}, &f);
+    EXPECT_EQ(f.mode_mask, k == 0 ? 1 << kModeJam : 0) << k;
+  }
+  ModeSeparator overload(SensorThresholds(), o, det, 0.25);
+  for (int k = 0; k < 4; ++k) {
+    WindowDiagnosis d = blind();
+    overload.Apply(stall(1.0, 0.05), &d);  // the load explains 95 % of the capacity
+    EXPECT_EQ(d.mode_mask, 0) << k;
+  }
+  o.stall_fraction = 0.0;  // off
+  ModeSeparator off(SensorThresholds(), o, det, 0.25);
+  for (int k = 0; k < 4; ++k) {
+    WindowDiagnosis d = blind();
+    off.Apply(stall(1.0, 0.7), &d);
+    EXPECT_EQ(d.mode_mask, 0) << k;
+  }
 }
 
 TEST(ModeSeparation, AWindingAlarmSoonAfterKappaAboveOneIsUnknown) {

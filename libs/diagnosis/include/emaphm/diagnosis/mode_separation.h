@@ -55,6 +55,17 @@ struct SeparationOptions {
   /// above 1 (d_w < -h_w) is not a winding fault (unknown): a force at the nut read by windows
   /// moving mostly one way changes kappa with the sign of the direction.
   double kappa_memory = 5.0;
+  /// A stalled jam (one beyond the drive's torque): windows whose bins are current-limited with
+  /// the motor below `stall_speed` for at least `stall_fraction` of the window, while the load
+  /// and the calibrated friction explain less than (1 - jam_friction) of the torque capacity,
+  /// raise `jam` (persistence as the detector's). No equation can be fitted there (every bin is
+  /// current-limited), so without this rule a full jam raised nothing (docs/diagnosis.md §4).
+  double stall_fraction = 0.5;  ///< [1] of the window's bins; 0 = off
+  double stall_speed = 5.0;     ///< [rad/s]
+  /// [s] a stall that begins this soon after a residual alarm is `unknown`, not `jam`: a
+  /// commutation fault (a resolver's angle error) stalls the motor at its limit too, after its
+  /// electrical misfit has raised the residual alarm; a jam stalls a motor that fitted well.
+  double stall_residual_memory = 5.0;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -67,6 +78,13 @@ struct FlankPlay {
   /// with (a window straddling a step fits a bias and gain between the two levels).
   double end_offset = std::numeric_limits<double>::quiet_NaN();
   static constexpr int kEndBins = 10;
+  /// The window's stall evidence (EstimateStall): the fraction of its bins current-limited with
+  /// |omega| < stall_speed, and over those bins the mean of the torque capacity's share the load
+  /// and the calibrated Coulomb friction leave unexplained, 1 - (r |F| / eta_d + tau_c) / tau_cap
+  /// (NaN without stalled bins): a lower bound of a jam's friction as a fraction of capacity.
+  double stall_fraction = 0.0;
+  double stall_excess = std::numeric_limits<double>::quiet_NaN();
+  double stall_excess_sigma = std::numeric_limits<double>::quiet_NaN();  ///< sd over the bins
   /// +1: at least `min_bins` bins in compression and fewer in tension (a few bins of the other
   /// sign are transients: impacts, the load actuator's response to a step), -1 the other way
   /// round, 0: both flanks loaded, or neither.
@@ -76,6 +94,10 @@ struct FlankPlay {
     return 0;
   }
 };
+
+/// Fills play's stall_fraction and stall_excess from `n` bins of one window.
+void EstimateStall(const Bin* bins, std::size_t n, const ReducedModelParams& model,
+                   const SeparationOptions& options, FlankPlay* play);
 
 /// Fits the flank model above to `n` bins of one window. The play is observable when each flank
 /// holds at least options.min_flank_bins bins; sigma from the residual variance with an AR(1)
@@ -96,7 +118,7 @@ class ModeSeparator {
 
  private:
   void ApplyBacklash(const FlankPlay& play, WindowDiagnosis* d);
-  void ApplyJam(WindowDiagnosis* d);
+  void ApplyJam(const FlankPlay& play, WindowDiagnosis* d);
   void ApplyPositionMisfit(const FlankPlay& play, WindowDiagnosis* d);
   Thresholds th_;
   SeparationOptions opt_;
@@ -107,6 +129,11 @@ class ModeSeparator {
   int play_above_ = 0, play_below_ = 0;
   bool backlash_ = false, jam_ = false;
   double jam_peak_ = 0.0;  ///< largest lower bound f - z sigma of the current jam episode
+  int stall_above_ = 0, stall_below_ = 0;
+  bool stall_ = false;       ///< a stalled-jam episode (EstimateStall) is open
+  double stall_peak_ = 0.0;  ///< largest stall excess of the current stall episode
+  int since_residual_ = 1 << 30;  ///< windows since the last residual alarm
+  bool stall_unknown_ = false;    ///< this stall began soon after a residual alarm
   bool ambiguous_ = false;   ///< this position-sensor episode is lost motion or a bias
   bool kappa_high_ = false;  ///< this winding episode read kappa significantly above 1
 };

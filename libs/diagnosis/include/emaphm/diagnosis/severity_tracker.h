@@ -14,7 +14,8 @@
 // nu = y_k - d_{k|k-1} lies outside the gate (nu^2 > g^2 (P + R_k)) is not fused; `reset_after`
 // such windows in a row, all on the same side, restart the filter at the last one (x = y,
 // P = sigma^2): a step in severity (an onset, a repair) is followed within that many windows, a
-// single outlying window is not. Windows with a NaN or non-positive sigma only advance the time.
+// single outlying window is not. Windows with a NaN or negative sigma only advance the time;
+// a sigma of exactly 0 marks a bound (a stalled jam's, ModeSeparator), taken as it is.
 // The filter runs from the first window, with or without an alarm, so an episode's tracked
 // severity starts from its own first windows (the onset is a step: the gate restarts it).
 
