@@ -145,7 +145,7 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
                                            ? EstimateWindowPlays(data, cal.model, options)
                                            : std::vector<FlankPlay>();
   ModeSeparator separator(cal.thresholds, options.separation, options.detection,
-                          options.window.step);
+                          options.window.step, options.window.length / options.window.step);
   SeverityTracker severity_tracker(options.severity_tracking, options.window.step,
                                    options.window.length / options.window.step);
   RecursiveEstimator rls(cal.model, cal.scales, options.recursive);

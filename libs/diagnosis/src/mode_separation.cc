@@ -140,12 +140,14 @@ FlankPlay EstimateFlankPlay(const Bin* bins, std::size_t n, const ReducedModelPa
 }
 
 ModeSeparator::ModeSeparator(const Thresholds& thresholds, const SeparationOptions& options,
-                             const DetectionOptions& detection, double window_step)
+                             const DetectionOptions& detection, double window_step,
+                             double overlap)
     : th_(thresholds),
       opt_(options),
       det_(detection),
       h_play_(options.min_play),
-      window_step_(window_step > 0.0 ? window_step : 1.0) {}
+      window_step_(window_step > 0.0 ? window_step : 1.0),
+      overlap_(std::max(0, static_cast<int>(std::lround(overlap)))) {}
 
 void ModeSeparator::ApplyBacklash(const FlankPlay& play, WindowDiagnosis* d) {
   const double v = play.play;
@@ -249,20 +251,32 @@ void ModeSeparator::ApplyJam(const FlankPlay& play, WindowDiagnosis* d) {
   if (!d->alarm[kIndFriction] && !d->alarm[kIndWinding] && !stall_) {
     jam_ = false;
     jam_peak_ = 0.0;
+    jam_age_ = 0;
   } else if (stall_ ||
              (d->alarm[kIndFriction] && std::isfinite(f) && f > opt_.jam_friction)) {
     jam_ = true;
   }
+  if (jam_) ++jam_age_;
   if (stall_window) {
     // Beyond the drive's torque: beyond any bearing wear; the severity is the lower bound.
     jam_peak_ = std::max(jam_peak_, play.stall_excess);
   }
   // The episode's friction beyond bearing wear only where it is significantly so: its lower
-  // bound f - z sigma (z the detector's window level), against the design model's largest wear.
-  if (jam_ && std::isfinite(f)) {
+  // bound f - z s (z the detector's window level), against the design model's largest wear,
+  // with s^2 = sigma_window^2 + sd_healthy^2: the unit's own friction is known only to the
+  // healthy population's scatter (calibration), so the wear's size is not known better than
+  // that. With the window's sigma alone (1e-4 at 30 %), a 30 % bearing wear read 0.3004 was
+  // `jam` alone (bundled campaign, seed 13: 3 of 6 runs).
+  // Only windows wholly after the step (they start after the end of the window that made the
+  // episode a jam, `overlap` windows later): a window straddling a friction step trades it
+  // against kappa and can overshoot (bundled campaign seed 13: a 30 % bearing wear read 0.3005
+  // settled, but its straddling window made it `jam` alone at 0.75 s after the onset).
+  if (jam_ && (overlap_ == 0 || jam_age_ > overlap_) && std::isfinite(f)) {
     const double sf = d->indicators.sigma[kIndFriction];
+    const double sh = th_.stddev[kIndFriction];
     const double zf = th_.z_window[kIndFriction] > 0.0 ? th_.z_window[kIndFriction] : th_.z;
-    jam_peak_ = std::max(jam_peak_, f - (std::isfinite(sf) ? zf * sf : 0.0));
+    const double s = std::sqrt((std::isfinite(sf) ? sf * sf : 0.0) + sh * sh);
+    jam_peak_ = std::max(jam_peak_, f - zf * s);
   }
   d->severity[kModeJam] = d->severity[kModeBearingWear];
   d->severity_sigma[kModeJam] = d->severity_sigma[kModeBearingWear];

@@ -209,6 +209,29 @@ TEST(ModeSeparation, AFrictionBeyondBearingWearIsAJamAndCarriesItsWindingAlarm) 
     g.Apply(FlankPlay{}, &both);
     EXPECT_EQ(both.mode_mask, (1 << kModeBearingWear) | (1 << kModeJam));
   }
+  // Just above the largest bearing wear: 0.305 - 4.69 sqrt(0.001^2 + 0.002^2) = 0.2945 <= 0.3,
+  // the group (the unit's own friction is known to sd 0.002 only); 0.315 gives 0.3045: jam.
+  {
+    ModeSeparator g(SensorThresholds(), o, DetectionOptions{}, 0.25);
+    WindowDiagnosis edge = FrictionAlarm(0.305, false);
+    g.Apply(FlankPlay{}, &edge);
+    EXPECT_EQ(edge.mode_mask, (1 << kModeBearingWear) | (1 << kModeJam));
+    ModeSeparator h(SensorThresholds(), o, DetectionOptions{}, 0.25);
+    WindowDiagnosis beyond = FrictionAlarm(0.315, false);
+    h.Apply(FlankPlay{}, &beyond);
+    EXPECT_EQ(beyond.mode_mask, 1 << kModeJam);
+  }
+  // With overlap 4 (1 s windows every 0.25 s) the first jam window and the 3 that overlap it
+  // (they straddle the step) do not decide jam alone; the 5th does.
+  {
+    ModeSeparator w(SensorThresholds(), o, DetectionOptions{}, 0.25, 4.0);
+    for (int k = 1; k <= 5; ++k) {
+      WindowDiagnosis d = FrictionAlarm(0.4, false);
+      w.Apply(FlankPlay{}, &d);
+      EXPECT_EQ(d.mode_mask, k <= 4 ? (1 << kModeBearingWear) | (1 << kModeJam) : 1 << kModeJam)
+          << k;
+    }
+  }
   WindowDiagnosis jam = FrictionAlarm(0.4, true);
   s.Apply(FlankPlay{}, &jam);
   EXPECT_TRUE(jam.mode_active[kModeJam]);
@@ -437,11 +460,13 @@ TEST_F(SeparationPipeline, ABiasUnderAReversingLoadStaysPositionSensor) {
 TEST_F(SeparationPipeline, AFrictionBeyondBearingWearIsAJam) {
   SyntheticPlantOptions p = Plant(13);
   p.duration = 10.0;
-  // Beyond the largest bearing wear the design model declares (0.3 of capacity): jam alone.
+  // Beyond the largest bearing wear the design model declares (0.3 of capacity): jam alone,
+  // once the windows start after the end of the first jam window (before: the group, in the
+  // 4 windows that overlap that one).
   p.friction_fraction = [](double t) { return t >= 4.0 ? 0.5 : 0.0; };
   const std::array<int, kNumModes> jam = WindowsPerMode(p);
   EXPECT_GT(jam[kModeJam], 15);
-  EXPECT_EQ(jam[kModeBearingWear], 0);
+  EXPECT_LE(jam[kModeBearingWear], 4);
   // Beyond jam_friction (0.12) but a wear a bearing can reach: the group, in the same windows.
   p.friction_fraction = [](double t) { return t >= 4.0 ? 0.2 : 0.0; };
   const std::array<int, kNumModes> group = WindowsPerMode(p);

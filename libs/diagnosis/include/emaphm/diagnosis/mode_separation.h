@@ -110,8 +110,10 @@ void EstimateStall(const Bin* bins, std::size_t n, const ReducedModelParams& mod
 class ModeSeparator {
  public:
   /// `thresholds`: the detector's (the bias mean and z are taken from it).
+  /// `overlap`: window length / step. The jam-alone decision then waits for the windows that
+  /// start after the end of the first jam window (0: no wait).
   ModeSeparator(const Thresholds& thresholds, const SeparationOptions& options,
-                const DetectionOptions& detection, double window_step);
+                const DetectionOptions& detection, double window_step, double overlap = 0.0);
   /// Rewrites d's modes (mode_active, mode_mask, confidence and severity of backlash and jam).
   void Apply(const FlankPlay& play, WindowDiagnosis* d);
   [[nodiscard]] double play_threshold() const { return h_play_; }
@@ -129,6 +131,8 @@ class ModeSeparator {
   int play_above_ = 0, play_below_ = 0;
   bool backlash_ = false, jam_ = false;
   double jam_peak_ = 0.0;  ///< largest lower bound f - z sigma of the current jam episode
+  int jam_age_ = 0;        ///< windows since the episode became a jam
+  int overlap_ = 0;        ///< windows per window length (0: no wait)
   int stall_above_ = 0, stall_below_ = 0;
   bool stall_ = false;       ///< a stalled-jam episode (EstimateStall) is open
   double stall_peak_ = 0.0;  ///< largest stall excess of the current stall episode
