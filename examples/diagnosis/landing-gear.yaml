@@ -83,6 +83,9 @@ detection:
   max_margin: 1.25
   common_onset: 1.0          # s: winding and friction exceeding together from onsets this close
                              # hold until a window wholly after the later onset (a step inside)
+  friction_change_ratio: 0.0 # off; 2 defers winding evidence of windows whose friction sigma is 2x the
+                             # recent median (a friction step inside): fewer bearing-wear runs with a
+                             # winding alarm, later winding detection (docs/diagnosis.md §11 seventh round, part 5)
   sequential: true           # an exceedance adds d / level (> 1) to the evidence, confirmed at
                              # `persistence`: a window at >= 2x its level confirms alone (§4)
   # floors of the thresholds; friction 1.5% of capacity keeps the cross-talk of a severe winding

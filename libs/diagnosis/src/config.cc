@@ -146,12 +146,18 @@ void ParseRecursive(const yaml::Node& n, DiagnosisOptions* o) {
 
 void ParseDetection(const yaml::Node& n, DetectionOptions* d) {
   n.CheckKeys({"false_alarm_rate", "persistence", "clear_ratio", "max_margin", "min_threshold",
-               "common_onset", "sequential"});
+               "common_onset", "sequential", "friction_change_ratio"});
   Positive(n, "false_alarm_rate", &d->false_alarms_per_hour);
   AtLeast(n, "persistence", 1, &d->persistence);
   if (n.Has("clear_ratio")) d->clear_ratio = n.RequireInRange("clear_ratio", 0.01, 1.0);
   if (n.Has("max_margin")) d->max_margin = n.RequireInRange("max_margin", 1.0, 100.0);
   NonNegative(n, "common_onset", &d->common_onset);
+  if (n.Has("friction_change_ratio")) {
+    d->friction_change_ratio = n.Get<double>("friction_change_ratio", 0.0);
+    if (!(d->friction_change_ratio == 0.0 || d->friction_change_ratio >= 1.0)) {
+      throw n.Child("friction_change_ratio").Error("must be 0 (off) or >= 1");
+    }
+  }
   d->sequential = n.Get<bool>("sequential", d->sequential);
   if (auto m = n.Optional("min_threshold")) {
     m->CheckKeys({"winding", "friction", "bias", "gain", "residual"});

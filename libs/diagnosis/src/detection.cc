@@ -76,6 +76,8 @@ bool DetectionOptions::IsValid(std::string* error) const {
   if (!(clear_ratio > 0.0 && clear_ratio <= 1.0)) return fail("clear_ratio must be in (0, 1]");
   if (!(max_margin >= 1.0)) return fail("max_margin must be >= 1");
   if (!(common_onset >= 0.0)) return fail("common_onset must be >= 0");
+  if (!(friction_change_ratio == 0.0 || friction_change_ratio >= 1.0))
+    return fail("friction_change_ratio must be 0 (off) or >= 1");
   for (double h : min_threshold) {
     if (!(h >= 0.0)) return fail("min_threshold must be >= 0");
   }
@@ -130,6 +132,22 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
   out.indicators = ComputeIndicators(model, e);
   std::array<bool, kNumIndicators> resolved{};
   const bool common = CommonOnset(e, out.indicators);
+  // A friction change inside the window: its friction sigma against the recent windows' median.
+  bool friction_change = false;
+  {
+    const double sf = out.indicators.sigma[kIndFriction];
+    if (opt_.friction_change_ratio > 0.0 && std::isfinite(sf)) {
+      if (friction_sigma_n_ >= kFrictionSigmaHistory / 2) {
+        std::array<double, kFrictionSigmaHistory> v = friction_sigma_;
+        const auto mid = v.begin() + friction_sigma_n_ / 2;
+        std::nth_element(v.begin(), mid, v.begin() + friction_sigma_n_);
+        friction_change = sf > opt_.friction_change_ratio * *mid;
+      }
+      friction_sigma_[static_cast<std::size_t>(friction_sigma_pos_)] = sf;
+      friction_sigma_pos_ = (friction_sigma_pos_ + 1) % kFrictionSigmaHistory;
+      friction_sigma_n_ = std::min(friction_sigma_n_ + 1, kFrictionSigmaHistory);
+    }
+  }
   for (int i = 0; i < kNumIndicators; ++i) {
     const double v = out.indicators.value[i];
     const double sw = out.indicators.sigma[i];
@@ -156,7 +174,9 @@ WindowDiagnosis Detector::Step(const ReducedModelParams& model, const WindowEsti
       out.exceed[i] = d > level;  // with z sigma <= h, d > h is also significant at z sigma
     }
     const double evidence = opt_.sequential && th_.z_window[i] > 0.0 ? d / level : 1.0;
-    if (common && (i == kIndWinding || i == kIndFriction)) {
+    const bool deferred = (common && (i == kIndWinding || i == kIndFriction)) ||
+                          (friction_change && i == kIndWinding && !alarm_[kIndWinding]);
+    if (deferred) {
       // Deferred: the exceedance counts only if the next deciding window shows it too.
       pending_[i] += out.exceed[i] ? evidence : 0.0;
       out.exceed[i] = false;

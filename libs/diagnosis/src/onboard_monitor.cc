@@ -61,6 +61,7 @@ OnboardModel MakeOnboardModel(const DiagnosisConfig& config, const Calibration& 
   // The common-onset rule reasons about the window estimator's direction contrast; the
   // recursive estimate forgets over seconds and has no windows to hold (docs/codegen.md).
   m.detection.common_onset = 0.0;
+  m.detection.friction_change_ratio = 0.0;  // not in the generated C either
   // Sequential confirmation weighs an exceedance by the window's own level (z_window sigma),
   // which the on-board path does not use: it counts exceedances (docs/codegen.md).
   m.detection.sequential = false;

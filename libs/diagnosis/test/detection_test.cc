@@ -302,6 +302,41 @@ TEST(Detection, AFrictionStepInsideTheWindowsDoesNotConfirmAWindingShort) {
   EXPECT_EQ(d.mode_mask, 1 << kModeBearingWear);
 }
 
+// detection.friction_change_ratio (off in the bundled config, docs/diagnosis.md §11 seventh
+// round, part 5): after 8 windows with friction sigma 0.001 / 3.5, two windows with kappa 0.97
+// (d_w 0.09 > h) and a friction sigma 2.5 times the median (a friction step inside them) defer
+// their winding exceedance; the next window with an ordinary sigma that also exceeds confirms,
+// credited with the deferred evidence. Without the rule the second window confirms. A window
+// whose kappa is back to 1 drops the credit (a friction step, not a short).
+TEST(Detection, AFrictionChangeInsideTheWindowDefersTheWindingDecision) {
+  ReducedModelParams m;
+  Thresholds th;
+  th.h = {0.05, 0.01, 2e-4, 0.005, 3.0};
+  DetectionOptions o = PersistenceTwo();
+  o.friction_change_ratio = 2.0;
+  auto inflated = [](double kappa) {
+    WindowEstimate e = Window(kappa, 0.02, 0.0);
+    e.sigma[kCoulomb] = 0.0025;
+    return e;
+  };
+  for (const bool rule : {false, true}) {
+    Detector det(th, rule ? o : PersistenceTwo());
+    for (int k = 0; k < 8; ++k) EXPECT_FALSE(det.Step(m, Window(1.0, 0.02, 0.0)).alarm[kIndWinding]);
+    EXPECT_FALSE(det.Step(m, inflated(0.97)).alarm[kIndWinding]);
+    EXPECT_EQ(det.Step(m, inflated(0.97)).alarm[kIndWinding], !rule) << rule;
+    EXPECT_TRUE(det.Step(m, Window(0.97, 0.02, 0.0)).alarm[kIndWinding]) << rule;
+  }
+  Detector step(th, o);
+  for (int k = 0; k < 8; ++k) (void)step.Step(m, Window(1.0, 0.02, 0.0));
+  (void)step.Step(m, inflated(0.97));
+  (void)step.Step(m, inflated(0.97));
+  EXPECT_FALSE(step.Step(m, Window(1.0, 0.02, 0.0)).alarm[kIndWinding]);
+  EXPECT_FALSE(step.Step(m, Window(1.0, 0.02, 0.0)).alarm[kIndWinding]);
+  DetectionOptions bad = o;
+  bad.friction_change_ratio = 0.5;
+  EXPECT_FALSE(bad.IsValid(nullptr));
+}
+
 TEST(Detection, AWindingShortWithoutFrictionChangeIsNotHeldByTheCommonOnsetRule) {
   ReducedModelParams m;
   Thresholds th;

@@ -114,6 +114,13 @@ struct DetectionOptions {
   /// before, a window with d >= persistence * r confirms alone. Off: every exceedance counts 1.
   /// The residual indicator (no window sigma) always counts 1; clearing is unchanged.
   bool sequential = false;
+  /// [1] Friction change inside a window (config detection.friction_change_ratio; 0 = off): a
+  /// window whose friction sigma exceeds this times the median of the last kFrictionSigmaHistory
+  /// windows' carries a friction misfit (a step in the friction inside it inflates the sandwich
+  /// covariance), so its kappa is confounded with that step. Until the winding alarm is on, its
+  /// winding exceedance is deferred as a common onset's is (counted only if the next window
+  /// that is not inflated exceeds too).
+  double friction_change_ratio = 0.0;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -182,6 +189,9 @@ class Detector {
   std::array<double, 2> onset_{std::numeric_limits<double>::quiet_NaN(),
                                std::numeric_limits<double>::quiet_NaN()};
   std::array<bool, kNumIndicators> alarm_{};
+  static constexpr int kFrictionSigmaHistory = 16;  ///< windows (4 s at the bundled step)
+  std::array<double, kFrictionSigmaHistory> friction_sigma_{};  ///< ring of recent sigmas
+  int friction_sigma_n_ = 0, friction_sigma_pos_ = 0;
 };
 
 /// Standard normal CDF and its inverse (Acklam's rational approximation, |error| < 1.2e-9).
