@@ -53,4 +53,8 @@ diagnosis_outputs:          # diagnosis output -> FMECA failure modes and algori
     algorithm: prog.backlash_trend
   jam:                      # a friction beyond what bearing wear reaches
     failure_modes: [ballscrew.jam]
+    # jam force F [N] inserted, its torque r F / (k_t I_max) diagnosed as a fraction of capacity:
+    # r = 5 mm / (2 pi 3) = 2.6526e-4 m/rad, k_t I_max = 0.5 * 7 = 3.5 N m. Beyond the drive's
+    # torque (F > 13.2 kN) the diagnosis gives a lower bound (the stall excess), not an estimate.
+    severity: {scale: 7.5788e-5, offset: 0}
   unknown: {}               # detects, isolates nothing
