@@ -239,7 +239,7 @@ void ModeSeparator::ApplyJam(const FlankPlay& play, WindowDiagnosis* d) {
   // friction (a stalled actuator's windows identify nothing; its stall share dips where the
   // command reverses or the load actuator presses the held ram).
   stall_below_ = !stall_window && std::isfinite(f) ? stall_below_ + 1 : 0;
-  since_residual_ = d->alarm[kIndResidual] ? 0 : since_residual_ + 1;
+  since_residual_ = d->alarm[kIndResidual] ? 0 : std::min(since_residual_ + 1, 1 << 30);
   if (!stall_ && stall_above_ >= det_.persistence) {
     stall_ = true;
     stall_unknown_ = static_cast<double>(since_residual_) * window_step_ <=
@@ -257,8 +257,9 @@ void ModeSeparator::ApplyJam(const FlankPlay& play, WindowDiagnosis* d) {
     jam_ = true;
   }
   if (jam_) ++jam_age_;
-  if (stall_window) {
-    // Beyond the drive's torque: beyond any bearing wear; the severity is the lower bound.
+  if (stall_ && stall_window) {
+    // A confirmed stall's excess is a lower bound of the resisting torque beyond the load: it is
+    // held against the largest bearing wear as the friction's lower bound is.
     jam_peak_ = std::max(jam_peak_, play.stall_excess);
   }
   // The episode's friction beyond bearing wear only where it is significantly so: its lower
