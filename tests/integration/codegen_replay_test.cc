@@ -100,7 +100,8 @@ void PutModes(std::string* out, const A& a) {
 // The library side of replay_main.c's record stream; `first_alarm` gets, per mode, the first
 // sample index at which the mode is active (-1 if never).
 std::string LibraryReplay(const dx::OnboardModel& model, const RunData& run,
-                          std::array<long, kOnboardModes>* first_alarm) {
+                          std::array<long, kOnboardModes>* first_alarm, int* jam_checks) {
+  *jam_checks = 0;
   dx::OnboardMonitor mon(model);
   std::string out;
   first_alarm->fill(-1);
@@ -134,6 +135,10 @@ std::string LibraryReplay(const dx::OnboardModel& model, const RunData& run,
     PutModes(&out, d.severity_sigma);
     Put(&out, d.mode_mask);
     Put(&out, o.isolated_mode);
+    const bool jam = d.mode_active[dx::kModeJam];
+    Put(&out, jam ? 1.0 : 0.0);
+    Put(&out, jam ? d.severity[dx::kModeJam] : 0.0);
+    if (jam) ++(*jam_checks);
     EXPECT_FALSE(d.mode_active[dx::kModeDemagnetization]);
     for (int m = 0; m < kOnboardModes; ++m) {
       if (d.mode_active[m] && (*first_alarm)[m] < 0) (*first_alarm)[m] = static_cast<long>(k);
@@ -160,7 +165,7 @@ std::array<long, kOnboardModes> FirstAlarms(const std::string& stream) {
     for (int m = 0; m < kOnboardModes; ++m) {
       if (get(modes + 8 * m) != 0.0 && first[m] < 0) first[m] = k;
     }
-    at += 8 * 39;
+    at += 8 * 41;
   }
   return first;
 }
@@ -188,6 +193,7 @@ class CodegenReplay : public ::testing::Test {
         {"bearing-wear", "bearing-wear.yaml", {"duration=14"}, 1},
         {"combined", "combined.yaml", {"duration=12"}, 1},
         {"campaign-winding-short", "winding-short.yaml", {"duration=16"}, 3},
+        {"jam", "../../scenarios/jam.yaml", {"duration=9"}, 1},  // 20 kN from 6 s
     };
     std::vector<std::future<std::vector<RunData>>> futures;
     for (const Job& j : jobs) {
@@ -248,7 +254,13 @@ TEST_F(CodegenReplay, HostCIsBitIdenticalToTheLibrary) {
     const fs::path in = *dir_ / (r.name + ".in"), out = *dir_ / (r.name + ".host");
     ASSERT_EQ(Sh(exe + " " + in.string() + " " + out.string()), 0) << r.name;
     std::array<long, kOnboardModes> lib_first;
-    const std::string lib = LibraryReplay(*model_, r, &lib_first);
+    int jam_checks = 0;
+    const std::string lib = LibraryReplay(*model_, r, &lib_first, &jam_checks);
+    if (r.name == "jam") {
+      EXPECT_GT(jam_checks, 0) << "the stalled jam is not exercised";
+    } else {
+      EXPECT_EQ(jam_checks, 0) << r.name;
+    }
     const std::string c = ReadBytes(out);
     ASSERT_EQ(lib.size(), c.size()) << r.name;
     const auto mismatch = std::mismatch(lib.begin(), lib.end(), c.begin());
@@ -262,7 +274,7 @@ TEST_F(CodegenReplay, HostCIsBitIdenticalToTheLibrary) {
                 r.name.c_str(), r.samples.size() / 12, lib_first[0], lib_first[1], lib_first[2],
                 lib_first[3]);
   }
-  EXPECT_EQ(runs_->size(), 7u);
+  EXPECT_EQ(runs_->size(), 8u);
   // Not a vacuous comparison: faults are detected in the faulty runs, none in the healthy one.
   EXPECT_GE(runs_with_detection, 5);
 }

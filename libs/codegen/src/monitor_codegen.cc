@@ -63,7 +63,11 @@ typedef struct {{
 
 /* Indicators: 0 winding 3 (1 - kappa), 1 friction d_tau_c / (k_t I_max), 2 bias [m],
    3 gain g - 1, 4 residual (max RMS of the normalised bin residuals). Modes: 0 winding_short,
-   1 bearing_wear, 2 position_sensor, 3 unknown. All but `updated` hold between checks. */
+   1 bearing_wear, 2 position_sensor, 3 unknown; a stalled jam (the drive at its limit, the
+   motor still, the load explaining less than 1 - jam_friction of the capacity) sets jam_active,
+   with bearing_wear beside it while its bound is within the largest bearing wear, and is mode
+   6 in isolated_mode and mode_mask (diagnosis::kModeJam). All but `updated` hold between
+   checks. */
 typedef struct {{
   int32_t updated;            /* a check ran at this sample */
   uint32_t checks;
@@ -75,8 +79,10 @@ typedef struct {{
   double confidence[4];       /* [1] Phi((|d| - h) / sigma) */
   double severity[4];         /* winding: 1 - n; bearing: torque fraction; sensor: bias [m] */
   double severity_sigma[4];
-  int32_t mode_mask;          /* bit m set while mode m is active */
-  int32_t isolated_mode;      /* active mode of highest confidence, -1 for none */
+  int32_t mode_mask;          /* bit m set while mode m is active (bit 6: jam) */
+  int32_t isolated_mode;      /* active mode of highest confidence (6: jam), -1 for none */
+  int32_t jam_active;         /* a stalled jam */
+  double jam_severity;        /* [1] of capacity, a lower bound (the episode's largest excess) */
   double theta[4];            /* recursive estimate: kappa, d_tau_c [N m], g, bias [m] */
   double theta_sigma[4];
 }} emaphm_monitor_output;
@@ -98,6 +104,12 @@ typedef struct {{
   double ring_sq[EMAPHM_MONITOR_WINDOW_BLOCKS][3];
   int32_t ring_n[EMAPHM_MONITOR_WINDOW_BLOCKS][3];
   int32_t slot, ring_full;
+  int32_t blk_stall_n;
+  double blk_stall_sum;
+  int32_t ring_stall_n[EMAPHM_MONITOR_WINDOW_BLOCKS];
+  double ring_stall_sum[EMAPHM_MONITOR_WINDOW_BLOCKS];
+  int32_t stall_above, stall_below, since_residual, stall, stall_unknown;
+  double stall_peak;
   int32_t above[5], below[5], alarm[5];
   emaphm_monitor_output out;
 }} emaphm_monitor_state;
@@ -215,12 +227,18 @@ std::string Constants(const dx::OnboardModel& m) {
       {"EM_PHASE_SHIFT", kPhaseShift},
       {"EM_TWO_PHASE_SHIFT", 2.0 * kPhaseShift},
       {"EM_SQRT2", std::sqrt(2.0)},
+      // The stalled-jam rule; off as a share no window reaches (no branch on a constant).
+      {"EM_STALL_FRACTION", m.stall_fraction > 0.0 ? m.stall_fraction : 2.0},
+      {"EM_STALL_SPEED", m.stall_speed},
+      {"EM_JAM_FRICTION", m.jam_friction},
+      {"EM_BEARING_WEAR_MAX", m.bearing_wear_max},
   };
   std::string s;
   for (const auto& [name, v] : c) s += fmt::format("#define {} {}\n", name, CDouble(v));
   s +=
-      fmt::format("#define EM_BIN_SAMPLES {}\n#define EM_STEP_BINS {}\n#define EM_PERSISTENCE {}\n",
-                  m.bin_samples, m.step_bins, m.detection.persistence);
+      fmt::format("#define EM_BIN_SAMPLES {}\n#define EM_STEP_BINS {}\n#define EM_PERSISTENCE {}\n"
+                  "#define EM_STALL_RESIDUAL_CHECKS {}\n",
+                  m.bin_samples, m.step_bins, m.detection.persistence, m.stall_residual_checks);
   s += "#define EM_TWO_SIDED(i) ((i) == 2 || (i) == 3)\n\n";
   s += IndicatorTable("em_h", m.thresholds.h);
   s += IndicatorTable("em_mean", m.thresholds.mean);

@@ -176,6 +176,11 @@ static void em_bin(emaphm_monitor_state* s, double t, double theta) {
   if (s->bin_count >= 1) {
     b[7] = (theta - s->prev_bin_theta) / (t - s->prev_bin_t);
     b[8] = (b[7] - s->prev_bin_w) / (t - s->prev_bin_t);
+    if (s->acc_limited && fabs(b[7]) < EM_STALL_SPEED) { /* EstimateStall, bin by bin */
+      ++s->blk_stall_n;
+      s->blk_stall_sum +=
+          1.0 - (EM_SCALE * fabs(b[4]) / EM_EFFICIENCY_DRIVE + EM_COULOMB) / EM_TORQUE_CAPACITY;
+    }
   }
   if (s->bin_count >= 2) em_bin_residuals(s, b, !s->acc_limited);
   s->prev_bin_t = t;
@@ -201,6 +206,29 @@ static double em_confidence(const emaphm_monitor_output* o, int i) {
   if (!(sd > 0.0)) return d > em_h(i) ? 1.0 : 0.0;
   z = (d - em_h(i)) / sd;
   return z < -6.0 ? 0.0 : em_normal_cdf(z); /* kConfidenceFloorZ (detection.h) */
+}
+
+/* The mode mask and the isolated mode: the active mode of highest confidence, lowest index on
+   ties (OnboardMonitor::Check's loop over diagnosis::Mode: 0-3, then the jam, 6, confidence 1). */
+static void em_isolate(emaphm_monitor_output* o) {
+  double best = -1.0;
+  int m;
+  o->mode_mask = 0;
+  o->isolated_mode = -1;
+  for (m = 0; m < 4; ++m) {
+    double c;
+    if (!o->mode_active[m]) continue;
+    o->mode_mask |= 1 << m;
+    c = isfinite(o->confidence[m]) ? o->confidence[m] : -0.5;
+    if (o->isolated_mode < 0 || c > best) {
+      o->isolated_mode = m;
+      best = c;
+    }
+  }
+  if (o->jam_active) {
+    o->mode_mask |= 1 << 6;
+    if (o->isolated_mode < 0 || 1.0 > best) o->isolated_mode = 6;
+  }
 }
 
 /* ComputeIndicators and Detector::Step (detection.h) on the recursive estimate. */
@@ -268,22 +296,49 @@ static void em_detect(emaphm_monitor_state* s, const double rms[3], int settled)
   o->severity_sigma[2] = o->indicator_sigma[2];
   o->severity[3] = o->indicator[4];
   o->severity_sigma[3] = 0.0;
-  o->mode_mask = 0;
-  o->isolated_mode = -1;
-  {
-    double best = -1.0;
-    int m;
-    for (m = 0; m < 4; ++m) {
-      double c;
-      if (!o->mode_active[m]) continue;
-      o->mode_mask |= 1 << m;
-      c = isfinite(o->confidence[m]) ? o->confidence[m] : -0.5;
-      if (o->isolated_mode < 0 || c > best) {
-        o->isolated_mode = m;
-        best = c;
-      }
+  o->jam_active = 0;
+  o->jam_severity = NAN;
+  em_isolate(o);
+}
+
+/* OnboardMonitor::ApplyStall (ModeSeparator's stalled-jam rule on the last window's bins) */
+static void em_stall(emaphm_monitor_state* s, int identified) {
+  emaphm_monitor_output* o = &s->out;
+  int32_t n = 0;
+  double sum = 0.0, fraction, excess = NAN;
+  int stall_window;
+  if (s->ring_full) {
+    int j;
+    for (j = 0; j < EMAPHM_MONITOR_WINDOW_BLOCKS; ++j) {
+      n += s->ring_stall_n[j];
+      sum += s->ring_stall_sum[j];
     }
   }
+  fraction = (double)n / (double)(EMAPHM_MONITOR_WINDOW_BLOCKS * EM_STEP_BINS);
+  if (n > 0) excess = sum / n;
+  stall_window = s->ring_full && n > 0 && fraction >= EM_STALL_FRACTION && excess > EM_JAM_FRICTION;
+  s->stall_above = stall_window ? s->stall_above + 1 : 0;
+  s->stall_below = (!stall_window && identified) ? s->stall_below + 1 : 0;
+  s->since_residual = o->alarm[4] ? 0 : (s->since_residual < (1 << 30) ? s->since_residual + 1 : (1 << 30));
+  if (!s->stall && s->stall_above >= EM_PERSISTENCE) {
+    s->stall = 1;
+    s->stall_unknown = s->since_residual <= EM_STALL_RESIDUAL_CHECKS;
+  }
+  if (s->stall && s->stall_below >= EM_PERSISTENCE) s->stall = 0;
+  if (!s->stall && s->stall_above == 0) s->stall_peak = 0.0;
+  if (stall_window) s->stall_peak = em_max(s->stall_peak, excess);
+  if (!s->stall) return;
+  o->mode_active[0] = 0;
+  o->mode_active[3] = 0;
+  if (s->stall_unknown) {
+    o->mode_active[1] = 0;
+    o->mode_active[3] = 1;
+  } else {
+    o->jam_active = 1;
+    o->mode_active[1] = s->stall_peak <= EM_BEARING_WEAR_MAX && o->alarm[1];
+    o->jam_severity = s->stall_peak;
+  }
+  em_isolate(o);
 }
 
 /* OnboardMonitor::Check */
@@ -299,6 +354,10 @@ static void em_check(emaphm_monitor_state* s, double t) {
     s->blk_n[eq] = 0;
     rms[eq] = NAN;
   }
+  s->ring_stall_n[slot] = s->blk_stall_n;
+  s->ring_stall_sum[slot] = s->blk_stall_sum;
+  s->blk_stall_n = 0;
+  s->blk_stall_sum = 0.0;
   if (++s->slot == EMAPHM_MONITOR_WINDOW_BLOCKS) {
     s->slot = 0;
     s->ring_full = 1;
@@ -316,6 +375,7 @@ static void em_check(emaphm_monitor_state* s, double t) {
     }
   }
   em_detect(s, rms, settled);
+  em_stall(s, settled && em_sigma(s, 0) <= EM_MAX_KAPPA_SIGMA);
   s->out.updated = 1;
   ++s->out.checks;
 }
@@ -341,6 +401,15 @@ void emaphm_monitor_init(emaphm_monitor_state* s) {
   s->prev_bin_t = s->prev_bin_theta = s->prev_bin_w = 0.0;
   s->slot = 0;
   s->ring_full = 0;
+  s->blk_stall_n = 0;
+  s->blk_stall_sum = 0.0;
+  for (j = 0; j < EMAPHM_MONITOR_WINDOW_BLOCKS; ++j) {
+    s->ring_stall_n[j] = 0;
+    s->ring_stall_sum[j] = 0.0;
+  }
+  s->stall_above = s->stall_below = s->stall = s->stall_unknown = 0;
+  s->since_residual = 1 << 30;
+  s->stall_peak = 0.0;
   for (i = 0; i < 3; ++i) {
     s->blk_sq[i] = 0.0;
     s->blk_n[i] = 0;
@@ -364,6 +433,8 @@ void emaphm_monitor_init(emaphm_monitor_state* s) {
   s->out.checks = 0;
   s->out.mode_mask = 0;
   s->out.isolated_mode = -1;
+  s->out.jam_active = 0;
+  s->out.jam_severity = NAN;
 }
 
 const emaphm_monitor_output* emaphm_monitor_step(emaphm_monitor_state* s,

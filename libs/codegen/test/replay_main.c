@@ -5,6 +5,7 @@
      updated, theta[4], theta_sigma[4]
    and, when updated, checks, indicator[5], indicator_sigma[5], exceed[5], alarm[5],
    mode_active[4], confidence[4], severity[4], severity_sigma[4], mode_mask, isolated_mode,
+   jam_active, jam_severity (0 while no jam),
    all as doubles (every NaN written as 0x7ff8000000000000). Usage: replay IN OUT. */
 #include <stdio.h>
 #include <string.h>
@@ -72,6 +73,8 @@ int main(int argc, char** argv) {
       put_n(out, o->severity_sigma, 4);
       put(out, (double)o->mode_mask);
       put(out, (double)o->isolated_mode);
+      put(out, (double)o->jam_active);
+      put(out, o->jam_active ? o->jam_severity : 0.0);
     }
   }
   fclose(in);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string_view>
@@ -92,6 +93,15 @@ OnboardModel MakeOnboardModel(const DiagnosisConfig& config, const Calibration& 
   m.bin_samples = static_cast<int>(bin);
   m.step_bins = static_cast<int>(step);
   m.window_blocks = static_cast<int>(window / step);
+  if (o.separation.jam) {
+    m.stall_fraction = o.separation.stall_fraction;
+    m.stall_speed = o.separation.stall_speed;
+    m.jam_friction = o.separation.jam_friction;
+    m.bearing_wear_max = o.separation.bearing_wear_max;
+    const double check_s = static_cast<double>(step) * bin_s;
+    m.stall_residual_checks =
+        static_cast<int>(std::floor(o.separation.stall_residual_memory / check_s + 1e-9));
+  }
   return m;
 }
 
@@ -234,6 +244,13 @@ void OnboardMonitor::Bin() {
   if (bins_ >= 1) {
     b.w = (theta - prev_theta_) / (t - prev_t_);
     b.dw = (b.w - prev_w_) / (t - prev_t_);
+    if (m_.stall_fraction > 0.0 && !b.electrical_valid && std::abs(b.w) < m_.stall_speed) {
+      // EstimateStall (mode_separation.cc), bin by bin.
+      ++blk_stall_n_;
+      blk_stall_sum_ += 1.0 - (model_.Scale() * std::abs(b.force) / model_.efficiency_drive +
+                               model_.coulomb) /
+                                  (model_.torque_constant * model_.current_limit);
+    }
   }
   if (bins_ >= 2) {
     const auto& th = rls_.theta();
@@ -265,8 +282,12 @@ void OnboardMonitor::Check(double t) {
   const std::size_t slot = blocks_ % static_cast<std::size_t>(m_.window_blocks);
   ring_sq_[slot] = blk_sq_;
   ring_n_[slot] = blk_n_;
+  ring_stall_n_[slot] = blk_stall_n_;
+  ring_stall_sum_[slot] = blk_stall_sum_;
   blk_sq_.fill(0.0);
   blk_n_.fill(0);
+  blk_stall_n_ = 0;
+  blk_stall_sum_ = 0.0;
   ++blocks_;
   std::array<double, 3> rms = {kNaN, kNaN, kNaN};
   const bool settled = t >= t_settled_;
@@ -302,6 +323,7 @@ void OnboardMonitor::Check(double t) {
   e.power_weight = m_.power_weight;
   e.rms_position = rms[2];
   out_.diagnosis = detector_.Step(model_, e);
+  if (m_.stall_fraction > 0.0) ApplyStall(e.electrical_identifiable, &out_.diagnosis);
   out_.updated = true;
   ++out_.checks;
   out_.isolated_mode = -1;
@@ -314,6 +336,56 @@ void OnboardMonitor::Check(double t) {
       out_.isolated_mode = mode;
       best = cv;
     }
+  }
+}
+
+// ModeSeparator::ApplyJam's stalled-jam rule on the last window_blocks checks: `persistence`
+// stall checks confirm, `persistence` identified checks without a stall clear; a stall begun
+// within stall_residual_checks of a residual alarm is unknown; otherwise jam, with bearing_wear
+// beside it (the group) while the episode's largest excess is within bearing_wear_max, and the
+// winding, unknown (and bearing, beyond it) alarms not reported.
+void OnboardMonitor::ApplyStall(bool identified, WindowDiagnosis* d) {
+  int n = 0;
+  double sum = 0.0;
+  const bool full = blocks_ >= static_cast<std::size_t>(m_.window_blocks);
+  if (full) {
+    for (int j = 0; j < m_.window_blocks; ++j) {
+      n += ring_stall_n_[static_cast<std::size_t>(j)];
+      sum += ring_stall_sum_[static_cast<std::size_t>(j)];
+    }
+  }
+  const double fraction =
+      static_cast<double>(n) / static_cast<double>(m_.window_blocks * m_.step_bins);
+  const double excess = n > 0 ? sum / n : kNaN;
+  const bool stall_window = full && n > 0 && fraction >= m_.stall_fraction &&
+                            excess > m_.jam_friction;
+  stall_above_ = stall_window ? stall_above_ + 1 : 0;
+  stall_below_ = !stall_window && identified ? stall_below_ + 1 : 0;
+  since_residual_ = d->alarm[kIndResidual] ? 0 : std::min(since_residual_ + 1, 1 << 30);
+  if (!stall_ && stall_above_ >= m_.detection.persistence) {
+    stall_ = true;
+    stall_unknown_ = since_residual_ <= m_.stall_residual_checks;
+  }
+  if (stall_ && stall_below_ >= m_.detection.persistence) stall_ = false;
+  if (!stall_ && stall_above_ == 0) stall_peak_ = 0.0;
+  if (stall_window) stall_peak_ = std::max(stall_peak_, excess);
+  if (!stall_) return;
+  d->mode_active[kModeWindingShort] = false;
+  d->mode_active[kModeUnknown] = false;
+  if (stall_unknown_) {
+    d->mode_active[kModeBearingWear] = false;
+    d->mode_active[kModeUnknown] = true;
+  } else {
+    d->mode_active[kModeJam] = true;
+    d->mode_active[kModeBearingWear] =
+        stall_peak_ <= m_.bearing_wear_max && d->alarm[kIndFriction];
+    d->severity[kModeJam] = stall_peak_;
+    d->severity_sigma[kModeJam] = 0.0;
+    d->confidence[kModeJam] = 1.0;
+  }
+  d->mode_mask = 0;
+  for (int m = 0; m < kNumModes; ++m) {
+    if (d->mode_active[m]) d->mode_mask |= 1 << m;
   }
 }
 

@@ -99,6 +99,64 @@ TEST(OnboardMonitor, ChecksEveryStepAndIsolatesAWindingShort) {
   EXPECT_GT(end.diagnosis.confidence[kModeWindingShort], 0.99);
 }
 
+// A stalled jam on board (OnboardModel::stall_fraction, ModeSeparator's rule): from 6 s the
+// motor and the ram stand still, the drive is at its limit and the load is 2 kN. The last
+// window's bins are all stalled from 7 s on; two such checks confirm `jam` by 7.5 s, with the
+// severity 1 - (r 2000 / eta_d + tau_c) / (k_t I_max) (the load cell's noise averages out to
+// within 0.005). Nothing before the stall; with the rule off, no jam.
+TEST(OnboardMonitor, AStallAtTheCurrentLimitIsAJam) {
+  SyntheticPlantOptions o;
+  o.duration = 10.0;
+  const TimeSeries plant = GenerateSyntheticRun(o);
+  const SignalNames n;
+  std::size_t k6 = 0;
+  while (plant.time()[k6] < 6.0) ++k6;
+  TimeSeries ts;
+  ts.time() = plant.time();
+  for (const Channel& c : plant.channels()) {
+    std::vector<double> v = c.values;
+    for (std::size_t k = k6; k < v.size(); ++k) {
+      if (c.name == n.motor_angle || c.name == n.ram_position) v[k] = v[k6];
+      if (c.name == n.current_limited) v[k] = 1.0;
+      if (c.name == n.load_force) v[k] = 2000.0;
+    }
+    ts.Add(c.name, c.unit, c.description, std::move(v));
+  }
+  const auto& t = ts.time();
+  const ReducedModelParams& pm = o.model;
+  const double expected =
+      1.0 - (pm.Scale() * 2000.0 / pm.efficiency_drive + pm.coulomb) /
+                (pm.torque_constant * pm.current_limit);
+  for (const bool on : {false, true}) {
+    OnboardModel m = TestModel(o.model);
+    if (on) {
+      m.stall_fraction = 0.5;
+      m.stall_residual_checks = 0;
+    }
+    OnboardMonitor mon(m);
+    double first_jam = -1.0;
+    for (std::size_t k = 0; k < ts.size(); ++k) {
+      const MonitorOutput& out = mon.Step(MonitorSampleAt(ts, n, k));
+      if (!out.updated) continue;
+      if (out.diagnosis.mode_active[kModeJam] && first_jam < 0.0) first_jam = t[k];
+      if (t[k] < 6.0) {
+        EXPECT_FALSE(out.diagnosis.mode_active[kModeJam]) << t[k];
+      }
+    }
+    if (!on) {
+      EXPECT_LT(first_jam, 0.0);
+      continue;
+    }
+    EXPECT_GT(first_jam, 6.5);
+    EXPECT_LE(first_jam, 7.5 + 1e-9);
+    const MonitorOutput& end = mon.output();
+    EXPECT_EQ(end.isolated_mode, kModeJam);
+    EXPECT_NEAR(end.diagnosis.severity[kModeJam], expected, 1e-9);
+    EXPECT_EQ(end.diagnosis.severity_sigma[kModeJam], 0.0);
+    EXPECT_FALSE(end.diagnosis.mode_active[kModeWindingShort]);
+  }
+}
+
 TEST(OnboardMonitor, StepAllocatesNothingAndSkipsNonFiniteSamples) {
   SyntheticPlantOptions o;
   o.duration = 3.0;

@@ -56,6 +56,14 @@ struct OnboardModel {
   int bin_samples = 10;           ///< samples per bin
   int step_bins = 25;             ///< bins per check
   int window_blocks = 4;          ///< checks per residual window (window.length / window.step)
+  /// The stalled-jam rule of ModeSeparator (mode_separation.h; separation.jam and
+  /// stall_fraction > 0): over the last window_blocks checks' bins, the share current-limited
+  /// with |w| < stall_speed and their mean unexplained share of the capacity. 0 = off.
+  double stall_fraction = 0.0;
+  double stall_speed = 5.0;          ///< [rad/s]
+  double jam_friction = 0.12;        ///< [1] of capacity
+  double bearing_wear_max = 0.3;     ///< [1] of capacity: beyond it jam alone, else the group
+  int stall_residual_checks = 20;    ///< a stall this many checks after a residual alarm: unknown
 };
 
 /// The monitor model of a calibrated configuration at a nominal sample rate [Hz]. Throws
@@ -129,6 +137,16 @@ class OnboardMonitor {
   std::array<std::array<double, 3>, kMaxBlocks> ring_sq_{};
   std::array<std::array<int, 3>, kMaxBlocks> ring_n_{};
   std::size_t blocks_ = 0;
+  // Stalled bins (current-limited, |w| < stall_speed) of the current check and of the last
+  // window_blocks, their excess sums, and the stalled-jam episode (ModeSeparator::ApplyJam).
+  int blk_stall_n_ = 0;
+  double blk_stall_sum_ = 0.0;
+  std::array<int, kMaxBlocks> ring_stall_n_{};
+  std::array<double, kMaxBlocks> ring_stall_sum_{};
+  int stall_above_ = 0, stall_below_ = 0, since_residual_ = 1 << 30;
+  bool stall_ = false, stall_unknown_ = false;
+  double stall_peak_ = 0.0;
+  void ApplyStall(bool identified, WindowDiagnosis* d);
 };
 
 }  // namespace emaphm::diagnosis
