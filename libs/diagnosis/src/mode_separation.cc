@@ -40,18 +40,39 @@ using FlankVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
 
 }  // namespace
 
+double StallExcess(const ReducedModelParams& model, double force) {
+  return 1.0 - (model.Scale() * std::fabs(force) / model.efficiency_drive + model.coulomb) /
+                   model.TorqueCapacity();
+}
+
+bool IsStallWindow(double fraction, double excess, const SeparationOptions& o) {
+  return o.stall_fraction > 0.0 && fraction >= o.stall_fraction && std::isfinite(excess) &&
+         excess > o.jam_friction;
+}
+
+void StallEpisode::Update(bool stall_window, bool identified, bool residual_alarm, double excess,
+                          int persistence, int residual_windows) {
+  above = stall_window ? above + 1 : 0;
+  below = !stall_window && identified ? below + 1 : 0;
+  since_residual = residual_alarm ? 0 : std::min(since_residual + 1, 1 << 30);
+  if (!active && above >= persistence) {
+    active = true;
+    unknown = since_residual <= residual_windows;
+  }
+  if (active && below >= persistence) active = false;
+  if (!active && above == 0) peak = 0.0;
+  if (stall_window) peak = std::max(peak, excess);
+}
+
 void EstimateStall(const Bin* bins, std::size_t n, const ReducedModelParams& model,
                    const SeparationOptions& options, FlankPlay* play) {
-  const double capacity = model.torque_constant * model.current_limit;
-  const double r = model.Scale();
   int stalled = 0;
   double sum = 0.0, sum2 = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
     const Bin& b = bins[j];
     if (b.electrical_valid || b.ripple_aliased || !(std::fabs(b.w) < options.stall_speed)) continue;
     ++stalled;
-    const double e =
-        1.0 - (r * std::fabs(b.force) / model.efficiency_drive + model.coulomb) / capacity;
+    const double e = StallExcess(model, b.force);
     sum += e;
     sum2 += e * e;
   }
@@ -147,7 +168,9 @@ ModeSeparator::ModeSeparator(const Thresholds& thresholds, const SeparationOptio
       det_(detection),
       h_play_(options.min_play),
       window_step_(window_step > 0.0 ? window_step : 1.0),
-      overlap_(std::max(0, static_cast<int>(std::lround(overlap)))) {}
+      overlap_(std::max(0, static_cast<int>(std::lround(overlap)))),
+      residual_windows_(
+          static_cast<int>(std::floor(options.stall_residual_memory / window_step_ + 1e-9))) {}
 
 void ModeSeparator::ApplyBacklash(const FlankPlay& play, WindowDiagnosis* d) {
   const double v = play.play;
@@ -230,34 +253,22 @@ void ModeSeparator::ApplyJam(const FlankPlay& play, WindowDiagnosis* d) {
   // An episode is a jam from its first window beyond what bearing wear reaches, and stays one
   // while the friction or the winding alarm it produces holds.
   // A stalled jam: the drive at its limit, the motor still, the load far from explaining it.
-  const bool stall_window = opt_.stall_fraction > 0.0 &&
-                            play.stall_fraction >= opt_.stall_fraction &&
-                            std::isfinite(play.stall_excess) &&
-                            play.stall_excess > opt_.jam_friction;
-  stall_above_ = stall_window ? stall_above_ + 1 : 0;
   // It ends when the actuator moves freely again: windows that are no stall and identify the
   // friction (a stalled actuator's windows identify nothing; its stall share dips where the
   // command reverses or the load actuator presses the held ram).
-  stall_below_ = !stall_window && std::isfinite(f) ? stall_below_ + 1 : 0;
-  since_residual_ = d->alarm[kIndResidual] ? 0 : std::min(since_residual_ + 1, 1 << 30);
-  if (!stall_ && stall_above_ >= det_.persistence) {
-    stall_ = true;
-    stall_unknown_ = static_cast<double>(since_residual_) * window_step_ <=
-                     opt_.stall_residual_memory + 1e-9;
-  }
-  if (stall_ && stall_below_ >= det_.persistence) stall_ = false;
-  if (!stall_ && stall_above_ == 0) stall_peak_ = 0.0;
-  if (stall_window) stall_peak_ = std::max(stall_peak_, play.stall_excess);
-  if (!d->alarm[kIndFriction] && !d->alarm[kIndWinding] && !stall_) {
+  const bool stall_window = IsStallWindow(play.stall_fraction, play.stall_excess, opt_);
+  stall_.Update(stall_window, std::isfinite(f), d->alarm[kIndResidual], play.stall_excess,
+                det_.persistence, residual_windows_);
+  if (!d->alarm[kIndFriction] && !d->alarm[kIndWinding] && !stall_.active) {
     jam_ = false;
     jam_peak_ = 0.0;
     jam_age_ = 0;
-  } else if (stall_ ||
+  } else if (stall_.active ||
              (d->alarm[kIndFriction] && std::isfinite(f) && f > opt_.jam_friction)) {
     jam_ = true;
   }
   if (jam_) ++jam_age_;
-  if (stall_ && stall_window) {
+  if (stall_.active && stall_window) {
     // A confirmed stall's excess is a lower bound of the resisting torque beyond the load: it is
     // held against the largest bearing wear as the friction's lower bound is.
     jam_peak_ = std::max(jam_peak_, play.stall_excess);
@@ -290,10 +301,10 @@ void ModeSeparator::ApplyJam(const FlankPlay& play, WindowDiagnosis* d) {
     const double zc = s > 0.0 ? (f - opt_.jam_friction) / s : (f > opt_.jam_friction ? 1e9 : -1e9);
     d->confidence[kModeJam] = zc < kConfidenceFloorZ ? 0.0 : NormalCdf(zc);
   }
-  if (stall_ && !std::isfinite(f)) {
+  if (stall_.active && !std::isfinite(f)) {
     // No fit: the jam's friction is at least the episode's largest stall excess, a bound
     // (sigma 0: the severity tracker takes it as it is), not an estimate.
-    d->severity[kModeJam] = stall_peak_;
+    d->severity[kModeJam] = stall_.peak;
     d->severity_sigma[kModeJam] = 0.0;
     d->severity_resolved[kModeJam] = false;
     d->confidence[kModeJam] = 1.0;  // the drive at its limit and the motor still: no statistic
@@ -306,7 +317,7 @@ void ModeSeparator::ApplyJam(const FlankPlay& play, WindowDiagnosis* d) {
     }
     return;
   }
-  if (stall_ && stall_unknown_) {
+  if (stall_.active && stall_.unknown) {
     // Stalled after an electrical misfit: the cause is not isolated.
     for (int m : {kModeBearingWear, kModeWindingShort, kModeDemagnetization, kModeJam}) {
       d->mode_active[m] = false;

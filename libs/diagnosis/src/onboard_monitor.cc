@@ -247,9 +247,7 @@ void OnboardMonitor::Bin() {
     if (m_.stall_fraction > 0.0 && !b.electrical_valid && std::abs(b.w) < m_.stall_speed) {
       // EstimateStall (mode_separation.cc), bin by bin.
       ++blk_stall_n_;
-      blk_stall_sum_ += 1.0 - (model_.Scale() * std::abs(b.force) / model_.efficiency_drive +
-                               model_.coulomb) /
-                                  (model_.torque_constant * model_.current_limit);
+      blk_stall_sum_ += StallExcess(model_, b.force);
     }
   }
   if (bins_ >= 2) {
@@ -357,29 +355,23 @@ void OnboardMonitor::ApplyStall(bool identified, WindowDiagnosis* d) {
   const double fraction =
       static_cast<double>(n) / static_cast<double>(m_.window_blocks * m_.step_bins);
   const double excess = n > 0 ? sum / n : kNaN;
-  const bool stall_window = full && n > 0 && fraction >= m_.stall_fraction &&
-                            excess > m_.jam_friction;
-  stall_above_ = stall_window ? stall_above_ + 1 : 0;
-  stall_below_ = !stall_window && identified ? stall_below_ + 1 : 0;
-  since_residual_ = d->alarm[kIndResidual] ? 0 : std::min(since_residual_ + 1, 1 << 30);
-  if (!stall_ && stall_above_ >= m_.detection.persistence) {
-    stall_ = true;
-    stall_unknown_ = since_residual_ <= m_.stall_residual_checks;
-  }
-  if (stall_ && stall_below_ >= m_.detection.persistence) stall_ = false;
-  if (!stall_ && stall_above_ == 0) stall_peak_ = 0.0;
-  if (stall_window) stall_peak_ = std::max(stall_peak_, excess);
-  if (!stall_) return;
+  SeparationOptions o;
+  o.stall_fraction = m_.stall_fraction;
+  o.jam_friction = m_.jam_friction;
+  const bool stall_window = full && IsStallWindow(fraction, excess, o);
+  stall_.Update(stall_window, identified, d->alarm[kIndResidual], excess,
+                m_.detection.persistence, m_.stall_residual_checks);
+  if (!stall_.active) return;
   d->mode_active[kModeWindingShort] = false;
   d->mode_active[kModeUnknown] = false;
-  if (stall_unknown_) {
+  if (stall_.unknown) {
     d->mode_active[kModeBearingWear] = false;
     d->mode_active[kModeUnknown] = true;
   } else {
     d->mode_active[kModeJam] = true;
     d->mode_active[kModeBearingWear] =
-        stall_peak_ <= m_.bearing_wear_max && d->alarm[kIndFriction];
-    d->severity[kModeJam] = stall_peak_;
+        stall_.peak <= m_.bearing_wear_max && d->alarm[kIndFriction];
+    d->severity[kModeJam] = stall_.peak;
     d->severity_sigma[kModeJam] = 0.0;
     d->confidence[kModeJam] = 1.0;
   }

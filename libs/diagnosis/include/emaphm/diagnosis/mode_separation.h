@@ -95,6 +95,26 @@ struct FlankPlay {
   }
 };
 
+/// A current-limited bin's share of the torque capacity that its load (taken as wholly opposing)
+/// and the calibrated Coulomb friction leave unexplained: 1 - (r |F| / eta_d + tau_c) / tau_cap.
+[[nodiscard]] double StallExcess(const ReducedModelParams& model, double force);
+
+/// A stall window: at least `stall_fraction` (> 0) of its bins stalled, their mean excess beyond
+/// `jam_friction` (NaN excess: no stalled bin).
+[[nodiscard]] bool IsStallWindow(double fraction, double excess, const SeparationOptions& o);
+
+/// The stalled-jam episode over windows (ModeSeparator, and OnboardMonitor over its checks):
+/// `persistence` stall windows confirm it, `persistence` windows that identify the model without
+/// a stall end it; it is `unknown` when it begins within `residual_windows` of a residual alarm;
+/// `peak` is the episode's largest excess.
+struct StallEpisode {
+  int above = 0, below = 0, since_residual = 1 << 30;
+  bool active = false, unknown = false;
+  double peak = 0.0;
+  void Update(bool stall_window, bool identified, bool residual_alarm, double excess,
+              int persistence, int residual_windows);
+};
+
 /// Fills play's stall_fraction and stall_excess from `n` bins of one window.
 void EstimateStall(const Bin* bins, std::size_t n, const ReducedModelParams& model,
                    const SeparationOptions& options, FlankPlay* play);
@@ -133,11 +153,8 @@ class ModeSeparator {
   double jam_peak_ = 0.0;  ///< largest lower bound f - z sigma of the current jam episode
   int jam_age_ = 0;        ///< windows since the episode became a jam
   int overlap_ = 0;        ///< windows per window length (0: no wait)
-  int stall_above_ = 0, stall_below_ = 0;
-  bool stall_ = false;       ///< a stalled-jam episode (EstimateStall) is open
-  double stall_peak_ = 0.0;  ///< largest stall excess of the current stall episode
-  int since_residual_ = 1 << 30;  ///< windows since the last residual alarm
-  bool stall_unknown_ = false;    ///< this stall began soon after a residual alarm
+  StallEpisode stall_;       ///< the stalled-jam episode (EstimateStall)
+  int residual_windows_ = 0;  ///< stall_residual_memory in windows
   bool ambiguous_ = false;   ///< this position-sensor episode is lost motion or a bias
   bool kappa_high_ = false;  ///< this winding episode read kappa significantly above 1
 };

@@ -143,9 +143,7 @@ class OnboardMonitor {
   double blk_stall_sum_ = 0.0;
   std::array<int, kMaxBlocks> ring_stall_n_{};
   std::array<double, kMaxBlocks> ring_stall_sum_{};
-  int stall_above_ = 0, stall_below_ = 0, since_residual_ = 1 << 30;
-  bool stall_ = false, stall_unknown_ = false;
-  double stall_peak_ = 0.0;
+  StallEpisode stall_;
   void ApplyStall(bool identified, WindowDiagnosis* d);
 };
 
