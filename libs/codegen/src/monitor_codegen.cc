@@ -228,10 +228,10 @@ std::string Constants(const dx::OnboardModel& m) {
       {"EM_TWO_PHASE_SHIFT", 2.0 * kPhaseShift},
       {"EM_SQRT2", std::sqrt(2.0)},
       // The stalled-jam rule; off as a share no window reaches (no branch on a constant).
-      {"EM_STALL_FRACTION", m.stall_fraction > 0.0 ? m.stall_fraction : 2.0},
-      {"EM_STALL_SPEED", m.stall_speed},
-      {"EM_JAM_FRICTION", m.jam_friction},
-      {"EM_BEARING_WEAR_MAX", m.bearing_wear_max},
+      {"EM_STALL_FRACTION", m.separation.stall_fraction > 0.0 ? m.separation.stall_fraction : 2.0},
+      {"EM_STALL_SPEED", m.separation.stall_speed},
+      {"EM_JAM_FRICTION", m.separation.jam_friction},
+      {"EM_BEARING_WEAR_MAX", m.separation.bearing_wear_max},
   };
   std::string s;
   for (const auto& [name, v] : c) s += fmt::format("#define {} {}\n", name, CDouble(v));

@@ -94,10 +94,7 @@ OnboardModel MakeOnboardModel(const DiagnosisConfig& config, const Calibration& 
   m.step_bins = static_cast<int>(step);
   m.window_blocks = static_cast<int>(window / step);
   if (o.separation.jam) {
-    m.stall_fraction = o.separation.stall_fraction;
-    m.stall_speed = o.separation.stall_speed;
-    m.jam_friction = o.separation.jam_friction;
-    m.bearing_wear_max = o.separation.bearing_wear_max;
+    m.separation = o.separation;
     const double check_s = static_cast<double>(step) * bin_s;
     m.stall_residual_checks =
         static_cast<int>(std::floor(o.separation.stall_residual_memory / check_s + 1e-9));
@@ -244,7 +241,8 @@ void OnboardMonitor::Bin() {
   if (bins_ >= 1) {
     b.w = (theta - prev_theta_) / (t - prev_t_);
     b.dw = (b.w - prev_w_) / (t - prev_t_);
-    if (m_.stall_fraction > 0.0 && !b.electrical_valid && std::abs(b.w) < m_.stall_speed) {
+    if (m_.separation.stall_fraction > 0.0 && !b.electrical_valid &&
+        std::abs(b.w) < m_.separation.stall_speed) {
       // EstimateStall (mode_separation.cc), bin by bin.
       ++blk_stall_n_;
       blk_stall_sum_ += StallExcess(model_, b.force);
@@ -321,7 +319,7 @@ void OnboardMonitor::Check(double t) {
   e.power_weight = m_.power_weight;
   e.rms_position = rms[2];
   out_.diagnosis = detector_.Step(model_, e);
-  if (m_.stall_fraction > 0.0) ApplyStall(e.electrical_identifiable, &out_.diagnosis);
+  if (m_.separation.stall_fraction > 0.0) ApplyStall(e.electrical_identifiable, &out_.diagnosis);
   out_.updated = true;
   ++out_.checks;
   out_.isolated_mode = -1;
@@ -355,10 +353,7 @@ void OnboardMonitor::ApplyStall(bool identified, WindowDiagnosis* d) {
   const double fraction =
       static_cast<double>(n) / static_cast<double>(m_.window_blocks * m_.step_bins);
   const double excess = n > 0 ? sum / n : kNaN;
-  SeparationOptions o;
-  o.stall_fraction = m_.stall_fraction;
-  o.jam_friction = m_.jam_friction;
-  const bool stall_window = full && IsStallWindow(fraction, excess, o);
+  const bool stall_window = full && IsStallWindow(fraction, excess, m_.separation);
   stall_.Update(stall_window, identified, d->alarm[kIndResidual], excess,
                 m_.detection.persistence, m_.stall_residual_checks);
   if (!stall_.active) return;
@@ -370,7 +365,7 @@ void OnboardMonitor::ApplyStall(bool identified, WindowDiagnosis* d) {
   } else {
     d->mode_active[kModeJam] = true;
     d->mode_active[kModeBearingWear] =
-        stall_.peak <= m_.bearing_wear_max && d->alarm[kIndFriction];
+        stall_.peak <= m_.separation.bearing_wear_max && d->alarm[kIndFriction];
     d->severity[kModeJam] = stall_.peak;
     d->severity_sigma[kModeJam] = 0.0;
     d->confidence[kModeJam] = 1.0;

@@ -99,7 +99,7 @@ TEST(OnboardMonitor, ChecksEveryStepAndIsolatesAWindingShort) {
   EXPECT_GT(end.diagnosis.confidence[kModeWindingShort], 0.99);
 }
 
-// A stalled jam on board (OnboardModel::stall_fraction, ModeSeparator's rule): from 6 s the
+// A stalled jam on board (OnboardModel::separation.stall_fraction, ModeSeparator's rule): from 6 s the
 // motor and the ram stand still, the drive is at its limit and the load is 2 kN. The last
 // window's bins are all stalled from 7 s on; two such checks confirm `jam` by 7.5 s, with the
 // severity 1 - (r 2000 / eta_d + tau_c) / (k_t I_max) (the load cell's noise averages out to
@@ -130,7 +130,7 @@ TEST(OnboardMonitor, AStallAtTheCurrentLimitIsAJam) {
   for (const bool on : {false, true}) {
     OnboardModel m = TestModel(o.model);
     if (on) {
-      m.stall_fraction = 0.5;
+      m.separation.stall_fraction = 0.5;
       m.stall_residual_checks = 0;
     }
     OnboardMonitor mon(m);

@@ -56,14 +56,15 @@ struct OnboardModel {
   int bin_samples = 10;           ///< samples per bin
   int step_bins = 25;             ///< bins per check
   int window_blocks = 4;          ///< checks per residual window (window.length / window.step)
-  /// The stalled-jam rule of ModeSeparator (mode_separation.h; separation.jam and
-  /// stall_fraction > 0): over the last window_blocks checks' bins, the share current-limited
-  /// with |w| < stall_speed and their mean unexplained share of the capacity. 0 = off.
-  double stall_fraction = 0.0;
-  double stall_speed = 5.0;          ///< [rad/s]
-  double jam_friction = 0.12;        ///< [1] of capacity
-  double bearing_wear_max = 0.3;     ///< [1] of capacity: beyond it jam alone, else the group
-  int stall_residual_checks = 20;    ///< a stall this many checks after a residual alarm: unknown
+  /// The stalled-jam rule of ModeSeparator (mode_separation.h) over the last window_blocks
+  /// checks' bins: the config's separation options (stall_fraction, stall_speed, jam_friction,
+  /// bearing_wear_max); stall_fraction 0 = off, as it is when separation.jam is off.
+  SeparationOptions separation = [] {
+    SeparationOptions o;
+    o.stall_fraction = 0.0;
+    return o;
+  }();
+  int stall_residual_checks = 20;    ///< stall_residual_memory in checks
 };
 
 /// The monitor model of a calibrated configuration at a nominal sample rate [Hz]. Throws
