@@ -231,9 +231,9 @@ void PrintEvaluation(const nlohmann::json& j) {
   std::printf("evaluated %d run(s): %.3g h of operation, %.3g h of it fault-free\n",
               j.value("runs", 0), j.value("simulated_hours", 0.0), j.value("healthy_hours", 0.0));
   std::printf("  %-16s %14s %10s %14s %22s %22s\n", "mode", "false alarms/h", "detected",
-              "mean delay s", "severity RMSE % FS", "tracked severity");
-  std::printf("  %-16s %14s %10s %14s %22s %22s\n", "", "(fault-free)", "onsets", "",
-              "mild / moderate-severe", "mild / moderate-severe");
+              "delay s", "severity RMSE % FS", "tracked severity");
+  std::printf("  %-16s %14s %10s %14s %22s %22s\n", "", "(fault-free)", "onsets",
+              "median / mean", "mild / moderate-severe", "mild / moderate-severe");
   for (const char* m : {"winding_short", "bearing_wear", "position_sensor"}) {
     const auto& dd = j["detection_delay"][m];
     const auto& sv = j["severity"][m];
@@ -243,14 +243,18 @@ void PrintEvaluation(const nlohmann::json& j) {
     };
     std::printf("  %-16s %14s %10s %14s %22s %22s\n", m, Num(fa[m]["per_hour"], "{:.3g}").c_str(),
                 fmt::format("{}/{}", onsets - missed, onsets).c_str(),
-                Num(dd["all"]["mean_s"], "{:.2f}").c_str(),
+                fmt::format("{} / {}", Num(dd["all"]["median_s"], "{:.2f}"),
+                            Num(dd["all"]["mean_s"], "{:.2f}"))
+                    .c_str(),
                 pair("rmse_mild_pct_fs", "rmse_moderate_severe_pct_fs").c_str(),
                 pair("rmse_mild_tracked_pct_fs", "rmse_moderate_severe_tracked_pct_fs").c_str());
   }
   const auto& any = fa["any_mode_in_healthy_time"];
-  std::printf("  any mode in fault-free time: %d false alarm(s) in %.3g h (%s per hour)\n",
-              any.value("count", 0), any.value("healthy_hours", 0.0),
-              Num(any["per_hour"], "{:.3g}").c_str());
+  std::printf(
+      "  any mode in fault-free time: %d false alarm(s) in %.3g h (%s per hour, exact 95 %% upper "
+      "bound %s)\n",
+      any.value("count", 0), any.value("healthy_hours", 0.0), Num(any["per_hour"], "{:.3g}").c_str(),
+      Num(any["per_hour_upper_95"], "{:.3g}").c_str());
   const auto& iso = j["isolation"];
   std::printf("  isolation: %d of %d detected single-fault windows correct (%s %%)\n",
               iso.value("correct_windows", 0), iso.value("detected_windows", 0),

@@ -6,6 +6,7 @@
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/json.h"
+#include "emaphm/core/statistics.h"
 
 namespace emaphm::diagnosis {
 
@@ -283,6 +284,8 @@ nlohmann::json DelayJson(const EvaluationTotals& t, int m) {
       double sum = 0.0;
       for (double x : v) sum += x;
       o["mean_s"] = sum / static_cast<double>(v.size());
+      o["median_s"] = Quantile(v, 0.5);
+      o["p90_s"] = Quantile(v, 0.9);
       o["max_s"] = *std::max_element(v.begin(), v.end());
     }
     return o;
@@ -316,6 +319,14 @@ nlohmann::json EvaluationToJson(const EvaluationTotals& t, const EvaluationOptio
   for (int m = 0; m < 3; ++m) {
     j["severity"][ModeName(m)] = SeverityJson(t, ev, m);
     j["detection_delay"][ModeName(m)] = DelayJson(t, m);
+    const std::vector<double>& fe = t.final_relative_error[m];
+    nlohmann::json f = {{"runs", fe.size()}};
+    if (!fe.empty()) {
+      f["median_relative_error"] = Quantile(fe, 0.5);
+      f["max_relative_error"] = *std::max_element(fe.begin(), fe.end());
+      f["runs_within_5pct"] = std::count_if(fe.begin(), fe.end(), [](double e) { return e <= 0.05; });
+    }
+    j["final_severity"][ModeName(m)] = f;
     j["false_alarms"][ModeName(m)] = {
         {"count", t.false_alarms[m]},
         {"fault_free_hours", t.fault_free_seconds[m] / 3600.0},
@@ -343,12 +354,15 @@ nlohmann::json EvaluationToJson(const EvaluationTotals& t, const EvaluationOptio
       {"not_identifiable_windows", t.phase_unidentified},
       {"accuracy_of_named", named > 0 ? nlohmann::json(static_cast<double>(t.phase_correct) / named)
                                       : nlohmann::json()}};
+  const double healthy_h = t.healthy_seconds / 3600.0;
   j["false_alarms"]["any_mode_in_healthy_time"] = {
       {"count", t.false_alarms_any},
-      {"healthy_hours", t.healthy_seconds / 3600.0},
-      {"per_hour", t.healthy_seconds > 0
-                       ? nlohmann::json(t.false_alarms_any / (t.healthy_seconds / 3600.0))
-                       : nlohmann::json()}};
+      {"healthy_hours", healthy_h},
+      {"per_hour",
+       healthy_h > 0 ? nlohmann::json(t.false_alarms_any / healthy_h) : nlohmann::json()},
+      {"per_hour_upper_95", healthy_h > 0
+                                ? nlohmann::json(PoissonUpperBound(t.false_alarms_any, 0.95) / healthy_h)
+                                : nlohmann::json()}};
   nlohmann::json cm;
   int correct = 0, detected = 0, single = 0;
   for (int a = 0; a < EvaluationTotals::kClasses; ++a) {

@@ -110,6 +110,8 @@ void EvaluationTotals::Merge(const EvaluationTotals& o) {
                               o.delays_moderate[m].end());
     onsets[m] += o.onsets[m];
     missed[m] += o.missed[m];
+    final_relative_error[m].insert(final_relative_error[m].end(), o.final_relative_error[m].begin(),
+                                   o.final_relative_error[m].end());
     fault_free_seconds[m] += o.fault_free_seconds[m];
   }
   for (int m = 0; m < kNumModes; ++m) {
@@ -346,8 +348,23 @@ EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
     }
   }
   if (!r.windows.empty()) {
+    const WindowRecord& last = r.windows.back();
     for (int m = 0; m < kNumModes; ++m) {
-      tot.runs_final_mode[m] = r.windows.back().diagnosis.mode_active[m] ? 1 : 0;
+      tot.runs_final_mode[m] = last.diagnosis.mode_active[m] ? 1 : 0;
+    }
+    // The severity reported at the end of the run against a steady truth there.
+    const std::size_t k0 = IndexAtOrAfter(t, last.estimate.t_start);
+    const std::size_t k1 = std::min(IndexAtOrAfter(t, last.estimate.t_end) + 1, ts.size());
+    if (k1 > k0) {
+      const WindowTruth wt = TruthOver(truth, k0, k1);
+      for (int m = 0; m < 3; ++m) {
+        const bool steady = wt.hi[m] - wt.lo[m] <= ev.steady_tolerance * ev.full_scale[m];
+        const double tracked = last.diagnosis.severity_tracked[m];
+        const double est = std::isfinite(tracked) ? tracked : last.diagnosis.severity[m];
+        if (steady && wt.all_active[m] && std::isfinite(est) && wt.mean[m] != 0.0) {
+          tot.final_relative_error[m].push_back(std::abs(est - wt.mean[m]) / std::abs(wt.mean[m]));
+        }
+      }
     }
   }
   for (int m = 0; m < 3; ++m) AddDelays(r, truth, t, ev, m, &tot);

@@ -90,6 +90,53 @@ TEST(Evaluation, HandWorkedMetrics) {
               1.0, 1e-9);
   EXPECT_NEAR(j["severity"]["winding_short"]["max_abs_error_moderate_severe_tracked"].get<double>(),
               0.01, 1e-12);
+  // One onset: median and 90th percentile of the delays are that delay.
+  EXPECT_NEAR(j["detection_delay"]["winding_short"]["all"]["median_s"].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(j["detection_delay"]["winding_short"]["all"]["p90_s"].get<double>(), 1.0, 1e-9);
+  // The last window [9, 10]: tracked severity 0.31 against 0.3, relative error 1/30; the bearing
+  // and the sensor have no fault there, so no final error.
+  ASSERT_EQ(t.final_relative_error[0].size(), 1u);
+  EXPECT_NEAR(t.final_relative_error[0][0], 0.01 / 0.3, 1e-9);
+  EXPECT_TRUE(t.final_relative_error[1].empty());
+  EXPECT_EQ(j["final_severity"]["winding_short"]["runs"].get<int>(), 1);
+  EXPECT_NEAR(j["final_severity"]["winding_short"]["median_relative_error"].get<double>(),
+              0.01 / 0.3, 1e-9);
+  EXPECT_EQ(j["final_severity"]["winding_short"]["runs_within_5pct"].get<int>(), 1);
+  EXPECT_EQ(j["final_severity"]["bearing_wear"]["runs"].get<int>(), 0);
+  // Healthy time 4 s with one false alarm (bearing at 2.0 s): the exact 95 % upper bound of the
+  // rate is chi2_0.95(4) / 2 = 4.743865 per 4 s = 4269.5 per hour.
+  const auto& any = j["false_alarms"]["any_mode_in_healthy_time"];
+  EXPECT_EQ(any["count"].get<int>(), 1);
+  EXPECT_NEAR(any["per_hour_upper_95"].get<double>() / (4.743865 * 3600.0 / 4.0), 1.0, 0.01);
+}
+
+// Merged runs: the delay median and 90th percentile interpolate between order statistics, and
+// the final errors of the runs are pooled.
+TEST(Evaluation, MergedDelaysAndFinalErrors) {
+  EvaluationTotals a, b, c;
+  a.delays[0] = {0.5, 2.0};
+  b.delays[0] = {1.0};
+  c.delays[0] = {4.0};
+  a.onsets[0] = 2;
+  b.onsets[0] = 1;
+  c.onsets[0] = 2;
+  c.missed[0] = 1;
+  a.final_relative_error[2] = {0.01};
+  b.final_relative_error[2] = {0.08};
+  a.Merge(b);
+  a.Merge(c);
+  const auto j = EvaluationToJson(a, EvaluationOptions{});
+  const auto& d = j["detection_delay"]["winding_short"];
+  EXPECT_EQ(d["onsets"].get<int>(), 5);
+  EXPECT_EQ(d["missed"].get<int>(), 1);
+  // Sorted 0.5, 1.0, 2.0, 4.0: median at position 1.5 -> 1.5; 90 % at 2.7 -> 2.0 + 0.7 * 2.0.
+  EXPECT_NEAR(d["all"]["median_s"].get<double>(), 1.5, 1e-12);
+  EXPECT_NEAR(d["all"]["p90_s"].get<double>(), 3.4, 1e-12);
+  const auto& f = j["final_severity"]["position_sensor"];
+  EXPECT_EQ(f["runs"].get<int>(), 2);
+  EXPECT_NEAR(f["median_relative_error"].get<double>(), 0.045, 1e-12);
+  EXPECT_NEAR(f["max_relative_error"].get<double>(), 0.08, 1e-12);
+  EXPECT_EQ(f["runs_within_5pct"].get<int>(), 1);
 }
 
 // A fault the evaluation has no mode for (a jam: `fault.test.screw.jam_force.offset` from 6 s)

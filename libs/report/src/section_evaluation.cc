@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "section.h"
-#include "stats.h"
+#include "emaphm/core/statistics.h"
 #include "vega.h"
 
 namespace emaphm::report {

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <vector>
 
-#include "stats.h"
 
 namespace emaphm::report {
 namespace {
@@ -73,15 +72,6 @@ TEST(ActiveIntervals, FromFirstActiveToFirstInactiveSample) {
       t, [&](std::size_t i) { return a[i] == 1; }, "x", 1);
   ASSERT_EQ(merged.size(), 1u);
   EXPECT_EQ(merged[0].x1, 5);
-}
-
-TEST(PoissonUpperBound, ExactValues) {
-  // k = 0: exp(-lambda) = 0.05 -> lambda = -ln 0.05.
-  EXPECT_NEAR(PoissonUpperBound(0, 0.95), -std::log(0.05), 1e-9);
-  // k = 1: exp(-l)(1 + l) = 0.05 -> l = 4.743865 (chi2_{0.95}(4) / 2 = 9.487729 / 2).
-  EXPECT_NEAR(PoissonUpperBound(1, 0.95), 9.487729 / 2, 1e-5);
-  // k = 5: chi2_{0.95}(12) / 2 = 21.02607 / 2.
-  EXPECT_NEAR(PoissonUpperBound(5, 0.95), 21.02607 / 2, 1e-4);
 }
 
 }  // namespace

@@ -14,8 +14,6 @@ namespace emaphm::workflow {
 
 namespace {
 
-constexpr double kZ95 = 1.959963984540054;
-
 // Accumulates the runs of one group.
 struct Group {
   int64_t runs = 0, scored = 0, detected = 0, isolated = 0, isolated_unique = 0;
@@ -77,19 +75,10 @@ struct HealthyGroup {
   [[nodiscard]] HealthyFigures Figures() const {
     HealthyFigures out = f;
     out.rate_per_h = f.hours > 0 ? static_cast<double>(f.false_alarms) / f.hours : std::nan("");
-    out.rate_upper_95_per_h = f.hours > 0 ? PoissonUpper95(f.false_alarms) / f.hours : std::nan("");
+    out.rate_upper_95_per_h = f.hours > 0 ? PoissonUpperBound(f.false_alarms, 0.95) / f.hours : std::nan("");
     return out;
   }
 };
-
-double PoissonCdf(int64_t k, double lambda) {
-  double term = std::exp(-lambda), sum = term;
-  for (int64_t i = 1; i <= k; ++i) {
-    term *= lambda / static_cast<double>(i);
-    sum += term;
-  }
-  return sum;
-}
 
 nlohmann::json FiguresJson(const DetectionFigures& f) {
   const nlohmann::json d = {JsonNumber(f.detection_interval[0]), JsonNumber(f.detection_interval[1])};
@@ -127,33 +116,6 @@ std::string Pct(double p) { return std::isfinite(p) ? fmt::format("{:.1f}", 100.
 std::string Num(double v) { return std::isfinite(v) ? fmt::format("{:.3g}", v) : "-"; }
 
 }  // namespace
-
-std::array<double, 2> WilsonInterval(int64_t k, int64_t n) {
-  if (n <= 0) return {0.0, 1.0};
-  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = kZ95 * kZ95;
-  const double denom = 1.0 + z2 / nn;
-  const double center = (p + z2 / (2.0 * nn)) / denom;
-  const double half = kZ95 * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn)) / denom;
-  return {std::max(0.0, center - half), std::min(1.0, center + half)};
-}
-
-double PoissonUpper95(int64_t k) {
-  double lo = 0.0, hi = 10.0 + 3.0 * static_cast<double>(k);
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (PoissonCdf(k, mid) > 0.05 ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto i = static_cast<std::size_t>(std::floor(pos));
-  const double frac = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] + frac * (v[i + 1] - v[i]) : v[i];
-}
 
 CampaignSummary SummarizeCampaign(const std::vector<RunRecord>& runs,
                                   const std::vector<DiagnosisOutputLink>& outputs) {

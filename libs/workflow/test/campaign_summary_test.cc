@@ -1,6 +1,6 @@
-// Campaign scoring: the Wilson interval, the Poisson upper bound and the quantiles against
-// hand-worked values; one run's score against its detections; the summary's counts, confusion
-// matrix and severity errors on hand-made run records.
+// Campaign scoring: one run's score against its detections; the summary's counts, confusion
+// matrix and severity errors on hand-made run records (the statistics themselves are tested in
+// core/test/statistics_test.cc).
 #include "emaphm/workflow/campaign_summary.h"
 
 #include <gtest/gtest.h>
@@ -10,39 +10,6 @@
 
 namespace emaphm::workflow {
 namespace {
-
-TEST(CampaignStatistics, WilsonIntervalHandWorked) {
-  // k = 8, n = 10, z = 1.96: z^2 = 3.8415; denominator 1.38415; center (0.8 + 0.19207) / 1.38415
-  // = 0.71681; half 1.96 sqrt(0.016 + 0.0096037) / 1.38415 = 0.22657 -> [0.4902, 0.9433].
-  const auto a = WilsonInterval(8, 10);
-  EXPECT_NEAR(a[0], 0.4902, 1e-4);
-  EXPECT_NEAR(a[1], 0.9433, 1e-4);
-  // k = 0: lower 0, upper z^2 / (n + z^2) = 3.8415 / 13.8415 = 0.27753.
-  const auto b = WilsonInterval(0, 10);
-  EXPECT_DOUBLE_EQ(b[0], 0.0);
-  EXPECT_NEAR(b[1], 0.27753, 1e-5);
-  const auto c = WilsonInterval(10, 10);
-  EXPECT_NEAR(c[0], 1.0 - 0.27753, 1e-5);
-  EXPECT_DOUBLE_EQ(c[1], 1.0);
-  const auto none = WilsonInterval(0, 0);
-  EXPECT_EQ(none[0], 0.0);
-  EXPECT_EQ(none[1], 1.0);
-}
-
-TEST(CampaignStatistics, PoissonUpperBound) {
-  // P(X <= k; lambda) = 0.05: k = 0 -> -ln 0.05 = 2.99573; k = 1 -> 4.74386; k = 2 -> 6.29579
-  // (chi-square quantile chi2_0.95(2k + 2) / 2).
-  EXPECT_NEAR(PoissonUpper95(0), 2.995732, 1e-5);
-  EXPECT_NEAR(PoissonUpper95(1), 4.743865, 1e-5);
-  EXPECT_NEAR(PoissonUpper95(2), 6.295794, 1e-5);
-}
-
-TEST(CampaignStatistics, Quantiles) {
-  EXPECT_DOUBLE_EQ(Quantile({3, 1, 2}, 0.5), 2.0);
-  EXPECT_DOUBLE_EQ(Quantile({1, 2, 3, 4}, 0.5), 2.5);
-  EXPECT_NEAR(Quantile({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 0.9), 9.1, 1e-12);  // 1 + 0.9 * 9
-  EXPECT_TRUE(std::isnan(Quantile({}, 0.5)));
-}
 
 CampaignSpec Spec() {
   CampaignSpec s;

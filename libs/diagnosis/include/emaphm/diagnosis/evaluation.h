@@ -49,6 +49,10 @@ struct EvaluationTotals {
   std::array<std::vector<double>, 3> delays;           ///< all detected onsets [s]
   std::array<std::vector<double>, 3> delays_moderate;  ///< onsets reaching mild_fraction FS
   std::array<int, 3> onsets{}, missed{};
+  /// Per run whose last window has a steady fault of mode m at or above its detect level: the
+  /// relative error |estimate - truth| / |truth| of the severity reported there (the tracked
+  /// one where finite, else the window's); "final bias error" of issue 13's targets.
+  std::array<std::vector<double>, 3> final_relative_error;
   std::array<int, kNumModes> false_alarms{};
   std::array<double, 3> fault_free_seconds{};
   double healthy_seconds = 0.0;  ///< time with no fault of any mode

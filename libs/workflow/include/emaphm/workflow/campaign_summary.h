@@ -21,16 +21,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "emaphm/core/statistics.h"  // WilsonInterval, PoissonUpperBound, Quantile
 #include "emaphm/workflow/campaign_run.h"
 
 namespace emaphm::workflow {
-
-/// 95 % Wilson score interval of k successes in n trials ({0, 1} for n = 0).
-[[nodiscard]] std::array<double, 2> WilsonInterval(int64_t k, int64_t n);
-/// One-sided 95 % upper bound of a Poisson mean after observing k events.
-[[nodiscard]] double PoissonUpper95(int64_t k);
-/// Quantile q in [0, 1] by linear interpolation between order statistics (NaN if empty).
-[[nodiscard]] double Quantile(std::vector<double> values, double q);
 
 /// Detection figures of a group of fault runs (a mode, a level, an envelope point).
 struct DetectionFigures {
