@@ -49,6 +49,7 @@ struct DiagnoseArgs {
   std::vector<std::string> draws;  // evaluate --draw KEY=LO:HI
   bool allow_faults = false;
   bool json_stdout = false;  // diagnose evaluate --json
+  int threads = 1;           // diagnose evaluate --threads
 };
 
 struct Loaded {
@@ -280,6 +281,7 @@ int RunEvaluate(const DiagnoseArgs& a) {
     co.scenario = a.scenario;
     co.runs = a.runs;
     co.first_seed = a.first_seed;
+    co.threads = a.threads;
     co.overrides = a.sets;
     co.dispersions = workflow::ParseDispersions(a.disperse);
     if (!a.envelope.empty()) {
@@ -382,6 +384,11 @@ void RegisterDiagnose(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   ev->add_option("--first-seed", args->first_seed, "seed of the first run of --scenario")
+      ->capture_default_str();
+  ev->add_option("--threads", args->threads,
+                 "simulate and diagnose this many --scenario runs at once (the report is the "
+                 "same bytes whatever the number)")
+      ->check(CLI::Range(1, 1024))
       ->capture_default_str();
   ev->add_option("--set", args->sets, "scenario override key=value (repeatable)");
   ev->add_option("--disperse", args->disperse,

@@ -2,8 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "emaphm/core/error.h"
 #include "emaphm/core/random.h"
@@ -64,6 +70,7 @@ bool CampaignOptions::IsValid(std::string* error) const {
   };
   if (scenario.empty()) return fail("campaign: no scenario file");
   if (runs < 1) return fail("campaign: runs must be >= 1");
+  if (threads < 1 || threads > 1024) return fail("campaign: threads must be in [1, 1024]");
   for (const Dispersion& d : dispersions) {
     if (!SigmaInRange(d.relative_sigma)) {
       return fail("campaign: relative sigma of '" + d.key + "' must be in [0, 0.5)");
@@ -136,19 +143,49 @@ EvaluationSummary RunCampaign(const CampaignOptions& options, const DiagnosisSet
   std::string why;
   if (!options.IsValid(&why)) throw InputError(why);
   if (!simulate) simulate = ScenarioFileSimulator(options);
-  EvaluationSummary out;
   const std::vector<Unit> units = DrawUnits(options);
-  for (const Unit& u : units) {
-    const TimeSeries series = simulate(u);
-    dx::ExtractOptions eo = setup.options.extract;
-    eo.source_name = fmt::format("{} (seed {})", options.scenario, u.seed);
-    const dx::SampleData samples = dx::ExtractSamples(series, setup.options.signals, eo);
-    UnitResult r;
-    r.unit = u;
-    r.totals = DiagnoseAndEvaluate(series, samples, setup, &r.detections);
-    out.totals.Merge(r.totals);
-    out.units.push_back(std::move(r));
-    if (progress) progress({"simulated", u.index + 1, options.runs});
+  const std::size_t n = units.size();
+  std::vector<std::optional<UnitResult>> results(n);
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex progress_mutex;
+  int done = 0;
+  const auto work = [&] {
+    for (std::size_t i = next++; i < n && !failed; i = next++) {
+      const Unit& u = units[i];
+      try {
+        const TimeSeries series = simulate(u);
+        dx::ExtractOptions eo = setup.options.extract;
+        eo.source_name = fmt::format("{} (seed {})", options.scenario, u.seed);
+        const dx::SampleData samples = dx::ExtractSamples(series, setup.options.signals, eo);
+        UnitResult r;
+        r.unit = u;
+        r.totals = DiagnoseAndEvaluate(series, samples, setup, &r.detections);
+        results[i] = std::move(r);
+      } catch (...) {
+        errors[i] = std::current_exception();
+        failed = true;
+      }
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        progress({"simulated", ++done, options.runs});
+      }
+    }
+  };
+  const int threads = static_cast<int>(std::min<std::size_t>(
+      static_cast<std::size_t>(std::max(options.threads, 1)), std::max<std::size_t>(n, 1)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  EvaluationSummary out;
+  for (std::optional<UnitResult>& r : results) {  // in unit order: the same sums on any threads
+    out.totals.Merge(r->totals);
+    out.units.push_back(std::move(*r));
   }
   return out;
 }

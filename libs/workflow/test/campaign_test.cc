@@ -6,8 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "emaphm/core/error.h"
@@ -127,6 +130,45 @@ TEST(Campaign, UsesTheGivenStepAndMergesRunsInOrder) {
   EXPECT_EQ(jd["runs_detail"][0]["runs_isolated"], own["runs_isolated"]);
   EXPECT_EQ(jd["runs_detail"][0]["runs_isolated"]["winding_short"]["runs"], 1);
   EXPECT_FALSE(jd["runs_detail"][1].contains("severity"));  // not drawn: seed and dispersion
+}
+
+// Threads: the units are taken in any order, but the report is the same bytes as on one thread,
+// the progress counts up one call at a time, and of two failing units the lower index is
+// reported whatever finished first.
+TEST(Campaign, ThreadsGiveTheSameBytes) {
+  CampaignOptions o = Options(7);
+  const std::string one =
+      EvaluationSummaryToJson(RunCampaign(o, QuietSetup(), {}, SyntheticUnit),
+                              dx::EvaluationOptions{})
+          .dump();
+  o.threads = 3;
+  std::vector<int> done;
+  const std::string three =
+      EvaluationSummaryToJson(
+          RunCampaign(o, QuietSetup(), [&](const Progress& p) { done.push_back(p.done); },
+                      SyntheticUnit),
+          dx::EvaluationOptions{})
+          .dump();
+  EXPECT_EQ(one, three);
+  EXPECT_EQ(done, (std::vector<int>{1, 2, 3, 4, 5, 6, 7}));
+  const UnitSimulator failing = [](const Unit& u) {
+    if (u.seed == 12) throw std::runtime_error("seed 12 failed");
+    if (u.seed == 9) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the later failure first
+      throw std::runtime_error("seed 9 failed");
+    }
+    return SyntheticUnit(u);
+  };
+  try {
+    (void)RunCampaign(o, QuietSetup(), {}, failing);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "seed 9 failed");
+  }
+  o.threads = 0;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "campaign: threads must be in [1, 1024]");
 }
 
 TEST(Campaign, RecordedRunsFollowTheSimulatedOnes) {

@@ -49,6 +49,9 @@ struct CampaignOptions {
   /// Duty cycles drawn per unit from this envelope (DrawDutyCycle with the unit's seed and the
   /// scenario's duration), applied after `overrides`; none: every unit runs the scenario's.
   std::optional<DutyCycleEnvelope> envelope;
+  /// Units run on this many threads at once (1..1024); the totals are merged in unit order, so
+  /// the result is the same bytes whatever the number.
+  int threads = 1;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -125,8 +128,9 @@ struct Progress {
 };
 using ProgressCallback = std::function<void(const Progress&)>;
 
-/// Diagnoses and evaluates every unit of `options`, in order. `simulate` empty uses
-/// ScenarioFileSimulator(options).
+/// Diagnoses and evaluates every unit of `options` on `options.threads` threads and merges them
+/// in unit order; the first failing unit (lowest index) rethrows its exception. `progress` is
+/// called from one thread at a time. `simulate` empty uses ScenarioFileSimulator(options).
 [[nodiscard]] EvaluationSummary RunCampaign(const CampaignOptions& options,
                                             const DiagnosisSetup& setup,
                                             const ProgressCallback& progress = {},
