@@ -211,17 +211,22 @@ def score(dirname):
                 counts["unknown only"] += 1  # only its group partner or unknown
         total = j["runs"]
         detected = total - counts["nothing"]
-        what = mode if mode else "unknown"
         target = (f"isolated as {mode} (or unknown), not as another mode" if mode else
                   "reported as unknown, not as another mode")
         rows.append(row(n, target,
                         counts["another mode"] / total, "0 runs another mode",
                         counts["another mode"] == 0,
-                        f"{what} {counts['named']}, unknown {counts['unknown only']}, another "
+                        (f"{mode} {counts['named']}, " if mode else "") +
+                        f"unknown {counts['unknown only']}, another "
                         f"mode {counts['another mode']}, no alarm {counts['nothing']} of {total}; "
                         f"detected {detected}" + (f"; another mode: {wrong[:8]}" if wrong else "")))
         if n == "demagnetization":
             end = j["runs_isolated"]
+            first = sum(1 for run in j["runs_detail"]
+                        if "winding_short" in run_modes(run) and "demagnetization" in run_modes(run))
+            rows.append(row(n, "runs that reported winding_short before demagnetization",
+                            first / total, "(transient misisolation)", None,
+                            f"{first} of {total}"))
             rows.append(row(n, "at the end: demagnetization / winding_short",
                             end["demagnetization"]["runs_at_end"] / total, "(separated)", None,
                             f"{end['demagnetization']['runs_at_end']} / "

@@ -74,10 +74,12 @@ std::vector<PhaseBinStats> PhaseAsymmetryBins(const SampleData& d, std::size_t b
   if (bin_samples < 1 || n < 3 || d.phase_current[0].size() != n) return bins;
   bins.resize(n / bin_samples);
   std::vector<double> mag(n), prefix(n + 1, 0.0);
+  std::vector<int> limited_prefix(n + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
     const double ia = d.phase_current[0][k], ib = d.phase_current[1][k], ic = d.phase_current[2][k];
     mag[k] = std::sqrt(ia * ia + ib * ib + ic * ic);
     prefix[k + 1] = prefix[k] + mag[k];
+    limited_prefix[k + 1] = limited_prefix[k] + (d.limited[k] != 0 ? 1 : 0);
   }
   const double dt = (d.t.back() - d.t.front()) / static_cast<double>(n - 1);
   const auto r_max = static_cast<std::size_t>(std::max(1.0, std::floor(0.5 * o.max_period / dt)));
@@ -90,6 +92,9 @@ std::vector<PhaseBinStats> PhaseAsymmetryBins(const SampleData& d, std::size_t b
       ++r;
     }
     if (r > r_max || r > k || k + r >= n) continue;  // slower than max_period, or at the ends
+    // A current-limited sample inside the period clips |i| there, so M_k is not the mean the
+    // modulation is measured against: skip (options.skip_limited_periods).
+    if (o.skip_limited_periods && limited_prefix[k + r + 1] - limited_prefix[k - r] > 0) continue;
     // Mean over exactly one period: the 2r - 1 inner samples and the two end samples with the
     // weight f that completes N = 2 pi / (angle per sample) samples, f = (N - (2r - 1)) / 2.
     const double per_sample =

@@ -443,6 +443,39 @@ TEST(PhaseAsymmetry, SymmetricCurrentsGiveZeroWithinTheirSigma) {
   EXPECT_LT(rms_z, 1.5);
 }
 
+// Symmetric currents that run into the drive's current limit (|i| 1.8 times the running level,
+// flagged limited) for the first 1.5 rad of every third electrical period, always at the same
+// angle, as the acceleration of a repeated move does at the same rotor position. The limited
+// samples themselves are skipped, but a sample whose period holds some of them sees a mean M_k
+// that is too high, so q is biased there, and the bias depends on the angle: it correlates with
+// the shares. Skipping those periods (the default) removes that spurious asymmetry; counting
+// them reads the symmetric unit above the floor of h_a, as a short.
+TEST(PhaseAsymmetry, APeriodWithACurrentLimitedSampleIsSkipped) {
+  const double kClipEnd = 1.5, kClipScale = 1.8;
+  SampleData d = ModulatedCurrents({0.0, 0.0, 0.0}, 0.01, 3);
+  int clipped = 0;
+  for (std::size_t k = 0; k < d.t.size(); ++k) {
+    const double the = d.theta[k] * 4.0, turns = std::floor(the / (2.0 * std::numbers::pi));
+    if (static_cast<int>(turns) % 3 == 0 && the - 2.0 * std::numbers::pi * turns < kClipEnd) {
+      for (auto& c : d.phase_current) c[k] *= kClipScale;
+      d.limited[k] = 1;
+      ++clipped;
+    }
+  }
+  ASSERT_GT(clipped, 300);
+  PhaseAsymmetryOptions skip, keep;
+  keep.skip_limited_periods = false;
+  const auto bins_skip = PhaseAsymmetryBins(d, 10, 4, skip);
+  const auto bins_keep = PhaseAsymmetryBins(d, 10, 4, keep);
+  const PhaseAsymmetry a = EstimatePhaseAsymmetry(bins_skip.data(), 100, skip);
+  const PhaseAsymmetry b = EstimatePhaseAsymmetry(bins_keep.data(), 100, keep);
+  ASSERT_TRUE(a.valid);
+  ASSERT_TRUE(b.valid);
+  for (int p = 0; p < 3; ++p) EXPECT_LT(std::abs(a.coefficient[p]), 0.005) << p;
+  EXPECT_GT(b.statistic, 0.02);  // above the floor of h_a: it would name a short
+  EXPECT_LT(a.samples, b.samples);
+}
+
 TEST(PhaseAsymmetry, NotAvailableWithoutPhaseCurrentsOrBelowTheCurrentFloor) {
   SampleData none = ModulatedCurrents({0.0, 0.0, 0.0}, 0.0, 1);
   for (auto& v : none.phase_current) v.clear();

@@ -11,7 +11,8 @@
 //           |theta_{k+r} - theta_{k-r}|) samples per period, M_k = (sum_{|j-k|<r} |i|_j + f
 //           (|i|_{k-r} + |i|_{k+r})) / (2r - 1 + 2f), f = (N - 2r + 1) / 2 in [0, 1]
 //           (r <= max_period / (2 dt); samples slower than that, or with M_k < min_current, are
-//           skipped: there the modulation cannot be told from the mean)
+//           skipped: there the modulation cannot be told from the mean; so are samples whose
+//           period [k - r, k + r] holds a current-limited sample, whose clipped |i| biases M_k)
 //   w_p,k = i_p,k^2 / |i|_k^2                                  phase share, sum_p w_p = 1
 //   q_k   = sum_p beta_p w_p,k + alpha + e_k                   least squares over the window
 // The shares sum to one, so only the centred coefficients beta_p - mean(beta) are defined; they
@@ -62,6 +63,9 @@ struct PhaseAsymmetryOptions {
   /// whose own a exceeds z sigma have the same lowest phase (the pattern can rotate with the
   /// operating point; an inconsistent episode reports the phase as not identifiable)
   double phase_agreement = 0.8;
+  /// skip a sample whose electrical period holds a current-limited sample (the clipped |i| biases
+  /// the period's mean M_k and reads as an asymmetry); false: only the limited samples are skipped
+  bool skip_limited_periods = true;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
