@@ -169,9 +169,11 @@ void ParseDetection(const yaml::Node& n, DetectionOptions* d) {
 
 void ParseIsolation(const yaml::Node& n, PhaseAsymmetryOptions* o) {
   n.CheckKeys({"phase_asymmetry", "min_current", "max_period", "covariance_lag", "min_samples",
-               "min_threshold", "z", "phase_agreement", "skip_limited_periods"});
+               "min_threshold", "z", "phase_agreement", "skip_limited_periods",
+               "group_undecided"});
   o->enabled = n.Get<bool>("phase_asymmetry", o->enabled);
   o->skip_limited_periods = n.Get<bool>("skip_limited_periods", o->skip_limited_periods);
+  o->group_undecided = n.Get<bool>("group_undecided", o->group_undecided);
   Positive(n, "min_current", &o->min_current);
   Positive(n, "max_period", &o->max_period);
   AtLeast(n, "covariance_lag", 0, &o->covariance_lag);

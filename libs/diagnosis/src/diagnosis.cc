@@ -140,7 +140,7 @@ DiagnosisResult Diagnose(const SampleData& data, const Calibration& calibration,
       isolate ? EstimateWindowAsymmetries(data, options) : std::vector<PhaseAsymmetry>();
   WindingIsolator isolator(cal.asymmetry, options.detection.persistence,
                            options.window.length / options.window.step,
-                           options.isolation.phase_agreement);
+                           options.isolation.phase_agreement, options.isolation.group_undecided);
   const std::vector<FlankPlay> plays = options.separation.backlash || options.separation.jam
                                            ? EstimateWindowPlays(data, cal.model, options)
                                            : std::vector<FlankPlay>();

@@ -256,6 +256,11 @@ void WindingIsolator::Apply(const PhaseAsymmetry& a, WindowDiagnosis* d) {
     d->mode_active[kModeWindingShort] = false;
     d->mode_active[kModeDemagnetization] = true;
     d->mode_mask = (d->mode_mask & ~(1 << kModeWindingShort)) | (1 << kModeDemagnetization);
+  } else if (group_undecided_ && e.statistic < th_.h) {
+    // Undecided, and the estimate itself is below the short level: the signals cannot yet tell
+    // a short from a flux loss, so both are reported (the ambiguity group).
+    d->mode_active[kModeDemagnetization] = true;
+    d->mode_mask |= 1 << kModeDemagnetization;
   }
 }
 

@@ -568,6 +568,30 @@ TEST(PhaseAsymmetry, IsolatorSeparatesShortDemagnetisationAndNotIdentifiable) {
     EXPECT_FALSE(d.mode_active[kModeDemagnetization]);
     EXPECT_EQ(d.shorted_phase, -1);
   }
+  // The same with group_undecided: from the second window (persistence 2) the undecided episode,
+  // whose a = 0.003 is below h, is the group {winding_short, demagnetization}.
+  WindingIsolator grouped(th, 2, 4.0, 0.8, true);
+  for (int k = 0; k < 4; ++k) {
+    d = alarm;
+    grouped.Apply(vague, &d);
+    EXPECT_TRUE(d.mode_active[kModeWindingShort]);
+    EXPECT_EQ(d.mode_active[kModeDemagnetization], k >= 1) << k;
+    EXPECT_EQ(d.mode_mask, k >= 1 ? (1 << kModeWindingShort) | (1 << kModeDemagnetization)
+                                  : 1 << kModeWindingShort);
+  }
+  // An undecided episode whose estimate is above h (a = 0.03 > h, but a < z sigma = 0.0469)
+  // stays winding_short even with group_undecided.
+  PhaseAsymmetry leaning = vague;
+  leaning.coefficient = {0.015, 0.015, -0.03};
+  leaning.statistic = 0.03;
+  leaning.lowest_phase = 2;
+  WindingIsolator leaning_short(th, 2, 4.0, 0.8, true);
+  for (int k = 0; k < 3; ++k) {
+    d = alarm;
+    leaning_short.Apply(leaning, &d);
+    EXPECT_TRUE(d.mode_active[kModeWindingShort]);
+    EXPECT_FALSE(d.mode_active[kModeDemagnetization]);
+  }
   // The episode ends with the alarm: the accumulation restarts.
   WindowDiagnosis quiet;
   demag.Apply(sym, &quiet);

@@ -32,7 +32,8 @@
 //               at least `phase_agreement` of the episode's individually significant windows
 //               (a_w > z sigma_w) share the lowest phase of the accumulated coefficients
 //   symmetric   a_e + z sigma_e < h_a          -> demagnetization
-//   otherwise                                  -> winding_short, phase not identifiable
+//   otherwise                                  -> winding_short, phase not identifiable; with
+//               group_undecided and a_e < h_a, the group {winding_short, demagnetization}
 // with h_a from the healthy calibration windows (SetAsymmetryThreshold) and z =
 // PhaseAsymmetryOptions::z (stored with h_a in the calibration).
 
@@ -66,6 +67,9 @@ struct PhaseAsymmetryOptions {
   /// skip a sample whose electrical period holds a current-limited sample (the clipped |i| biases
   /// the period's mean M_k and reads as an asymmetry); false: only the limited samples are skipped
   bool skip_limited_periods = true;
+  /// an undecided episode whose asymmetry estimate is below h_a is reported as the group
+  /// {winding_short, demagnetization} instead of winding_short (phase not identifiable)
+  bool group_undecided = false;
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
@@ -142,14 +146,19 @@ struct AsymmetryThreshold {
 class WindingIsolator {
  public:
   WindingIsolator(AsymmetryThreshold threshold, int persistence, double overlap,
-                  double phase_agreement = 0.8)
-      : th_(threshold), persistence_(persistence), agreement_(phase_agreement), episode_(overlap) {}
+                  double phase_agreement = 0.8, bool group_undecided = false)
+      : th_(threshold),
+        persistence_(persistence),
+        agreement_(phase_agreement),
+        group_undecided_(group_undecided),
+        episode_(overlap) {}
   void Apply(const PhaseAsymmetry& a, WindowDiagnosis* d);
 
  private:
   AsymmetryThreshold th_;
   int persistence_;
   double agreement_;
+  bool group_undecided_;
   AsymmetryAccumulator episode_;
   std::array<int, 3> votes_{};  ///< lowest phase of the individually significant windows
 };
