@@ -93,7 +93,7 @@ detection:
   min_threshold: {winding: 0.02, friction: 0.015, bias: 0.0002, gain: 0.005, residual: 3.0}
 isolation:                   # winding alarms only: short (and its phase) or demagnetisation
   phase_asymmetry: true      # from the measured phase currents (docs/diagnosis.md §4); never alarms
-  group_undecided: true      # undecided and below h_a: report {winding_short, demagnetization}
+  group_undecided: false     # true: undecided and below h_a reports {winding_short, demagnetization}
   min_current: 0.5           # A: samples whose local mean |i| is below this are skipped
   max_period: 0.1            # s: longest electrical period used for the local mean of |i|
   covariance_lag: 10         # bins, autocorrelation-consistent sigma
