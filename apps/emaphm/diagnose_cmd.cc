@@ -276,21 +276,8 @@ int RunEvaluate(const DiagnoseArgs& a) {
   workflow::EvaluationPlan plan;
   if (!a.scenario.empty()) {
     RequireFileKind(a.scenario, FileKind::kYaml, "a scenario (YAML)");
-    ema::CheckSetArguments(a.sets);
-    workflow::CampaignOptions co;
-    co.scenario = a.scenario;
-    co.runs = a.runs;
-    co.first_seed = a.first_seed;
-    co.threads = a.threads;
-    co.overrides = a.sets;
-    co.dispersions = workflow::ParseDispersions(a.disperse);
-    if (!a.envelope.empty()) {
-      co.envelope = workflow::LoadDutyCycleEnvelope(a.envelope);
-      for (const auto& d : workflow::ParseRangeDraws(a.draws)) co.envelope->ranges.push_back(d);
-    } else if (!a.draws.empty()) {
-      throw InputError("diagnose evaluate: --draw needs --envelope");
-    }
-    plan.campaign = co;
+    plan.campaign = workflow::EvaluationCampaignOptions(a.scenario, a.runs, a.first_seed, a.threads,
+                                                        a.sets, a.disperse, a.envelope, a.draws);
   }
   if (a.scenario.empty() && !a.envelope.empty()) {
     throw InputError("diagnose evaluate: --envelope draws the duty cycles of --scenario runs");

@@ -216,7 +216,40 @@ def _diagnose_run(config, data, calibration=None, units=None):
                                "" if calibration is None else _path(calibration))
 
 
+def _diagnose_evaluate(config, scenario=None, data=None, runs=1, first_seed=1, overrides=None,
+                       disperse=None, envelope=None, draws=None, calibration=None, threads=1):
+    """Evaluates the diagnosis against fault-truth channels (the CLI's `emaphm diagnose
+    evaluate`, its -o report as a dict: false alarms per hour with the 95 % upper bound,
+    detection delays [s], severity errors, confusion matrix, and each run in "runs_detail").
+
+    config:      diagnosis config (YAML).
+    scenario:    simulate this scenario in memory for `runs` seeds from `first_seed`.
+    data:        recorded runs with truth channels (a file path or a list of them).
+    overrides:   {key: value} or ["key=value"], applied to every run like --set.
+    disperse:    {parameter: relative_sigma} or ["key=sigma"], per-run dispersion.
+    envelope:    draw each run's duty cycle from this envelope (YAML); draws adds uniform
+                 draws of scenario keys, {key: (lo, hi)} or ["key=lo:hi"].
+    calibration: calibration JSON overriding the config's.
+    threads:     runs at once; the report does not depend on it.
+    """
+    def pairs(x, fmt):
+        if x is None:
+            return []
+        if isinstance(x, dict):
+            return [fmt(k, v) for k, v in x.items()]
+        return [str(v) for v in x]
+    files = [] if data is None else [data] if isinstance(data, (str, _os.PathLike)) else list(data)
+    return _core.diagnose._evaluate(
+        _path(config), "" if scenario is None else _path(scenario), [_path(f) for f in files],
+        runs, first_seed, _override_list(overrides),
+        pairs(disperse, lambda k, v: f"{k}={v!r}"),
+        "" if envelope is None else _path(envelope),
+        pairs(draws, lambda k, v: f"{k}={v[0]!r}:{v[1]!r}"),
+        "" if calibration is None else _path(calibration), threads)
+
+
 diagnose.run = _diagnose_run
+diagnose.evaluate = _diagnose_evaluate
 
 # ---- campaign -----------------------------------------------------------------------------------
 

@@ -18,9 +18,12 @@
 #include "emaphm/diagnosis/config.h"
 #include "emaphm/diagnosis/diagnosis.h"
 #include "emaphm/diagnosis/diagnosis_json.h"
+#include "emaphm/ema/scenario_overrides.h"
 #include "emaphm/io/channel_map.h"
 #include "emaphm/prognostics/report_json.h"
 #include "emaphm/prognostics/run.h"
+#include "emaphm/workflow/campaign.h"
+#include "emaphm/workflow/campaign_json.h"
 #include "emaphm/workflow/campaign_run.h"
 #include "emaphm/workflow/campaign_spec.h"
 #include "emaphm/workflow/campaign_summary.h"
@@ -160,6 +163,57 @@ std::shared_ptr<Result> DiagnoseRun(const std::string& config_path, const std::s
   return result;
 }
 
+// The per-run evaluation of `diagnose evaluate` (its -o report as JSON text): simulated runs of
+// `scenario` (workflow::EvaluationCampaignOptions, as the CLI) and recorded runs `data`.
+std::string DiagnoseEvaluate(const std::string& config_path, const std::string& scenario,
+                             const std::vector<std::string>& data, int runs, uint64_t first_seed,
+                             const std::vector<std::string>& sets,
+                             const std::vector<std::string>& disperse,
+                             const std::string& envelope, const std::vector<std::string>& draws,
+                             const std::string& calibration_path, int threads) {
+  const dx::DiagnosisConfig config = dx::LoadDiagnosisConfig(config_path);
+  std::unique_ptr<io::ChannelMap> map;
+  if (config.channel_map)
+    map = std::make_unique<io::ChannelMap>(io::ChannelMap::FromYaml(*config.channel_map));
+  workflow::DiagnosisSetup setup;
+  setup.calibration = dx::LoadConfigCalibration(config, calibration_path);
+  setup.options = config.options;
+  setup.evaluation = config.evaluation;
+  std::string why;
+  if (!setup.evaluation.IsValid(&why)) throw InputError(config_path + ": evaluation: " + why);
+  workflow::EvaluationPlan plan;
+  if (!scenario.empty()) {
+    plan.campaign = workflow::EvaluationCampaignOptions(scenario, runs, first_seed, threads, sets,
+                                                        disperse, envelope, draws);
+  } else if (!envelope.empty() || !draws.empty()) {
+    throw InputError("diagnose.evaluate: envelope and draws apply to scenario runs");
+  }
+  plan.recorded = data;
+  const auto load = [&](const std::string& path) {
+    io::ApplyOptions ao;
+    ao.nan_policy =
+        config.options.extract.skip_nan ? io::NanPolicy::kKeep : io::NanPolicy::kError;
+    workflow::RecordedRun run;
+    run.series = io::LoadTimeSeries(path, map.get(), ao);
+    dx::ExtractOptions eo = config.options.extract;
+    eo.source_name = path;
+    run.samples = dx::ExtractSamples(run.series, config.options.signals, eo);
+    return run;
+  };
+  std::string json;
+  CallWithoutGil([&](const std::function<void()>& check) {
+    workflow::EvaluationSummary summary;
+    ema::AttributeSetErrors(sets, [&] {
+      summary = workflow::Evaluate(plan, setup, load,
+                                   [&check](const workflow::Progress&) { check(); });
+    });
+    nlohmann::json j = workflow::EvaluationSummaryToJson(summary, setup.evaluation);
+    j["config"] = config_path;
+    json = j.dump();
+  });
+  return json;
+}
+
 // ---- campaign -------------------------------------------------------------------------------
 
 py::dict CampaignRun(const std::string& spec_path, const std::string& store, int threads,
@@ -265,6 +319,19 @@ void BindDesign(py::module_& m) {
 void BindDiagnose(py::module_& m) {
   m.def("_run", &DiagnoseRun, py::arg("config"), py::arg("path"), py::arg("arrays"),
         py::arg("units"), py::arg("calibration"));
+  m.def(
+      "_evaluate",
+      [](const std::string& config, const std::string& scenario,
+         const std::vector<std::string>& data, int runs, uint64_t first_seed,
+         const std::vector<std::string>& sets, const std::vector<std::string>& disperse,
+         const std::string& envelope, const std::vector<std::string>& draws,
+         const std::string& calibration, int threads) {
+        return JsonToPython(DiagnoseEvaluate(config, scenario, data, runs, first_seed, sets,
+                                             disperse, envelope, draws, calibration, threads));
+      },
+      py::arg("config"), py::arg("scenario"), py::arg("data"), py::arg("runs"),
+      py::arg("first_seed"), py::arg("sets"), py::arg("disperse"), py::arg("envelope"),
+      py::arg("draws"), py::arg("calibration"), py::arg("threads"));
 }
 
 void BindCampaign(py::module_& m) {

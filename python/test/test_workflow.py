@@ -176,3 +176,31 @@ def test_help_has_units():
               emaphm.prognose.evaluate):
         assert f.__doc__ and "emaphm " in f.__doc__, f.__name__
     assert "[m]" in emaphm.simulate.__doc__ and "[s]" in emaphm.diagnose.run.__doc__
+
+
+def test_diagnose_evaluate_equals_the_cli(tmp_path):
+    # Three envelope units of 20 s with a winding short from 10 s, dispersed: the module's dict
+    # is the CLI's -o report, and threads do not change it.
+    args = dict(scenario="examples/diagnosis/envelope/winding-short.yaml", runs=3,
+                first_seed=41, overrides={"duration": 20, "faults.0.profile.start": 10},
+                disperse={"test.motor.resistance": 0.05},
+                envelope="examples/diagnosis/envelope.yaml",
+                draws={"faults.0.severity": (0.2, 0.3)})
+    js = tmp_path / "eval.json"
+    run_cli("diagnose", "evaluate", DIAG, "--scenario", args["scenario"], "--runs", 3,
+            "--first-seed", 41, "--set", "duration=20", "--set", "faults.0.profile.start=10",
+            "--disperse", "test.motor.resistance=0.05", "--envelope", args["envelope"],
+            "--draw", "faults.0.severity=0.2:0.3", "-o", js)
+    cli = json.loads(js.read_text())
+    one = emaphm.diagnose.evaluate(DIAG, **args)
+    two = emaphm.diagnose.evaluate(DIAG, threads=2, **args)
+    assert one == cli and two == cli
+    assert cli["runs"] == 3 and len(cli["runs_detail"]) == 3
+    d = cli["detection_delay"]["winding_short"]
+    assert d["onsets"] == 3 and d["missed"] == 0 and 0 < d["all"]["median_s"] <= 5
+    msg = cli_error("diagnose", "evaluate", DIAG, "--scenario", args["scenario"], "--draw",
+                    "faults.0.severity=0.2:0.3")
+    with pytest.raises(emaphm.InputError) as e:
+        emaphm.diagnose.evaluate(DIAG, scenario=args["scenario"],
+                                 draws={"faults.0.severity": (0.2, 0.3)})
+    assert str(e.value) == msg and "--draw needs --envelope" in msg

@@ -16,6 +16,7 @@
 #include "emaphm/ema/parameters.h"
 #include "emaphm/ema/run.h"
 #include "emaphm/ema/scenario.h"
+#include "emaphm/ema/scenario_overrides.h"
 
 namespace emaphm::workflow {
 
@@ -80,6 +81,29 @@ bool CampaignOptions::IsValid(std::string* error) const {
     }
   }
   return !envelope || envelope->IsValid(error);
+}
+
+CampaignOptions EvaluationCampaignOptions(const std::string& scenario, int runs,
+                                          uint64_t first_seed, int threads,
+                                          const std::vector<std::string>& sets,
+                                          const std::vector<std::string>& dispersions,
+                                          const std::string& envelope_path,
+                                          const std::vector<std::string>& draws) {
+  ema::CheckSetArguments(sets);
+  CampaignOptions co;
+  co.scenario = scenario;
+  co.runs = runs;
+  co.first_seed = first_seed;
+  co.threads = threads;
+  co.overrides = sets;
+  co.dispersions = ParseDispersions(dispersions);
+  if (!envelope_path.empty()) {
+    co.envelope = LoadDutyCycleEnvelope(envelope_path);
+    for (const auto& d : ParseRangeDraws(draws)) co.envelope->ranges.push_back(d);
+  } else if (!draws.empty()) {
+    throw InputError("diagnose evaluate: --draw needs --envelope");
+  }
+  return co;
 }
 
 bool EvaluationPlan::IsValid(std::string* error) const {
@@ -163,13 +187,13 @@ EvaluationSummary RunCampaign(const CampaignOptions& options, const DiagnosisSet
         r.unit = u;
         r.totals = DiagnoseAndEvaluate(series, samples, setup, &r.detections);
         results[i] = std::move(r);
+        if (progress) {  // may throw (an interrupt from the Python caller's thread)
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          progress({"simulated", ++done, options.runs});
+        }
       } catch (...) {
         errors[i] = std::current_exception();
         failed = true;
-      }
-      if (progress) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        progress({"simulated", ++done, options.runs});
       }
     }
   };

@@ -55,6 +55,16 @@ struct CampaignOptions {
   [[nodiscard]] bool IsValid(std::string* error) const;
 };
 
+/// The simulated part of `diagnose evaluate` from its command-line arguments (the CLI and the
+/// Python module share it): `sets` are checked as --set arguments, `dispersions` parsed as
+/// --disperse specs, the envelope loaded from `envelope_path` (empty: none) with the `draws`
+/// (KEY=LO:HI) added to it. Throws InputError naming the bad argument (a --draw without an
+/// envelope included).
+[[nodiscard]] CampaignOptions EvaluationCampaignOptions(
+    const std::string& scenario, int runs, uint64_t first_seed, int threads,
+    const std::vector<std::string>& sets, const std::vector<std::string>& dispersions,
+    const std::string& envelope_path, const std::vector<std::string>& draws);
+
 /// One simulated unit of a campaign.
 struct Unit {
   int index = 0;      ///< 0-based position in the campaign
