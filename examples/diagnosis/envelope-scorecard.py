@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
 """Issue 13's diagnosis targets against the evaluation reports of envelope-scorecard.sh.
 
-    envelope-scorecard.py DIR [--json FILE]
+    envelope-scorecard.py DIR [--json FILE] [--fail-on-miss]
 
 DIR holds one `emaphm diagnose evaluate -o` report per draw, named as envelope-scorecard.sh
 names them (healthy-0.json ... or healthy.json, winding-short.json, ...; a draw whose report is
 absent is skipped; the healthy reports are pooled).
 Prints one row per target: the measured figure, the target and whether it is met; --json writes
 the same rows (schema emaphm.diagnosis.scorecard/1), through a temporary file and a rename.
-Python standard library only. Exit 2 on a report that is not an evaluation report.
+Python standard library only. Exit 2 on a report that is not an evaluation report; with
+--fail-on-miss, exit 1 when a target is not met (for a pipeline that gates on the targets).
 
 The figures (docs/diagnosis.md §7 for the report's fields):
   false alarms     alarm rising edges in fault-free time, per hour, pooled over the healthy
@@ -238,6 +239,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("dir", help="directory of envelope-scorecard.sh's evaluation reports")
     ap.add_argument("--json", metavar="FILE", help="also write the rows as JSON")
+    ap.add_argument("--fail-on-miss", action="store_true",
+                    help="exit 1 when a target is not met")
     a = ap.parse_args()
     if not os.path.isdir(a.dir):
         print(f"envelope-scorecard: {a.dir}: not a directory", file=sys.stderr)
@@ -268,6 +271,10 @@ def main():
             json.dump({"schema": "emaphm.diagnosis.scorecard/1", "rows": rows}, f, indent=1)
             f.write("\n")
         os.replace(tmp, a.json)
+    missed = [r for r in rows if r["met"] is False]
+    if a.fail_on_miss and missed:
+        print(f"envelope-scorecard: {len(missed)} target(s) not met", file=sys.stderr)
+        return 1
     return 0
 
 

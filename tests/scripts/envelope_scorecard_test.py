@@ -133,6 +133,23 @@ class Scorecard(unittest.TestCase):
         r = self.rows()[("current-sensor-bias", "reported as unknown, not as another mode")]
         self.assertTrue(r["met"])
 
+    def test_fail_on_miss(self):
+        # One met row: exit 0 with or without the flag; add a missed one: exit 1 with it only,
+        # and the JSON is written either way.
+        self.write("healthy", report([], false_alarms={
+            "any_mode_in_healthy_time": {"count": 0, "healthy_hours": 10.0}}))
+        cmd = [sys.executable, SCRIPT, self.dir, "--fail-on-miss"]
+        self.assertEqual(subprocess.run(cmd, capture_output=True).returncode, 0)
+        self.write("position-bias-pos", report([], final_severity={"position_sensor": {
+            "runs": 2, "median_relative_error": 0.04, "max_relative_error": 0.06,
+            "runs_within_5pct": 1}}))
+        out = os.path.join(self.dir, "sc.json")
+        p = subprocess.run(cmd + ["--json", out], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("1 target(s) not met", p.stderr)
+        self.assertTrue(os.path.exists(out))
+        self.assertEqual(subprocess.run(cmd[:-1], capture_output=True).returncode, 0)
+
     def test_bad_report_exits_2_and_writes_nothing(self):
         with open(os.path.join(self.dir, "healthy-0.json"), "w") as f:
             f.write('{"runs": 3,\n "oops"}')
