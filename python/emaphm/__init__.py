@@ -232,19 +232,13 @@ def _diagnose_evaluate(config, scenario=None, data=None, runs=1, first_seed=1, o
     calibration: calibration JSON overriding the config's.
     threads:     runs at once; the report does not depend on it.
     """
-    def pairs(x, fmt):
-        if x is None:
-            return []
-        if isinstance(x, dict):
-            return [fmt(k, v) for k, v in x.items()]
-        return [str(v) for v in x]
+    if isinstance(draws, dict):
+        draws = [f"{k}={lo!r}:{hi!r}" for k, (lo, hi) in draws.items()]
     files = [] if data is None else [data] if isinstance(data, (str, _os.PathLike)) else list(data)
     return _core.diagnose._evaluate(
         _path(config), "" if scenario is None else _path(scenario), [_path(f) for f in files],
-        runs, first_seed, _override_list(overrides),
-        pairs(disperse, lambda k, v: f"{k}={v!r}"),
-        "" if envelope is None else _path(envelope),
-        pairs(draws, lambda k, v: f"{k}={v[0]!r}:{v[1]!r}"),
+        runs, first_seed, _override_list(overrides), _override_list(disperse),
+        "" if envelope is None else _path(envelope), [str(d) for d in draws or []],
         "" if calibration is None else _path(calibration), threads)
 
 

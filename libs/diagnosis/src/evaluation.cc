@@ -224,6 +224,18 @@ void AddSeverityErrors(const WindowTruth& w, const WindowDiagnosis& d, const Eva
   }
 }
 
+// The severity reported at the run's last window against a steady truth there.
+void AddFinalErrors(const WindowTruth& w, const WindowDiagnosis& d, const EvaluationOptions& ev,
+                    EvaluationTotals* tot) {
+  for (int m = 0; m < 3; ++m) {
+    const bool steady = w.hi[m] - w.lo[m] <= ev.steady_tolerance * ev.full_scale[m];
+    const double est = std::isfinite(d.severity_tracked[m]) ? d.severity_tracked[m] : d.severity[m];
+    if (steady && w.all_active[m] && std::isfinite(est) && w.mean[m] != 0.0) {
+      tot->final_relative_error[m].push_back(std::abs(est - w.mean[m]) / std::abs(w.mean[m]));
+    }
+  }
+}
+
 // Confusion matrix over steady windows with no or exactly one (fully active) fault.
 void AddConfusion(const WindowTruth& w, const WindowDiagnosis& d, EvaluationTotals* tot) {
   int truth_class = -1;
@@ -317,6 +329,7 @@ EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
     const WindowTruth wt = TruthOver(truth, k0, k1);
     const WindowDiagnosis& d = w.diagnosis;
     AddSeverityErrors(wt, d, ev, &tot);
+    if (&w == &r.windows.back()) AddFinalErrors(wt, d, ev, &tot);
     const bool any_fault = wt.AnyFault();
     bool any_alarm = false;
     for (int m = 0; m < kNumModes; ++m) {
@@ -348,23 +361,8 @@ EvaluationTotals EvaluateRun(const DiagnosisResult& r, const TimeSeries& ts,
     }
   }
   if (!r.windows.empty()) {
-    const WindowRecord& last = r.windows.back();
     for (int m = 0; m < kNumModes; ++m) {
-      tot.runs_final_mode[m] = last.diagnosis.mode_active[m] ? 1 : 0;
-    }
-    // The severity reported at the end of the run against a steady truth there.
-    const std::size_t k0 = IndexAtOrAfter(t, last.estimate.t_start);
-    const std::size_t k1 = std::min(IndexAtOrAfter(t, last.estimate.t_end) + 1, ts.size());
-    if (k1 > k0) {
-      const WindowTruth wt = TruthOver(truth, k0, k1);
-      for (int m = 0; m < 3; ++m) {
-        const bool steady = wt.hi[m] - wt.lo[m] <= ev.steady_tolerance * ev.full_scale[m];
-        const double tracked = last.diagnosis.severity_tracked[m];
-        const double est = std::isfinite(tracked) ? tracked : last.diagnosis.severity[m];
-        if (steady && wt.all_active[m] && std::isfinite(est) && wt.mean[m] != 0.0) {
-          tot.final_relative_error[m].push_back(std::abs(est - wt.mean[m]) / std::abs(wt.mean[m]));
-        }
-      }
+      tot.runs_final_mode[m] = r.windows.back().diagnosis.mode_active[m] ? 1 : 0;
     }
   }
   for (int m = 0; m < 3; ++m) AddDelays(r, truth, t, ev, m, &tot);
